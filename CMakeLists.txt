@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.22)
+project(chromatag VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Colour fiducial markers carrying two AprilTag codes on the a* and b* axes")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CHROMATAG_WERROR "Treat compiler warnings as errors" OFF)
+option(CHROMATAG_TESTS "Build the test suite" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(apriltag REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+
+set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CHROMATAG_WERROR)
+  list(APPEND CHROMATAG_WARNINGS -Werror)
+endif()
+
+configure_file(include/chromatag/version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/version.hpp @ONLY)
+
+# The toolkit: one library, one folder per stage.
+add_library(chromatag
+  src/tags/family.cpp
+  src/tags/spec.cpp
+  src/tags/compose.cpp
+  src/colour/camera.cpp
+  src/colour/palette.cpp
+  src/layout/units.cpp
+  src/layout/sheet.cpp
+  src/render/draw.cpp
+  src/render/manifest.cpp
+  src/render/png.cpp
+  src/render/svg.cpp
+  src/render/pdf.cpp
+  src/render/writer.cpp
+  src/detect/channels.cpp
+  src/detect/decode.cpp
+  src/detect/detector.cpp
+  src/verify/check.cpp
+  src/verify/read.cpp
+  src/io/atomic.cpp
+)
+target_include_directories(chromatag
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(chromatag PRIVATE ${CHROMATAG_WARNINGS})
+target_compile_definitions(chromatag PRIVATE
+  CHROMATAG_FAMILIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/families")
+target_link_libraries(chromatag
+  PUBLIC  ${OpenCV_LIBS}
+  PRIVATE apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
+          nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(chromatag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Command-line programs: thin layers over the library.
+foreach(tool gen detect)
+  add_executable(chromatag-${tool} src/cli/${tool}.cpp src/cli/common.cpp)
+  target_include_directories(chromatag-${tool} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(chromatag-${tool} PRIVATE ${CHROMATAG_WARNINGS})
+  target_link_libraries(chromatag-${tool} PRIVATE chromatag nlohmann_json::nlohmann_json)
+  target_link_libraries(chromatag-${tool} PRIVATE CLI11::CLI11)
+endforeach()
+
+if(CHROMATAG_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

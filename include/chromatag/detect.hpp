@@ -1,0 +1,75 @@
+#pragma once
+// Detection, the seed paper's method: the a* channel of the frame goes to
+// libapriltag; inside each quad found there the b* code is decoded, and its
+// rotation must be 180 degrees from the a* code's.
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "chromatag/family.hpp"
+
+namespace chromatag {
+
+enum class DetectMode {
+    chroma,  // ChromaTags: a* to libapriltag, b* decoded in each quad
+    april,   // plain black-and-white AprilTags on the grey image, for comparison
+};
+
+// The knobs, named as libapriltag names them.
+struct DetectorOptions {
+    DetectMode mode = DetectMode::chroma;
+    int threads = 1;
+    float quad_decimate = 2.0f;
+    float quad_sigma = 0.0f;
+    bool refine_edges = true;
+    double decode_sharpening = 0.25;
+    int max_hamming = 2;  // bits corrected, per channel
+};
+
+// One channel's decode.
+struct CodeRead {
+    int id = -1;
+    int hamming = 0;
+    double margin = 0;  // libapriltag's decision margin (a*), or the same measure on b*
+};
+
+struct Detection {
+    std::string family;
+    CodeRead a;                 // in april mode: the grey code
+    std::optional<CodeRead> b;  // absent in april mode
+    std::array<cv::Point2d, 4> corners;  // libapriltag's order, for code A
+    cv::Point2d centre;
+};
+
+// What the detector saw besides its detections, for diagnostics.
+struct DetectStats {
+    int quads_a = 0;          // codes libapriltag decoded on a*
+    int rejected_b = 0;       // of those, how many had no valid b* code
+    int rejected_rotation = 0;  // or a b* code not 180 degrees from a*
+};
+
+class Detector {
+public:
+    explicit Detector(const Family& family, DetectorOptions options = {});
+    ~Detector();
+    Detector(const Detector&) = delete;
+    Detector& operator=(const Detector&) = delete;
+
+    // `frame` is 8-bit BGR (or grey, in april mode).
+    std::vector<Detection> detect(const cv::Mat& frame, DetectStats* stats = nullptr);
+
+    const Family& family() const { return family_; }
+    const DetectorOptions& options() const { return options_; }
+
+private:
+    const Family& family_;
+    DetectorOptions options_;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace chromatag

@@ -1,0 +1,52 @@
+#pragma once
+// The four colours of a ChromaTag, one per (a-bit, b-bit), chosen at the
+// corners of the a*b* region the device can reproduce.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "chromatag/colour.hpp"
+
+namespace chromatag {
+
+struct Swatch {
+    std::vector<double> device;  // device values 0..1, profile.channels() of them
+    Lab lab;                     // as an sRGB camera sees them
+};
+
+// Per axis, the smallest gap between the colours whose bit is 1 and those
+// whose bit is 0, in Lab units.
+struct Contrast {
+    double a = 0, b = 0;
+    double min() const { return a < b ? a : b; }
+};
+
+// Indexed by cell bits: kBitA | kBitB (see tag.hpp).
+struct Palette {
+    std::string profile;
+    std::array<Swatch, 4> swatches;
+    Contrast contrast() const;
+};
+
+Contrast contrast_of(const std::array<Lab, 4>& by_bits);
+
+// A colour of the device and how the camera sees it.
+struct GamutSample {
+    std::array<double, 4> device{};
+    Lab lab;
+};
+
+// Samples of the surface of the device cube, `levels` a channel (the
+// extremes of a* and b* lie on that surface).
+std::vector<GamutSample> sample_gamut_surface(const Profile& profile, int levels);
+
+// The four samples that maximise the smaller of the a* and b* contrasts:
+// an exact sweep over the samples, O(n log n).
+Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& samples);
+Palette choose_palette(const Profile& profile, int levels = 128);
+
+// The paper's hard-coded sRGB colours, for comparison.
+Palette seed_palette();
+
+}  // namespace chromatag

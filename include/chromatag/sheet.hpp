@@ -1,0 +1,63 @@
+#pragma once
+// Layout: where each tag goes on which page, in millimetres. Computed once;
+// every writer (PDF, SVG, PNG) draws this same model.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "chromatag/family.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/tag.hpp"
+
+namespace chromatag {
+
+struct Paper {
+    std::string name;
+    double width_mm = 0, height_mm = 0;
+};
+
+// A3, A4, A5, Letter, Legal (any case), or WxH with a unit, e.g. "100x150mm".
+// Throws std::invalid_argument naming the text.
+Paper paper_by_name(std::string_view name);
+
+struct SheetOptions {
+    Paper paper = {"A4", 210, 297};
+    double tag_size_mm = 30;  // edge where the black and white borders meet
+    double margin_mm = 10;
+};
+
+struct PlacedTag {
+    TagSpec spec;
+    CellGrid cells;          // compose(): quiet zone included
+    double x_mm = 0, y_mm = 0;  // top-left corner of the cell grid on the page
+    double cell_mm = 0;         // edge of one cell
+    double size_mm = 0;         // width_at_border cells: the size used for pose
+    std::string label;
+    double centre_x_mm() const { return x_mm + cell_mm * cells.width / 2; }
+    double centre_y_mm() const { return y_mm + cell_mm * cells.width / 2; }
+};
+
+struct Page {
+    std::vector<PlacedTag> tags;
+};
+
+struct Sheet {
+    std::string family;
+    Paper paper;
+    Palette palette;
+    double tag_size_mm = 0;
+    double label_pt = 0;  // font size of the tag labels
+    std::vector<Page> pages;
+};
+
+class LayoutError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+// Packs the tags in a grid, row by row, as many pages as they need, with
+// gaps at least one quiet zone wide. Throws LayoutError when a tag cannot fit.
+Sheet layout_sheet(const Family& family, const std::vector<TagSpec>& specs, const Palette& palette,
+                   const SheetOptions& options);
+
+}  // namespace chromatag

@@ -1,0 +1,20 @@
+#pragma once
+#include <stdexcept>
+#include <string_view>
+
+namespace chromatag {
+
+class UnitError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+// "3cm", "30 mm", "1.5in", "72pt" to millimetres; a bare number is refused
+// (a length without a unit is a misprint waiting to happen). Throws
+// UnitError naming the text when it is unparsable or not positive.
+double parse_length_mm(std::string_view text);
+
+inline constexpr double kMmPerInch = 25.4;
+inline constexpr double kPtPerMm = 72.0 / kMmPerInch;
+
+}  // namespace chromatag

@@ -1,0 +1,159 @@
+// chromatag-gen: ChromaTag sheets as PDF, SVG and PNG.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "chromatag/io.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/render.hpp"
+#include "chromatag/sheet.hpp"
+#include "chromatag/units.hpp"
+#include "chromatag/version.hpp"
+#include "cli/common.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+const char* kProgram = "chromatag-gen";
+
+nlohmann::ordered_json palette_json(const Palette& p) {
+    nlohmann::ordered_json out;
+    out["profile"] = p.profile;
+    for (int bits = 0; bits < 4; ++bits) {
+        const Swatch& s = p.swatches[static_cast<std::size_t>(bits)];
+        out["swatches"].push_back({{"a_bit", bits & 1}, {"b_bit", bits >> 1},
+                                   {"lab", {s.lab.L, s.lab.a, s.lab.b}}, {"device", s.device}});
+    }
+    out["contrast_a"] = p.contrast().a;
+    out["contrast_b"] = p.contrast().b;
+    return out;
+}
+
+void print_palette(const Palette& p) {
+    std::printf("palette for profile %s (Lab as an sRGB camera sees it, D65)\n", p.profile.c_str());
+    std::printf("  a b      L*      a*      b*   device\n");
+    for (int bits = 0; bits < 4; ++bits) {
+        const Swatch& s = p.swatches[static_cast<std::size_t>(bits)];
+        std::printf("  %d %d  %6.1f  %6.1f  %6.1f  ", bits & 1, bits >> 1, s.lab.L, s.lab.a, s.lab.b);
+        for (double v : s.device) std::printf(" %.4f", v);
+        std::printf("\n");
+    }
+    const Contrast c = p.contrast();
+    std::printf("contrast: a* %.1f, b* %.1f (the smaller, %.1f, is what the palette maximises)\n", c.a, c.b, c.min());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Generate printable ChromaTag sheets: two AprilTag codes per tag, code A on the\n"
+                 "CIELab a* axis and code B, turned 180 degrees, on b*. Writes PDF, SVG and PNG.",
+                 kProgram};
+    app.footer("Examples:\n"
+               "  chromatag-gen                                  IDs 12 and 40, 3 cm, A4, into chromatag-out/\n"
+               "  chromatag-gen --ids 12,40 --size 3cm           the same, said out loud\n"
+               "  chromatag-gen --ids 5:9,100-120 --size 1in     code 5 on a*, 9 on b*; then 100..120\n"
+               "  chromatag-gen --ids all --family tag16h5 --out family16h5 --format pdf\n"
+               "  chromatag-gen --palette --json                 the four colours and their contrasts\n"
+               "\nThe size is the edge where the black and white borders meet (the size pose\n"
+               "estimation wants); the quiet zone is drawn outside it.");
+    std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
+    std::string out_dir = "chromatag-out", basename = "sheet";
+    std::vector<std::string> formats = {"pdf", "svg", "png"};
+    double dpi = 600;
+    bool force = false, json = false, palette_only = false, quiet = false;
+    app.add_option("--ids", ids, "Tags: N (code N on both axes), A:B, N-M, all; comma separated")
+        ->capture_default_str();
+    app.add_option("--family", family_name, "AprilTag family (libapriltag's names)")->capture_default_str();
+    app.add_option("--size", size_text, "Tag size with unit: mm, cm, in, pt")->capture_default_str();
+    app.add_option("--paper", paper_name, "A3, A4, A5, Letter, Legal or WxH (e.g. 100x150mm)")->capture_default_str();
+    app.add_option("--margin", margin_text, "Page margin with unit")->capture_default_str();
+    app.add_option("-o,--out", out_dir, "Output folder (created if missing)")->capture_default_str();
+    app.add_option("--name", basename, "Base name of the output files")->capture_default_str();
+    app.add_option("--format", formats, "Formats to write")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"pdf", "svg", "png"}))
+        ->capture_default_str();
+    app.add_option("--dpi", dpi, "PNG resolution")->check(CLI::Range(36.0, 2400.0))->capture_default_str();
+    app.add_flag("-f,--force", force, "Replace existing output files");
+    app.add_flag("--palette", palette_only, "Report the palette and write nothing");
+    app.add_flag("--json", json, "Machine-readable report on stdout");
+    app.add_flag("-q,--quiet", quiet, "No progress on stderr");
+    app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        cli::error(kProgram, e.what());
+        std::cerr << "Run with --help for usage.\n";
+        return cli::kUsage;
+    }
+
+    try {
+        const Family& family = Family::get(family_name);
+        const Profile profile = Profile::srgb();
+        const Palette palette = choose_palette(profile, 256);
+        if (palette_only) {
+            if (json) std::cout << palette_json(palette).dump(2) << "\n";
+            else print_palette(palette);
+            return cli::kOk;
+        }
+        const std::vector<TagSpec> specs = parse_tag_specs(ids, family);
+        SheetOptions so;
+        so.paper = paper_by_name(paper_name);
+        so.tag_size_mm = parse_length_mm(size_text);
+        so.margin_mm = parse_length_mm(margin_text);
+        const Sheet sheet = layout_sheet(family, specs, palette, so);
+
+        OutputOptions oo;
+        oo.dir = out_dir;
+        oo.basename = basename;
+        oo.dpi = dpi;
+        oo.force = force;
+        oo.formats.clear();
+        for (const std::string& f : formats)
+            oo.formats.push_back(f == "pdf" ? Format::pdf : f == "svg" ? Format::svg : Format::png);
+        WriteHooks hooks;
+        hooks.warn = [](const std::string& m) { cli::warning(kProgram, m); };
+        const bool show_progress = !quiet && isatty(STDERR_FILENO);
+        if (show_progress)
+            hooks.progress = [](std::size_t done, std::size_t total, const std::filesystem::path& p) {
+                std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", done, total, p.filename().c_str());
+                if (done == total) std::fputc('\n', stderr);
+            };
+        const std::vector<std::filesystem::path> written = write_sheet(sheet, oo, hooks);
+
+        if (json) {
+            nlohmann::ordered_json r;
+            r["family"] = family.name();
+            r["tags"] = specs.size();
+            r["pages"] = sheet.pages.size();
+            r["tag_size_mm"] = so.tag_size_mm;
+            r["palette"] = palette_json(palette);
+            for (const auto& p : written) r["files"].push_back(p.string());
+            std::cout << r.dump(2) << "\n";
+        } else if (!quiet) {
+            std::printf("%zu %s tag%s on %zu page%s, %.4g mm:\n", specs.size(), family.name().c_str(),
+                        specs.size() == 1 ? "" : "s", sheet.pages.size(), sheet.pages.size() == 1 ? "" : "s",
+                        so.tag_size_mm);
+            for (const auto& p : written) std::printf("  %s\n", p.c_str());
+        }
+        return cli::kOk;
+    } catch (const OutputError& e) {
+        cli::error(kProgram, e.what());
+        return cli::kOutput;
+    } catch (const std::invalid_argument& e) {
+        cli::error(kProgram, e.what());
+        return cli::kUsage;
+    } catch (const std::exception& e) {
+        cli::error(kProgram, e.what());
+        return cli::kInternal;
+    }
+}

@@ -1,0 +1,13 @@
+#pragma once
+// The colour channels the detector looks at, in OpenCV's 8-bit Lab encoding
+// (a* + 128, b* + 128).
+#include <opencv2/core.hpp>
+
+namespace chromatag::detect {
+
+cv::Mat a_channel(const cv::Mat& bgr);
+// b* of the pixels inside `roi` only.
+cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi);
+cv::Mat grey(const cv::Mat& frame);
+
+}  // namespace chromatag::detect

@@ -1,0 +1,143 @@
+#include "detect/decode.hpp"
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace chromatag::detect {
+namespace {
+
+// Bilinear sample, or NaN outside the channel.
+double sample(const cv::Mat& ch, double x, double y) {
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= ch.cols || y0 + 1 >= ch.rows) return std::numeric_limits<double>::quiet_NaN();
+    const double fx = x - x0, fy = y - y0;
+    const auto at = [&](int xx, int yy) { return static_cast<double>(ch.at<std::uint8_t>(yy, xx)); };
+    return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+           (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+}
+
+// A plane v = c0 + c1 u + c2 w fitted to samples, so lighting that varies
+// across the tag does not move the threshold (libapriltag's grey model).
+struct Plane {
+    cv::Vec3d c{0, 0, 0};
+    double at(const cv::Point2d& p) const { return c[0] + c[1] * p.x + c[2] * p.y; }
+};
+
+Plane fit(const std::vector<cv::Point2d>& at, const std::vector<double>& value) {
+    double mean = 0;
+    for (double v : value) mean += v;
+    mean /= static_cast<double>(value.size());
+    Plane flat{{mean, 0, 0}};
+    if (value.size() < 6) return flat;
+    cv::Mat A(static_cast<int>(value.size()), 3, CV_64F), b(static_cast<int>(value.size()), 1, CV_64F);
+    for (int i = 0; i < A.rows; ++i) {
+        A.at<double>(i, 0) = 1;
+        A.at<double>(i, 1) = at[static_cast<std::size_t>(i)].x;
+        A.at<double>(i, 2) = at[static_cast<std::size_t>(i)].y;
+        b.at<double>(i) = value[static_cast<std::size_t>(i)];
+    }
+    cv::Mat x;
+    if (!cv::solve(A, b, x, cv::DECOMP_SVD)) return flat;
+    return {{x.at<double>(0), x.at<double>(1), x.at<double>(2)}};
+}
+
+// A position of the code's own image turned `r` quarter turns clockwise.
+cv::Point turn(cv::Point p, int w, int r) {
+    for (int i = 0; i < r; ++i) p = {w - 1 - p.y, p.x};
+    return p;
+}
+
+}  // namespace
+
+cv::Point2d project(const cv::Matx33d& H, double u, double v) {
+    const cv::Vec3d p = H * cv::Vec3d(u, v, 1);
+    return {p[0] / p[2], p[1] / p[2]};
+}
+
+cv::Point2d cell_centre(const Family& family, int x, int y) {
+    const double wab = family.width_at_border();
+    const int off = family.border_offset();
+    return {2 * (x - off + 0.5) / wab - 1, 2 * (y - off + 0.5) / wab - 1};
+}
+
+std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
+                                            const cv::Matx33d& H, int max_hamming, bool rotated_180) {
+    const int w = family.total_width();
+    const int off = family.border_offset();
+    // Mean of a 3x3 patch in the middle half of each cell: robust to blur
+    // and noise, and clear of the neighbouring cells.
+    std::vector<double> value(static_cast<std::size_t>(w * w));
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            double sum = 0;
+            int n = 0;
+            const cv::Point2d c = cell_centre(family, x, y);
+            const double step = 0.5 / family.width_at_border();  // a quarter cell, in tag units
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const cv::Point2d p = project(H, c.x + dx * step, c.y + dy * step);
+                    const double s = sample(channel, p.x - origin.x, p.y - origin.y);
+                    if (!std::isnan(s)) sum += s, ++n;
+                }
+            if (n == 0) return std::nullopt;  // the quad runs off the frame
+            value[static_cast<std::size_t>(y * w + x)] = sum / n;
+        }
+
+    // Cells that are the same in every code (border, quiet zone) tell what
+    // light and dark look like here.
+    std::vector<bool> data(static_cast<std::size_t>(w * w), false);
+    for (int i = 0; i < family.bits(); ++i) data[static_cast<std::size_t>((family.bit_y(i) + off) * w + family.bit_x(i) + off)] = true;
+    const CellGrid fixed = family.render(0);
+    std::vector<cv::Point2d> light_at, dark_at;
+    std::vector<double> light, dark;
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (data[static_cast<std::size_t>(y * w + x)]) continue;
+            // A 180-degree turn maps the fixed cells onto fixed cells.
+            const bool is_light = rotated_180 ? fixed.at(w - 1 - x, w - 1 - y) : fixed.at(x, y);
+            (is_light ? light_at : dark_at).push_back(cell_centre(family, x, y));
+            (is_light ? light : dark).push_back(value[static_cast<std::size_t>(y * w + x)]);
+        }
+    if (light.empty() || dark.empty()) return std::nullopt;
+    const Plane lp = fit(light_at, light), dp = fit(dark_at, dark);
+    constexpr double kMinContrast = 8;  // Lab units; below this the channel carries no code
+    if (lp.at({0, 0}) - dp.at({0, 0}) < kMinContrast) return std::nullopt;
+
+    // Read the code in each of the four orientations of its own image.
+    ChannelDecode best;
+    best.read.hamming = std::numeric_limits<int>::max();
+    for (int r = 0; r < 4; ++r) {
+        std::uint64_t word = 0;
+        for (int i = 0; i < family.bits(); ++i) {
+            const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, r);
+            const double v = value[static_cast<std::size_t>(cell.y * w + cell.x)];
+            const cv::Point2d t = cell_centre(family, cell.x, cell.y);
+            word = (word << 1) | (v > (lp.at(t) + dp.at(t)) / 2 ? 1u : 0u);
+        }
+        for (std::uint32_t id = 0; id < family.size(); ++id) {
+            const int h = std::popcount(word ^ family.code(id));
+            if (h < best.read.hamming) best = {{static_cast<int>(id), h, 0}, r};
+        }
+    }
+    if (best.read.hamming > max_hamming) return std::nullopt;
+
+    // libapriltag's decision margin: the weaker of the mean distances of the
+    // light and the dark data cells from their threshold.
+    double light_sum = 0, dark_sum = 0;
+    int light_n = 0, dark_n = 0;
+    for (int i = 0; i < family.bits(); ++i) {
+        const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, best.rotation);
+        const cv::Point2d t = cell_centre(family, cell.x, cell.y);
+        const double d = value[static_cast<std::size_t>(cell.y * w + cell.x)] - (lp.at(t) + dp.at(t)) / 2;
+        if (d > 0) light_sum += d, ++light_n;
+        else dark_sum -= d, ++dark_n;
+    }
+    best.read.margin = std::min(light_n ? light_sum / light_n : 0.0, dark_n ? dark_sum / dark_n : 0.0);
+    return best;
+}
+
+}  // namespace chromatag::detect

@@ -1,0 +1,32 @@
+#pragma once
+// Reading a code from one channel inside a quad already found.
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "chromatag/detect.hpp"
+#include "chromatag/family.hpp"
+
+namespace chromatag::detect {
+
+// Maps tag coordinates (-1..1 across the width_at_border square, as
+// libapriltag's homographies do) to image pixels.
+cv::Point2d project(const cv::Matx33d& H, double u, double v);
+
+// Tag coordinates of the centre of cell (x, y) of the total_width grid.
+cv::Point2d cell_centre(const Family& family, int x, int y);
+
+struct ChannelDecode {
+    CodeRead read;
+    int rotation = 0;  // quarter turns of the code relative to the a* frame
+};
+
+// Samples `channel` (whose pixel (0,0) is image pixel `origin`) at every
+// cell of the quad given by H, thresholds each cell against the family's
+// fixed border cells, and returns the nearest code over the four rotations,
+// or nothing when no code is within `max_hamming` or the channel shows no
+// contrast between the border's light and dark cells.
+std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
+                                            const cv::Matx33d& H, int max_hamming, bool rotated_180);
+
+}  // namespace chromatag::detect

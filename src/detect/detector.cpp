@@ -1,0 +1,114 @@
+#include "chromatag/detect.hpp"
+
+#include <apriltag/apriltag.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "detect/channels.hpp"
+#include "detect/decode.hpp"
+
+namespace chromatag {
+
+struct Detector::Impl {
+    apriltag_detector_t* td = nullptr;
+    ~Impl() {
+        if (td) apriltag_detector_destroy(td);
+    }
+};
+
+Detector::Detector(const Family& family, DetectorOptions options)
+    : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
+    if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
+    if (options_.max_hamming < 0 || options_.max_hamming > 3)
+        throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
+    impl_->td = apriltag_detector_create();
+    apriltag_detector_add_family_bits(impl_->td, family.raw(), options_.max_hamming);
+    impl_->td->nthreads = options_.threads;
+    impl_->td->quad_decimate = options_.quad_decimate;
+    impl_->td->quad_sigma = options_.quad_sigma;
+    impl_->td->refine_edges = options_.refine_edges;
+    impl_->td->decode_sharpening = options_.decode_sharpening;
+}
+
+Detector::~Detector() = default;
+
+namespace {
+
+cv::Matx33d homography(const apriltag_detection_t* det) {
+    cv::Matx33d H;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) H(r, c) = MATD_EL(det->H, r, c);
+    return H;
+}
+
+// Pixels covering the whole cell grid of the tag, quiet zone included.
+cv::Rect grid_bounds(const Family& family, const cv::Matx33d& H, cv::Size frame) {
+    const double e = static_cast<double>(family.total_width()) / family.width_at_border();
+    std::vector<cv::Point2f> pts;
+    for (double u : {-e, e})
+        for (double v : {-e, e}) {
+            const cv::Point2d p = detect::project(H, u, v);
+            pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+        }
+    cv::Rect r = cv::boundingRect(pts);
+    r.x -= 2, r.y -= 2, r.width += 4, r.height += 4;
+    return r & cv::Rect(0, 0, frame.width, frame.height);
+}
+
+}  // namespace
+
+std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) {
+    if (frame.empty()) throw std::invalid_argument("empty frame");
+    if (frame.depth() != CV_8U) throw std::invalid_argument("frame must be 8 bits a channel");
+    cv::Mat bgr = frame;
+    if (frame.channels() == 4) cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
+    const bool chroma = options_.mode == DetectMode::chroma;
+    if (chroma && bgr.channels() != 3) throw std::invalid_argument("ChromaTag detection needs a colour frame");
+
+    cv::Mat channel = chroma ? detect::a_channel(bgr) : detect::grey(bgr);
+    if (!channel.isContinuous()) channel = channel.clone();
+    image_u8_t im{channel.cols, channel.rows, static_cast<std::int32_t>(channel.step[0]), channel.data};
+    zarray_t* found = apriltag_detector_detect(impl_->td, &im);
+
+    DetectStats local;
+    std::vector<Detection> out;
+    for (int i = 0; i < zarray_size(found); ++i) {
+        apriltag_detection_t* det = nullptr;
+        zarray_get(found, i, &det);
+        ++local.quads_a;
+        Detection d;
+        d.family = family_.name();
+        d.a = {det->id, det->hamming, det->decision_margin};
+        for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
+        d.centre = {det->c[0], det->c[1]};
+        if (chroma) {
+            const cv::Matx33d H = homography(det);
+            const cv::Rect roi = grid_bounds(family_, H, bgr.size());
+            std::optional<detect::ChannelDecode> b;
+            if (roi.area() > 0)
+                b = detect::decode_channel(family_, detect::b_channel(bgr, roi), roi.tl(), H, options_.max_hamming, true);
+            if (!b) {
+                ++local.rejected_b;
+                continue;
+            }
+            if (b->rotation != 2) {
+                ++local.rejected_rotation;
+                continue;
+            }
+            d.b = b->read;
+        }
+        out.push_back(d);
+    }
+    apriltag_detections_destroy(found);
+    std::sort(out.begin(), out.end(), [](const Detection& x, const Detection& y) {
+        return x.centre.y < y.centre.y || (x.centre.y == y.centre.y && x.centre.x < y.centre.x);
+    });
+    if (stats) *stats = local;
+    return out;
+}
+
+}  // namespace chromatag

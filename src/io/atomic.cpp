@@ -1,0 +1,79 @@
+#include "chromatag/io.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace chromatag {
+namespace {
+
+std::string why() { return std::strerror(errno); }
+
+void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesystem::path& path) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw OutputError("cannot write " + path.string() + ": " + why());
+        done += static_cast<std::size_t>(n);
+    }
+}
+
+}  // namespace
+
+void ensure_directory(const std::filesystem::path& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw OutputError("cannot create output folder " + dir.string() + ": " + ec.message());
+    if (!std::filesystem::is_directory(dir)) throw OutputError("output path " + dir.string() + " is not a folder");
+    if (::access(dir.c_str(), W_OK) != 0) throw OutputError("output folder " + dir.string() + " is not writable: " + why());
+}
+
+AtomicFileSet::~AtomicFileSet() {
+    for (const Staged& s : staged_) ::unlink(s.temp.c_str());
+}
+
+void AtomicFileSet::add(const std::filesystem::path& path, const std::string& text) {
+    add(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+}
+
+void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+    for (const Staged& s : staged_)
+        if (s.final == path) throw OutputError("two outputs would be written to " + path.string());
+    if (!force_ && std::filesystem::exists(path))
+        throw OutputError(path.string() + " already exists (use --force to replace it)");
+    std::string name = path.filename().string();
+    name.insert(0, 1, '.');  // hidden while incomplete
+    name.append(".XXXXXX");
+    std::string temp = (path.parent_path() / name).string();
+    int fd = ::mkstemp(temp.data());
+    if (fd < 0) throw OutputError("cannot create a file in " + path.parent_path().string() + ": " + why());
+    staged_.push_back({temp, path});
+    try {
+        write_all(fd, bytes, path);
+        if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) throw OutputError("cannot write " + path.string() + ": " + why());
+    } catch (...) {
+        ::close(fd);
+        throw;
+    }
+    if (::close(fd) != 0) throw OutputError("cannot write " + path.string() + ": " + why());
+}
+
+std::vector<std::filesystem::path> AtomicFileSet::commit() {
+    std::vector<std::filesystem::path> done;
+    for (const Staged& s : staged_) {
+        // Without --force, refuse to replace a file that appeared meanwhile.
+        const int rc = force_ ? ::rename(s.temp.c_str(), s.final.c_str())
+                              : ::renameat2(AT_FDCWD, s.temp.c_str(), AT_FDCWD, s.final.c_str(), RENAME_NOREPLACE);
+        if (rc != 0) throw OutputError("cannot move " + s.final.string() + " into place: " + why());
+        done.push_back(s.final);
+    }
+    staged_.clear();
+    return done;
+}
+
+}  // namespace chromatag

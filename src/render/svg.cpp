@@ -1,0 +1,55 @@
+#include <cairo-svg.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "chromatag/render.hpp"
+#include "chromatag/units.hpp"
+#include "render/draw.hpp"
+
+namespace chromatag {
+namespace {
+
+std::string xml_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        default: out += c;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
+    std::vector<std::uint8_t> out;
+    cairo_surface_t* surface = cairo_svg_surface_create_for_stream(
+        render::append_to_vector, &out, sheet.paper.width_mm * kPtPerMm, sheet.paper.height_mm * kPtPerMm);
+    cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_2);
+    cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_MM);
+    cairo_t* cr = cairo_create(surface);
+    cairo_scale(cr, kPtPerMm, kPtPerMm);
+    render::draw_page(cr, sheet, page, {});
+    cairo_destroy(cr);
+    cairo_surface_finish(surface);
+    const cairo_status_t status = cairo_surface_status(surface);
+    cairo_surface_destroy(surface);
+    if (status != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(std::string("SVG rendering failed: ") + cairo_status_to_string(status));
+
+    // Cairo has no metadata call: put the manifest right inside <svg>.
+    std::string svg(out.begin(), out.end());
+    const std::size_t root = svg.find("<svg");
+    const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
+    if (open_end == std::string::npos) throw std::runtime_error("SVG rendering produced no <svg> element");
+    const std::string meta = "\n<metadata id=\"chromatag-manifest\">" + xml_escape(manifest_json(sheet, static_cast<int>(page))) +
+                             "</metadata>";
+    svg.insert(open_end + 1, meta);
+    return {svg.begin(), svg.end()};
+}
+
+}  // namespace chromatag

@@ -1,0 +1,49 @@
+#include <cstdio>
+
+#include "chromatag/io.hpp"
+#include "chromatag/render.hpp"
+
+namespace chromatag {
+
+std::vector<std::filesystem::path> write_sheet(const Sheet& sheet, const OutputOptions& options,
+                                               const WriteHooks& hooks) {
+    if (sheet.pages.empty()) throw OutputError("nothing to write: the sheet has no tags");
+    ensure_directory(options.dir);
+    AtomicFileSet files(options.force);
+    const bool many = sheet.pages.size() > 1;
+    const auto page_path = [&](std::size_t page, const char* ext) {
+        const std::string suffix = many ? "-p" + std::to_string(page + 1) : "";
+        return options.dir / (options.basename + suffix + ext);
+    };
+    std::size_t total = 0, done = 0;
+    for (Format f : options.formats) total += f == Format::pdf ? 1 : sheet.pages.size();
+    const auto stage = [&](const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+        files.add(path, bytes);
+        if (hooks.progress) hooks.progress(++done, total, path);
+    };
+    double worst_snap = 0;
+    for (Format f : options.formats) {
+        switch (f) {
+        case Format::pdf: stage(options.dir / (options.basename + ".pdf"), render_pdf(sheet)); break;
+        case Format::svg:
+            for (std::size_t p = 0; p < sheet.pages.size(); ++p) stage(page_path(p, ".svg"), render_svg(sheet, p));
+            break;
+        case Format::png:
+            for (std::size_t p = 0; p < sheet.pages.size(); ++p) {
+                PngReport report;
+                stage(page_path(p, ".png"), render_png(sheet, p, options.dpi, &report));
+                worst_snap = std::max(worst_snap, report.worst_size_change);
+            }
+            break;
+        }
+    }
+    if (worst_snap > 0.005 && hooks.warn) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "snapping cells to whole pixels at %g dpi changes the tag size in the PNG by %.2f%%",
+                      options.dpi, worst_snap * 100);
+        hooks.warn(msg);
+    }
+    return files.commit();
+}
+
+}  // namespace chromatag

@@ -1,0 +1,67 @@
+#include <charconv>
+#include <string>
+
+#include "chromatag/tag.hpp"
+
+namespace chromatag {
+namespace {
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+}
+
+[[noreturn]] void fail(std::string_view item, const Family& family, std::string_view why) {
+    throw SpecError("bad id item '" + std::string(item) + "': " + std::string(why) + " (" + family.name() +
+                    " has ids 0-" + std::to_string(family.size() - 1) +
+                    "; items are N, A:B, N-M or all)");
+}
+
+std::uint32_t parse_id(std::string_view text, std::string_view item, const Family& family) {
+    text = trim(text);
+    if (text.empty()) fail(item, family, "missing number");
+    std::uint64_t value = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range) fail(item, family, "id out of range");
+    if (ec != std::errc() || end != text.data() + text.size()) fail(item, family, "not a whole number");
+    if (value >= family.size()) fail(item, family, "id out of range");
+    return static_cast<std::uint32_t>(value);
+}
+
+}  // namespace
+
+std::string to_string(const TagSpec& spec) {
+    return spec.a == spec.b ? std::to_string(spec.a) : std::to_string(spec.a) + ":" + std::to_string(spec.b);
+}
+
+std::vector<TagSpec> parse_tag_specs(std::string_view text, const Family& family) {
+    std::vector<TagSpec> specs;
+    if (trim(text).empty()) throw SpecError("empty id list (items are N, A:B, N-M or all)");
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t comma = text.find(',', start);
+        if (comma == std::string_view::npos) comma = text.size();
+        std::string_view item = trim(text.substr(start, comma - start));
+        start = comma + 1;
+        if (item.empty()) fail(item, family, "empty item");
+        if (item == "all") {
+            for (std::uint32_t id = 0; id < family.size(); ++id) specs.push_back({id, id});
+        } else if (auto colon = item.find(':'); colon != std::string_view::npos) {
+            specs.push_back({parse_id(item.substr(0, colon), item, family),
+                             parse_id(item.substr(colon + 1), item, family)});
+        } else if (auto dash = item.find('-'); dash != std::string_view::npos) {
+            std::uint32_t lo = parse_id(item.substr(0, dash), item, family);
+            std::uint32_t hi = parse_id(item.substr(dash + 1), item, family);
+            if (hi < lo) fail(item, family, "range runs backwards");
+            for (std::uint32_t id = lo; id <= hi; ++id) specs.push_back({id, id});
+        } else {
+            std::uint32_t id = parse_id(item, item, family);
+            specs.push_back({id, id});
+        }
+        if (comma == text.size()) break;
+    }
+    return specs;
+}
+
+}  // namespace chromatag

@@ -1,0 +1,9 @@
+find_package(GTest REQUIRED)
+add_executable(chromatag-tests
+  test_family.cpp
+)
+target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
+target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag)
+include(GoogleTest)
+gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
