@@ -23,6 +23,11 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string concatenation at -O3 as overlapping memcpy
+  # (GCC bug 105329): a false positive in the standard library.
+  list(APPEND CHROMATAG_WARNINGS -Wno-restrict)
+endif()
 if(CHROMATAG_WERROR)
   list(APPEND CHROMATAG_WARNINGS -Werror)
 endif()

@@ -1,9 +1,17 @@
 find_package(GTest REQUIRED)
 add_executable(chromatag-tests
   test_family.cpp
+  test_spec.cpp
+  test_compose.cpp
+  test_units.cpp
+  test_palette.cpp
+  test_layout.cpp
+  test_render.cpp
+  test_detect.cpp
+  test_roundtrip.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
-target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag)
+target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG nlohmann_json::nlohmann_json)
 include(GoogleTest)
 gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,3 +1,57 @@
 #include <gtest/gtest.h>
+
+#include <apriltag/apriltag.h>
+
 #include "chromatag/family.hpp"
-TEST(Family, Loads) { EXPECT_EQ(chromatag::Family::get("tag36h11").size(), 587u); }
+
+using chromatag::Family;
+
+TEST(Family, EveryLibapriltagFamilyByName) {
+    const std::vector<std::string> expected = {"tag16h5",       "tag25h9",        "tag36h10",
+                                               "tag36h11",      "tagCircle21h7",  "tagCircle49h12",
+                                               "tagCustom48h12", "tagStandard41h12", "tagStandard52h13"};
+    EXPECT_EQ(Family::names(), expected);
+    for (const std::string& name : expected) {
+        const Family& f = Family::get(name);
+        EXPECT_EQ(f.name(), name);
+        EXPECT_EQ(std::string(f.raw()->name), name);  // libapriltag's own struct
+        EXPECT_GT(f.size(), 0u);
+        EXPECT_EQ(f.render(0).width, f.total_width());
+    }
+}
+
+TEST(Family, Tag36h11Layout) {
+    const Family& f = Family::get("tag36h11");
+    EXPECT_EQ(f.size(), 587u);
+    EXPECT_EQ(f.bits(), 36);
+    EXPECT_EQ(f.hamming(), 11);
+    EXPECT_EQ(f.total_width(), 10);
+    EXPECT_EQ(f.width_at_border(), 8);
+    EXPECT_FALSE(f.reversed_border());
+    EXPECT_EQ(f.border_offset(), 1);
+}
+
+TEST(Family, ReversedBorderHasBitsOutsideTheBorder) {
+    const Family& f = Family::get("tagStandard41h12");
+    EXPECT_TRUE(f.reversed_border());
+    int outside = 0;
+    for (int i = 0; i < f.bits(); ++i)
+        if (f.bit_x(i) < 0 || f.bit_y(i) < 0 || f.bit_x(i) >= f.width_at_border()) ++outside;
+    EXPECT_GT(outside, 0);
+}
+
+TEST(Family, UnknownNameListsKnownFamilies) {
+    try {
+        Family::get("tag99h99");
+        FAIL() << "unknown family accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("tag99h99"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("tag36h11"), std::string::npos);
+    }
+}
+
+TEST(Family, CodeAndRenderRejectOutOfRangeIds) {
+    const Family& f = Family::get("tag16h5");
+    EXPECT_THROW(f.code(f.size()), std::out_of_range);
+    EXPECT_THROW(f.render(f.size()), std::out_of_range);
+}

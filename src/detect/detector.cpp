@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -104,9 +105,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         out.push_back(d);
     }
     apriltag_detections_destroy(found);
-    std::sort(out.begin(), out.end(), [](const Detection& x, const Detection& y) {
-        return x.centre.y < y.centre.y || (x.centre.y == y.centre.y && x.centre.x < y.centre.x);
-    });
+    // A stable, readable order: by ids, then position.
+    const auto key = [](const Detection& d) {
+        return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);
+    };
+    std::sort(out.begin(), out.end(), [&](const Detection& x, const Detection& y) { return key(x) < key(y); });
     if (stats) *stats = local;
     return out;
 }

@@ -1,10 +1,11 @@
 #include <cairo-svg.h>
 
+#include <map>
+#include <regex>
 #include <stdexcept>
 #include <string>
 
 #include "chromatag/render.hpp"
-#include "chromatag/units.hpp"
 #include "render/draw.hpp"
 
 namespace chromatag {
@@ -23,16 +24,35 @@ std::string xml_escape(const std::string& s) {
     return out;
 }
 
+// Cairo numbers SVG surfaces with a process-wide counter; number them from
+// 1 in each file so the same sheet always gives the same bytes.
+std::string renumber_surfaces(const std::string& svg) {
+    static const std::regex surface_id("surface([0-9]+)");
+    std::map<std::string, int> number;
+    std::string out;
+    auto last = svg.cbegin();
+    for (std::sregex_iterator it(svg.begin(), svg.end(), surface_id), end; it != end; ++it) {
+        const auto& m = *it;
+        out.append(last, m[0].first);
+        auto [pos, fresh] = number.emplace(m[1].str(), static_cast<int>(number.size()) + 1);
+        out += "surface" + std::to_string(pos->second);
+        last = m[0].second;
+    }
+    out.append(last, svg.cend());
+    return out;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
     std::vector<std::uint8_t> out;
-    cairo_surface_t* surface = cairo_svg_surface_create_for_stream(
-        render::append_to_vector, &out, sheet.paper.width_mm * kPtPerMm, sheet.paper.height_mm * kPtPerMm);
+    // With the document unit set to mm, Cairo takes the surface size and the
+    // user unit as millimetres: width="210mm", viewBox in mm.
+    cairo_surface_t* surface =
+        cairo_svg_surface_create_for_stream(render::append_to_vector, &out, sheet.paper.width_mm, sheet.paper.height_mm);
     cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_2);
     cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_MM);
     cairo_t* cr = cairo_create(surface);
-    cairo_scale(cr, kPtPerMm, kPtPerMm);
     render::draw_page(cr, sheet, page, {});
     cairo_destroy(cr);
     cairo_surface_finish(surface);
@@ -42,7 +62,7 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
         throw std::runtime_error(std::string("SVG rendering failed: ") + cairo_status_to_string(status));
 
     // Cairo has no metadata call: put the manifest right inside <svg>.
-    std::string svg(out.begin(), out.end());
+    std::string svg = renumber_surfaces(std::string(out.begin(), out.end()));
     const std::size_t root = svg.find("<svg");
     const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
     if (open_end == std::string::npos) throw std::runtime_error("SVG rendering produced no <svg> element");

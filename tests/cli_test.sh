@@ -1,0 +1,217 @@
+#!/usr/bin/env bash
+# End-to-end test of the chromatag-gen and chromatag-detect command lines.
+#
+#   bash tests/cli_test.sh <path-to-chromatag-gen> <path-to-chromatag-detect>
+#
+# Prints one "ok - ..." / "not ok - ..." line per check, then "N passed, M failed".
+# Exits 0 only if every check passed (1 if any failed, 2 on bad usage of this script).
+set -u
+
+if [ "$#" -ne 2 ]; then
+    echo "usage: bash $0 <path-to-chromatag-gen> <path-to-chromatag-detect>" >&2
+    exit 2
+fi
+
+# Absolute paths, so that nothing depends on the working directory.
+abspath() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s/%s\n' "$PWD" "$1" ;; esac; }
+GEN=$(abspath "$1")
+DET=$(abspath "$2")
+for prog in "$GEN" "$DET"; do
+    if [ ! -x "$prog" ]; then
+        echo "cli_test.sh: not an executable file: $prog" >&2
+        exit 2
+    fi
+done
+if ! command -v python3 >/dev/null 2>&1; then
+    echo "cli_test.sh: python3 is needed to check the JSON output" >&2
+    exit 2
+fi
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/chromatag-cli-test.XXXXXX") || { echo "cli_test.sh: mktemp -d failed" >&2; exit 2; }
+trap 'rm -rf -- "$TMP"' EXIT
+trap 'exit 130' INT TERM
+
+DPI=150
+PASSED=0
+FAILED=0
+
+pass() { PASSED=$((PASSED + 1)); echo "ok - $1"; }
+fail() {
+    FAILED=$((FAILED + 1))
+    echo "not ok - $1"
+    shift
+    # Diagnostics, indented as TAP comments.
+    local line
+    for line in "$@"; do printf '#   %s\n' "$line"; done
+}
+
+# check DESCRIPTION COMMAND...: passes if COMMAND succeeds.
+check() {
+    local desc=$1
+    shift
+    if "$@"; then pass "$desc"; else fail "$desc" "last command: ${LAST_CMD:-}" "exit code: ${RC:-}" \
+        "stdout: $(head -c 400 "$TMP/stdout" 2>/dev/null | tr '\n' '|')" \
+        "stderr: $(head -c 400 "$TMP/stderr" 2>/dev/null | tr '\n' '|')"; fi
+}
+
+# run PROGRAM ARGS...: runs with a time limit, stdout -> $TMP/stdout, stderr -> $TMP/stderr, exit code -> $RC.
+if command -v timeout >/dev/null 2>&1; then LIMIT=(timeout 60); else LIMIT=(); fi
+run() {
+    LAST_CMD="$*"
+    "${LIMIT[@]}" "$@" >"$TMP/stdout" 2>"$TMP/stderr" </dev/null
+    RC=$?
+}
+
+rc_is() { [ "$RC" -eq "$1" ]; }
+rc_nonzero() { [ "$RC" -ne 0 ]; }
+stdout_has() { grep -Eq -- "$1" "$TMP/stdout"; }
+stderr_has() { grep -Eq -- "$1" "$TMP/stderr"; }
+stderr_has_fixed() { grep -Fq -- "$1" "$TMP/stderr"; }
+# A folder that is absent, or empty (hidden files included).
+absent_or_empty() { [ ! -e "$1" ] || { [ -d "$1" ] && [ -z "$(ls -A -- "$1")" ]; }; }
+# The exact sorted list of names (hidden included) in folder $1 equals the remaining arguments.
+exactly_files() {
+    local dir=$1
+    shift
+    [ -d "$dir" ] || return 1
+    [ "$(ls -A -- "$dir" | LC_ALL=C sort)" = "$(printf '%s\n' "$@" | LC_ALL=C sort)" ]
+}
+starts_with_bytes() { [ -f "$1" ] && [ "$(head -c "${#2}" -- "$1")" = "$2" ]; }
+png_signature() { [ -f "$1" ] && [ "$(head -c 8 -- "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
+file_has() { [ -f "$1" ] && grep -Fq -- "$2" "$1"; }
+same_files() {
+    local a=$1 b=$2 f
+    for f in sheet.pdf sheet.svg sheet.png; do cmp -s -- "$a/$f" "$b/$f" || return 1; done
+}
+# Escape a string for use in an extended regex.
+re_escape() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
+
+# --- --version and --help -----------------------------------------------------
+for pair in "chromatag-gen:$GEN" "chromatag-detect:$DET"; do
+    name=${pair%%:*}
+    prog=${pair#*:}
+    run "$prog" --version
+    check "$name --version exits 0" rc_is 0
+    check "$name --version prints the program name and a version number" \
+        stdout_has "^$name v?[0-9]+\.[0-9]+(\.[0-9]+)?"
+    run "$prog" --help
+    check "$name --help exits 0" rc_is 0
+    check "$name --help contains \"Examples\"" stdout_has "Examples"
+done
+
+# --- chromatag-gen with defaults ----------------------------------------------
+OUT1="$TMP/out1"
+run "$GEN" --dpi "$DPI" --out "$OUT1"
+check "gen with defaults exits 0" rc_is 0
+check "gen with defaults writes exactly sheet.pdf, sheet.svg, sheet.png" \
+    exactly_files "$OUT1" sheet.pdf sheet.svg sheet.png
+check "sheet.pdf starts with %PDF" starts_with_bytes "$OUT1/sheet.pdf" "%PDF"
+check "sheet.png has the PNG signature" png_signature "$OUT1/sheet.png"
+check "sheet.svg contains <svg" file_has "$OUT1/sheet.svg" "<svg"
+check "sheet.svg contains chromatag-manifest" file_has "$OUT1/sheet.svg" "chromatag-manifest"
+
+# --- reproducibility -------------------------------------------------------------
+OUT2="$TMP/out2"
+# Let the wall clock move on by at least a second, so that output depending on the
+# time of day (e.g. a creation timestamp) is caught every time, not only sometimes.
+sleep 1.1
+run "$GEN" --dpi "$DPI" --out "$OUT2" --force
+check "gen --force into a second folder exits 0" rc_is 0
+check "second folder also holds exactly sheet.pdf, sheet.svg, sheet.png" \
+    exactly_files "$OUT2" sheet.pdf sheet.svg sheet.png
+for f in sheet.pdf sheet.svg sheet.png; do
+    if diff_msg=$(cmp -- "$OUT1/$f" "$OUT2/$f" 2>&1); then pass "two runs give byte-identical $f"
+    else fail "two runs give byte-identical $f" "cmp: $diff_msg"; fi
+done
+
+# --- refusing to overwrite ---------------------------------------------------------
+SNAP="$TMP/snapshot"
+mkdir -p -- "$SNAP" && cp -p -- "$OUT1"/sheet.pdf "$OUT1"/sheet.svg "$OUT1"/sheet.png "$SNAP"/ 2>/dev/null
+run "$GEN" --dpi "$DPI" --out "$OUT1"
+check "gen into an existing sheet without --force exits 4" rc_is 4
+check "gen without --force names the existing file on stderr" \
+    stderr_has "$(re_escape "$OUT1")/sheet\.(pdf|svg|png)"
+check "gen without --force leaves the existing files byte-identical" same_files "$SNAP" "$OUT1"
+check "gen without --force adds no file to the folder" exactly_files "$OUT1" sheet.pdf sheet.svg sheet.png
+
+# --- bad arguments -------------------------------------------------------------
+# bad_case DESCRIPTION EXPECTED_RC STDERR_REGEX ARGS...
+# Runs gen into a fresh folder; checks the exit code, that stderr names the bad thing,
+# and that no file was written.
+n=0
+bad_case() {
+    local desc=$1 want=$2 re=$3
+    shift 3
+    n=$((n + 1))
+    local dir="$TMP/bad$n"
+    run "$GEN" --dpi "$DPI" --out "$dir" "$@"
+    check "gen $desc: exit code $want" rc_is "$want"
+    check "gen $desc: stderr names the problem" stderr_has "$re"
+    check "gen $desc: writes no file" absent_or_empty "$dir"
+}
+bad_case "--family nope"      2 "nope"                       --family nope
+bad_case "--ids 12,abc"       2 "abc"                        --ids 12,abc
+bad_case "--ids 5-3"          2 "5-3"                        --ids 5-3
+bad_case "--ids 1:"           2 "'1:'|\"1:\"|1:[^0-9]|1:$"   --ids 1:
+bad_case "--ids ''"           2 "[Ee]mpty|[Nn]o (tag )?ids?" --ids ''
+bad_case "--ids 587"          2 "587"                        --ids 587
+check "gen --ids 587: message mentions the valid range 0-586" stderr_has_fixed "0-586"
+bad_case "--size 0cm"         2 "0cm"                        --size 0cm
+bad_case "--size -3cm"        2 "-3cm"                       --size -3cm
+bad_case "--size 3"           2 "'3'|\"3\"|[Uu]nit"          --size 3
+bad_case "--size 3furlongs"   2 "furlongs"                   --size 3furlongs
+bad_case "--size abc"         2 "abc"                        --size abc
+bad_case "--size 40cm"        2 "40 ?cm|400 ?mm"             --size 40cm
+check "gen --size 40cm: message says the tag does not fit" stderr_has "fit|too (large|big)"
+
+# Unwritable output folder.
+run "$GEN" --dpi "$DPI" --out /proc/chromatag-test
+check "gen --out /proc/chromatag-test: exit code 4" rc_is 4
+check "gen --out /proc/chromatag-test: stderr names the folder" stderr_has_fixed "/proc/chromatag-test"
+check "gen --out /proc/chromatag-test: writes no file" absent_or_empty /proc/chromatag-test
+
+# --- chromatag-detect on the generated sheet ---------------------------------------
+SHEET="$OUT1/sheet.png"
+run "$DET" "$SHEET"
+check "detect sheet.png exits 0" rc_is 0
+check "detect sheet.png finds 12:12" stdout_has "(^|[[:space:]])12:12([[:space:]]|$)"
+check "detect sheet.png finds 40:40" stdout_has "(^|[[:space:]])40:40([[:space:]]|$)"
+
+run "$DET" --json "$SHEET"
+check "detect --json exits 0" rc_is 0
+check "detect --json prints valid JSON" \
+    python3 -c 'import json,sys; json.load(sys.stdin)' <"$TMP/stdout" 2>/dev/null
+check "detect --json holds 2 detections, a.id/b.id 12/12 and 40/40" python3 -c '
+import json, sys
+report = json.load(sys.stdin)
+if isinstance(report, dict):
+    report = [report]
+dets = [d for image in report for d in image["detections"]]
+pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)
+sys.exit(0 if pairs == [(12, 12), (40, 40)] else 1)
+' <"$TMP/stdout" 2>/dev/null
+
+# --- chromatag-detect on bad inputs -----------------------------------------------
+MISSING="$TMP/no-such-image.png"
+run "$DET" "$MISSING"
+check "detect on a missing file exits 3" rc_is 3
+check "detect on a missing file names it on stderr" stderr_has_fixed "$MISSING"
+
+NOTIMG="$TMP/x.png"
+printf 'this is not an image\n' >"$NOTIMG"
+run "$DET" "$NOTIMG"
+check "detect on a text file named x.png exits 3" rc_is 3
+check "detect on a text file named x.png names it on stderr" stderr_has_fixed "$NOTIMG"
+
+run "$DET" "$SHEET" "$NOTIMG"
+check "detect on a good and a bad file exits 3" rc_is 3
+check "detect on a good and a bad file still reports 12:12 and 40:40" \
+    eval 'stdout_has "(^|[[:space:]])12:12([[:space:]]|$)" && stdout_has "(^|[[:space:]])40:40([[:space:]]|$)"'
+check "detect on a good and a bad file names the bad one on stderr" stderr_has_fixed "$NOTIMG"
+
+run "$DET" --mode april "$SHEET"
+check "detect --mode april on the ChromaTag sheet exits 0" rc_is 0
+
+# --- summary ---------------------------------------------------------------------
+echo "$PASSED passed, $FAILED failed"
+[ "$FAILED" -eq 0 ]

@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "tag_image.hpp"
+
+using namespace chromatag;
+
+namespace {
+const Palette& palette() {
+    static const Palette p = choose_palette(Profile::srgb(), 256);
+    return p;
+}
+}  // namespace
+
+TEST(Detect, FindsBothCodesAndTheCorners) {
+    const Family& f = Family::get("tag36h11");
+    const cv::Mat img = draw_grid(compose(f, {12, 40}), palette(), 20, 40);
+    Detector det(f);
+    DetectStats stats;
+    const auto found = det.detect(img, &stats);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 12);
+    ASSERT_TRUE(found[0].b.has_value());
+    EXPECT_EQ(found[0].b->id, 40);
+    EXPECT_EQ(found[0].a.hamming, 0);
+    EXPECT_EQ(found[0].b->hamming, 0);
+    EXPECT_GT(found[0].b->margin, 20);
+    // The border square spans pixels 60..220 (cells 1..9 at 20 px, 40 px margin).
+    for (const auto& c : found[0].corners) {
+        EXPECT_NEAR(std::min(std::abs(c.x - 60), std::abs(c.x - 220)), 0, 1.0) << c;
+        EXPECT_NEAR(std::min(std::abs(c.y - 60), std::abs(c.y - 220)), 0, 1.0) << c;
+    }
+    EXPECT_NEAR(found[0].centre.x, 140, 1.0);
+    EXPECT_NEAR(found[0].centre.y, 140, 1.0);
+}
+
+TEST(Detect, AnyOrientationOfTheWholeTag) {
+    const Family& f = Family::get("tag36h11");
+    cv::Mat img = draw_grid(compose(f, {7, 300}), palette(), 16, 32);
+    Detector det(f);
+    for (int turn = 0; turn < 4; ++turn) {
+        const auto found = det.detect(img);
+        ASSERT_EQ(found.size(), 1u) << turn;
+        EXPECT_EQ(found[0].a.id, 7);
+        EXPECT_EQ(found[0].b->id, 300);
+        cv::rotate(img, img, cv::ROTATE_90_CLOCKWISE);
+    }
+}
+
+TEST(Detect, BCodeMustBeTurnedHalfWay) {
+    // Code B drawn the same way up as code A: a* decodes, the b* rotation
+    // check rejects it.
+    const Family& f = Family::get("tag36h11");
+    CellGrid g = compose(f, {12, 40});
+    const CellGrid b = f.render(40);
+    for (int y = 0; y < g.width; ++y)
+        for (int x = 0; x < g.width; ++x)
+            g.at(x, y) = static_cast<std::uint8_t>((g.at(x, y) & kBitA) | (b.at(x, y) ? kBitB : 0));
+    Detector det(f);
+    DetectStats stats;
+    EXPECT_TRUE(det.detect(draw_grid(g, palette(), 16, 32), &stats).empty());
+    EXPECT_EQ(stats.quads_a, 1);
+    EXPECT_EQ(stats.rejected_rotation, 1);
+}
+
+TEST(Detect, NoBCodeNoDetection) {
+    // Only the a* code: b* flat at the (a-bit, 0) colours.
+    const Family& f = Family::get("tag36h11");
+    CellGrid g = compose(f, {12, 40});
+    for (auto& c : g.cells) c &= kBitA;
+    Detector det(f);
+    DetectStats stats;
+    EXPECT_TRUE(det.detect(draw_grid(g, palette(), 16, 32), &stats).empty());
+    EXPECT_EQ(stats.quads_a, 1);
+    EXPECT_EQ(stats.rejected_b, 1);
+}
+
+TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
+    const Family& f = Family::get("tag36h11");
+    const CellGrid code = f.render(99);
+    cv::Mat grey(10 * 16 + 64, 10 * 16 + 64, CV_8UC1, cv::Scalar(255));
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) grey(cv::Rect(32 + x * 16, 32 + y * 16, 16, 16)).setTo(code.at(x, y) ? 255 : 0);
+    DetectorOptions o;
+    o.mode = DetectMode::april;
+    Detector april(f, o);
+    const auto found = april.detect(grey);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 99);
+    EXPECT_FALSE(found[0].b.has_value());
+    // A black-and-white tag carries nothing on a*: the ChromaTag detector sees nothing.
+    cv::Mat bgr;
+    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+    EXPECT_TRUE(Detector(f).detect(bgr).empty());
+}
+
+TEST(Detect, RejectsFramesItCannotUse) {
+    Detector det(Family::get("tag36h11"));
+    EXPECT_THROW(det.detect(cv::Mat()), std::invalid_argument);
+    EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+    EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_32FC3, cv::Scalar(0))), std::invalid_argument);
+    DetectorOptions bad;
+    bad.threads = 0;
+    EXPECT_THROW(Detector(Family::get("tag36h11"), bad), std::invalid_argument);
+}

@@ -1,0 +1,63 @@
+#include <gtest/gtest.h>
+
+#include "chromatag/sheet.hpp"
+
+using namespace chromatag;
+
+namespace {
+Sheet make(const char* family, const char* ids, double size_mm, const char* paper = "A4") {
+    const Family& f = Family::get(family);
+    SheetOptions o;
+    o.paper = paper_by_name(paper);
+    o.tag_size_mm = size_mm;
+    return layout_sheet(f, parse_tag_specs(ids, f), seed_palette(), o);
+}
+}  // namespace
+
+TEST(Layout, SizeIsTheBorderSquare) {
+    const Sheet s = make("tag36h11", "12,40", 30);
+    ASSERT_EQ(s.pages.size(), 1u);
+    ASSERT_EQ(s.pages[0].tags.size(), 2u);
+    const PlacedTag& t = s.pages[0].tags[0];
+    EXPECT_DOUBLE_EQ(t.size_mm, 30);
+    EXPECT_DOUBLE_EQ(t.cell_mm * 8, 30);   // 8 cells across the black border
+    EXPECT_EQ(t.cells.width, 10);          // quiet zone drawn outside it
+    EXPECT_EQ(t.spec, (TagSpec{12, 12}));
+    EXPECT_NE(t.label.find("tag36h11"), std::string::npos);
+    EXPECT_NE(t.label.find("12"), std::string::npos);
+    EXPECT_NE(t.label.find("30 mm"), std::string::npos);
+}
+
+TEST(Layout, TagsInsideMarginsApartAndInOrder) {
+    const Sheet s = make("tag36h11", "0-40", 30);
+    std::size_t n = 0;
+    for (const Page& p : s.pages) {
+        for (std::size_t i = 0; i < p.tags.size(); ++i) {
+            const PlacedTag& a = p.tags[i];
+            const double e = a.cell_mm * a.cells.width;
+            EXPECT_EQ(a.spec.a, n++);
+            EXPECT_GE(a.x_mm, 10 - 1e-9);
+            EXPECT_GE(a.y_mm, 10 - 1e-9);
+            EXPECT_LE(a.x_mm + e, 200 + 1e-9);
+            EXPECT_LE(a.y_mm + e, 287 + 1e-9);
+            for (std::size_t j = i + 1; j < p.tags.size(); ++j) {
+                const PlacedTag& b = p.tags[j];
+                // Paper between any two tags: at least one quiet zone (one cell).
+                const double gap_x = std::max(b.x_mm - (a.x_mm + e), a.x_mm - (b.x_mm + e));
+                const double gap_y = std::max(b.y_mm - (a.y_mm + e), a.y_mm - (b.y_mm + e));
+                EXPECT_GE(std::max(gap_x, gap_y), a.cell_mm - 1e-9);
+            }
+        }
+    }
+    EXPECT_EQ(n, 41u);
+    EXPECT_GT(s.pages.size(), 1u);  // 41 tags of 37.5 mm do not fit on one A4
+}
+
+TEST(Layout, TooLargeForThePage) {
+    try {
+        make("tag36h11", "1", 200, "A5");
+        FAIL();
+    } catch (const LayoutError& e) {
+        EXPECT_NE(std::string(e.what()).find("A5"), std::string::npos) << e.what();
+    }
+}

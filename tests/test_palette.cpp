@@ -1,0 +1,123 @@
+// The palette reaches the corners of the a*b* region an sRGB display shows.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/palette.hpp"
+#include "chromatag/tag.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+// An independent exhaustive search: every colour of the RGB cube at
+// `levels` a channel, every pair of integer a* thresholds, and for each the
+// widest b* gap the colours on either side allow. Returns the best
+// min(a*, b*) contrast (a lower bound of the optimum, within 2 units).
+double exhaustive_best(int levels) {
+    const Profile srgb = Profile::srgb();
+    std::vector<double> device;
+    for (int r = 0; r < levels; ++r)
+        for (int g = 0; g < levels; ++g)
+            for (int b = 0; b < levels; ++b)
+                for (int c : {r, g, b}) device.push_back(static_cast<double>(c) / (levels - 1));
+    const std::vector<Lab> labs = CameraView(srgb).lab(device);
+
+    constexpr int kLo = -160, kHi = 160, kN = kHi - kLo + 1;
+    const double inf = std::numeric_limits<double>::infinity();
+    // Per integer t: extremes of b* over colours with a* >= t (hi) and a* <= t (lo).
+    std::vector<double> hi_max(kN + 1, -inf), hi_min(kN + 1, inf), lo_max(kN, -inf), lo_min(kN, inf);
+    for (const Lab& c : labs) {
+        const int f = std::clamp(static_cast<int>(std::floor(c.a)), kLo, kHi) - kLo;
+        const int e = std::clamp(static_cast<int>(std::ceil(c.a)), kLo, kHi) - kLo;
+        hi_max[f] = std::max(hi_max[f], c.b), hi_min[f] = std::min(hi_min[f], c.b);
+        lo_max[e] = std::max(lo_max[e], c.b), lo_min[e] = std::min(lo_min[e], c.b);
+    }
+    for (int t = kN - 1; t-- > 0;) hi_max[t] = std::max(hi_max[t], hi_max[t + 1]), hi_min[t] = std::min(hi_min[t], hi_min[t + 1]);
+    for (int t = 1; t < kN; ++t) lo_max[t] = std::max(lo_max[t], lo_max[t - 1]), lo_min[t] = std::min(lo_min[t], lo_min[t - 1]);
+    double best = 0;
+    for (int lo = 0; lo < kN; ++lo)
+        for (int hi = lo + 1; hi < kN; ++hi) {
+            const double b_gap = std::min(hi_max[hi], lo_max[lo]) - std::max(hi_min[hi], lo_min[lo]);
+            best = std::max(best, std::min(static_cast<double>(hi - lo), b_gap));
+        }
+    return best;
+}
+
+Contrast opencv_contrast(const Palette& p) {
+    // What the detector's colour conversion makes of the 8-bit colours.
+    cv::Mat bgr(1, 4, CV_8UC3);
+    for (int i = 0; i < 4; ++i) {
+        const auto& d = p.swatches[static_cast<std::size_t>(i)].device;
+        bgr.at<cv::Vec3b>(0, i) = cv::Vec3b(cv::saturate_cast<uchar>(d[2] * 255), cv::saturate_cast<uchar>(d[1] * 255),
+                                            cv::saturate_cast<uchar>(d[0] * 255));
+    }
+    cv::Mat f, lab;
+    bgr.convertTo(f, CV_32F, 1.0 / 255);
+    cv::cvtColor(f, lab, cv::COLOR_BGR2Lab);
+    std::array<Lab, 4> labs;
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3f v = lab.at<cv::Vec3f>(0, i);
+        labs[static_cast<std::size_t>(i)] = {v[0], v[1], v[2]};
+    }
+    return contrast_of(labs);
+}
+
+}  // namespace
+
+TEST(Palette, SeedPaletteMatchesTheMeasuredFigures) {
+    // ../shared notes: a* 92.6, b* 77.8 on an sRGB screen (OpenCV's Lab).
+    const Contrast ours = seed_palette().contrast();
+    const Contrast cv = opencv_contrast(seed_palette());
+    EXPECT_NEAR(cv.a, 92.6, 0.15);
+    EXPECT_NEAR(cv.b, 77.8, 0.15);
+    EXPECT_NEAR(ours.a, cv.a, 0.5);
+    EXPECT_NEAR(ours.b, cv.b, 0.5);
+}
+
+TEST(Palette, ChosenPaletteNearTheExhaustiveBest) {
+    const double best = exhaustive_best(52);
+    const Palette p = choose_palette(Profile::srgb(), 256);
+    const Contrast c = p.contrast();
+    std::printf("exhaustive best (52 levels, integer thresholds): %.1f; chosen: a* %.1f, b* %.1f\n", best, c.a, c.b);
+    EXPECT_GT(best, 100);  // the search itself works (planning measured 103.6)
+    EXPECT_GE(c.min(), 0.97 * best);
+    EXPECT_GT(c.min(), seed_palette().contrast().b);
+    EXPECT_GT(c.min(), 77.8);
+}
+
+TEST(Palette, DetectorSeesThePredictedContrast) {
+    const Palette p = choose_palette(Profile::srgb(), 256);
+    const Contrast predicted = p.contrast(), seen = opencv_contrast(p);
+    EXPECT_NEAR(seen.a, predicted.a, 1.0);
+    EXPECT_NEAR(seen.b, predicted.b, 1.0);
+}
+
+TEST(Palette, SwatchesSitInTheirQuadrants) {
+    const Palette p = choose_palette(Profile::srgb(), 64);
+    for (int bits = 0; bits < 4; ++bits) {
+        const Lab& lab = p.swatches[static_cast<std::size_t>(bits)].lab;
+        EXPECT_EQ(lab.a > 0, (bits & kBitA) != 0) << bits;
+        EXPECT_EQ(lab.b > 0, (bits & kBitB) != 0) << bits;
+        EXPECT_EQ(p.swatches[static_cast<std::size_t>(bits)].device.size(), 3u);
+    }
+}
+
+TEST(Palette, ExactSweepBeatsEveryRandomQuadruple) {
+    // On a small sample set the sweep's answer is at least as good as any
+    // four samples drawn at random, one per quadrant role.
+    const Profile srgb = Profile::srgb();
+    const std::vector<GamutSample> samples = sample_gamut_surface(srgb, 9);
+    const double chosen = choose_palette(srgb, samples).contrast().min();
+    cv::RNG rng(7);
+    for (int trial = 0; trial < 20000; ++trial) {
+        std::array<Lab, 4> labs;
+        for (auto& l : labs) l = samples[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(samples.size())))].lab;
+        EXPECT_LE(contrast_of(labs).min(), chosen + 1e-9);
+    }
+}
