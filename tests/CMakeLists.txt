@@ -15,3 +15,7 @@ target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
 target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG nlohmann_json::nlohmann_json)
 include(GoogleTest)
 gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The command-line programs end to end, bad input included.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect>)

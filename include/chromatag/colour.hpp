@@ -33,6 +33,7 @@ private:
     std::string name_;
     DeviceSpace space_;
     std::shared_ptr<void> handle_;
+    bool built_in_ = false;  // made by Little CMS, not read from a file
 };
 
 // Device values (0..1 a channel, profile.channels() each) to the Lab an sRGB

@@ -1,6 +1,7 @@
 #include <lcms2.h>
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
@@ -29,7 +30,11 @@ cmsUInt32Number double_format(DeviceSpace space) {
 
 }  // namespace
 
-Profile Profile::srgb() { return Profile("srgb", DeviceSpace::rgb, own_profile(cmsCreate_sRGBProfile())); }
+Profile Profile::srgb() {
+    Profile p("srgb", DeviceSpace::rgb, own_profile(cmsCreate_sRGBProfile()));
+    p.built_in_ = true;
+    return p;
+}
 
 int Profile::channels() const {
     switch (space_) {
@@ -47,6 +52,12 @@ std::vector<std::uint8_t> Profile::icc() const {
     std::vector<std::uint8_t> bytes(size);
     if (!cmsSaveProfileToMem(h, bytes.data(), &size)) throw std::runtime_error("cannot serialise profile " + name_);
     bytes.resize(size);
+    if (built_in_ && bytes.size() >= 36) {
+        // Little CMS stamps profiles it creates with the current time (header
+        // bytes 24-35); a fixed date keeps output files byte-identical.
+        static constexpr std::uint8_t kDate[12] = {0x07, 0xd0, 0, 1, 0, 1, 0, 0, 0, 0, 0, 0};  // 2000-01-01
+        std::copy(std::begin(kDate), std::end(kDate), bytes.begin() + 24);
+    }
     return bytes;
 }
 

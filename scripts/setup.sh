@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for the ChromaTag toolkit and builds it.
+#
+#   bash scripts/setup.sh run    install, build, write the example sheet
+#                                (IDs 12 and 40 at 3 cm) into chromatag-out/
+#   bash scripts/setup.sh test   install, build as CI does (warnings are
+#                                errors), run every test
+#   bash scripts/setup.sh        install and build only
+#
+# Idempotent: installs only the Debian packages that are missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=${1:-build}
+case "$mode" in run|test|build) ;; *) echo "usage: $0 [run|test|build]" >&2; exit 2 ;; esac
+
+# Every package the project needs, by Debian name (docs/dependencies.md says why).
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libapriltag-dev libopencv-dev liblcms2-dev libcairo2-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev
+  fonts-dejavu-core python3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+werror=OFF
+[ "$mode" = test ] && werror=ON
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCHROMATAG_WERROR=$werror >/dev/null
+cmake --build build
+
+case "$mode" in
+  run)
+    build/chromatag-gen --out chromatag-out --force
+    ;;
+  test)
+    ctest --test-dir build --output-on-failure -j "$(nproc)"
+    ;;
+esac
