@@ -21,6 +21,8 @@ find_package(CLI11 CONFIG REQUIRED)
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(QPDF REQUIRED IMPORTED_TARGET libqpdf)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 
 set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -44,12 +46,15 @@ add_library(chromatag
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
-  src/render/draw.cpp
+  src/render/scene.cpp
+  src/render/cairo_scene.cpp
+  src/render/raster.cpp
   src/render/manifest.cpp
   src/render/png.cpp
   src/render/svg.cpp
   src/render/pdf.cpp
   src/render/writer.cpp
+  src/render/chart.cpp
   src/detect/channels.cpp
   src/detect/decode.cpp
   src/detect/detector.cpp
@@ -63,11 +68,12 @@ target_include_directories(chromatag
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(chromatag PRIVATE ${CHROMATAG_WARNINGS})
 target_compile_definitions(chromatag PRIVATE
-  CHROMATAG_FAMILIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/families")
+  CHROMATAG_FAMILIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/families"
+  CHROMATAG_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 target_link_libraries(chromatag
   PUBLIC  ${OpenCV_LIBS}
   PRIVATE apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
-          nlohmann_json::nlohmann_json Threads::Threads)
+          PkgConfig::QPDF PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(chromatag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Command-line programs: thin layers over the library.

@@ -9,6 +9,7 @@ add_executable(chromatag-tests
   test_render.cpp
   test_detect.cpp
   test_roundtrip.cpp
+  test_profile.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

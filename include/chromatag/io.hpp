@@ -36,6 +36,11 @@ private:
     std::vector<Staged> staged_;
 };
 
+// Asks every file set being written to stop (from a signal handler, say):
+// the next file staged throws OutputError and nothing is committed.
+void request_cancel() noexcept;
+bool cancel_requested() noexcept;
+
 // Creates `dir` (and its parents) or throws OutputError saying why not.
 void ensure_directory(const std::filesystem::path& dir);
 

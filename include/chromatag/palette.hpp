@@ -13,6 +13,7 @@ namespace chromatag {
 struct Swatch {
     std::vector<double> device;  // device values 0..1, profile.channels() of them
     Lab lab;                     // as an sRGB camera sees them
+    std::array<double, 3> srgb{};  // what the camera records, 0..1: the on-screen proof
 };
 
 // Per axis, the smallest gap between the colours whose bit is 1 and those
@@ -24,7 +25,7 @@ struct Contrast {
 
 // Indexed by cell bits: kBitA | kBitB (see tag.hpp).
 struct Palette {
-    std::string profile;
+    Profile profile = Profile::srgb();  // the device the values are for
     std::array<Swatch, 4> swatches;
     Contrast contrast() const;
 };
@@ -37,14 +38,25 @@ struct GamutSample {
     Lab lab;
 };
 
-// Samples of the surface of the device cube, `levels` a channel (the
+// Samples of the surface of the device cube, `levels` a channel (for RGB the
 // extremes of a* and b* lie on that surface).
 std::vector<GamutSample> sample_gamut_surface(const Profile& profile, int levels);
+
+struct GamutOptions {
+    double ink_limit = 3.0;  // CMYK: largest total of the four inks (3.0 = 300%)
+};
+
+// What the device can print, as the camera sees it. RGB and grey: the cube's
+// surface at every 8-bit value. CMYK: the whole grid (the fourth ink makes
+// colours inside the cube reach the edges of a*b*), C, M and Y in 1/32
+// steps, K in 1/8 steps, within the ink limit.
+std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions& options = {});
 
 // The four samples that maximise the smaller of the a* and b* contrasts:
 // an exact sweep over the samples, O(n log n).
 Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& samples);
-Palette choose_palette(const Profile& profile, int levels = 128);
+Palette choose_palette(const Profile& profile, int levels);
+Palette choose_palette(const Profile& profile, const GamutOptions& options = {});
 
 // The paper's hard-coded sRGB colours, for comparison.
 Palette seed_palette();

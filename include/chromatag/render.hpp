@@ -15,11 +15,16 @@ namespace chromatag {
 enum class Format { pdf, svg, png };
 
 // What a file carries about itself, as JSON: family, each tag's ids, place
-// and size on its page, palette, profile and tool version. `page` < 0 means
-// every page (the PDF); otherwise that page alone.
-std::string manifest_json(const Sheet& sheet, int page = -1);
+// and size on its page, palette, profile (name, source, MD5) and tool
+// version, for `count` pages from `first` (numbered from 1 within the file).
+std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
+std::string manifest_json(const Sheet& sheet);  // every page
 
+// Vector PDF of `count` pages from `first`, in the device's own values
+// (DeviceCMYK for a CMYK profile), with the profile as OutputIntent.
+std::vector<std::uint8_t> render_pdf(const Sheet& sheet, std::size_t first, std::size_t count);
 std::vector<std::uint8_t> render_pdf(const Sheet& sheet);
+// Vector SVG in millimetres, sRGB (the on-screen proof of the colours).
 std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page);
 
 struct PngReport {
@@ -28,17 +33,26 @@ struct PngReport {
 // Cells snapped to whole device pixels at `dpi`; records pHYs, iCCP, manifest.
 std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report = nullptr);
 
+// PNG chart of the a*b* plane: the printable region as the camera sees it,
+// the four swatches, the thresholds their contrasts are measured across.
+std::vector<std::uint8_t> render_palette_chart(const Palette& palette, const std::vector<GamutSample>& samples);
+
 struct OutputOptions {
     std::filesystem::path dir = "chromatag-out";
-    std::string basename = "sheet";
+    std::string basename = "sheet";  // per-tag sheets name files by family and ids instead
     std::vector<Format> formats = {Format::pdf, Format::svg, Format::png};
     double dpi = 600;
-    bool force = false;  // replace existing files
+    bool force = false;                 // replace existing files
+    std::filesystem::path manifest;     // also write the whole manifest here, as JSON
+    int threads = 0;                    // raster threads; 0: one a core
 };
 
 // Renders every requested format and commits them together: either all files
 // appear, or none does and no existing file is touched. Multi-page sheets get
-// one PDF and one SVG/PNG per page (basename-pN). Returns the paths written.
+// one PDF and one SVG/PNG per page (basename-pN); per-tag sheets one file of
+// each format per tag, named by family and ids. Pages are rendered and
+// staged one at a time, so memory does not grow with their number.
+// Returns the paths written.
 struct WriteHooks {
     std::function<void(const std::string&)> warn;                          // e.g. snapping changed a size
     std::function<void(std::size_t done, std::size_t total, const std::filesystem::path&)> progress;

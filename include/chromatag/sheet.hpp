@@ -22,8 +22,10 @@ Paper paper_by_name(std::string_view name);
 
 struct SheetOptions {
     Paper paper = {"A4", 210, 297};
+    bool landscape = false;
     double tag_size_mm = 30;  // edge where the black and white borders meet
     double margin_mm = 10;
+    bool per_tag = false;  // one page per tag, sized to the tag (one file each)
 };
 
 struct PlacedTag {
@@ -43,12 +45,19 @@ struct Page {
 
 struct Sheet {
     std::string family;
-    Paper paper;
+    Paper paper;  // as oriented
     Palette palette;
     double tag_size_mm = 0;
-    double label_pt = 0;  // font size of the tag labels
+    double label_pt = 0;   // font size of the tag labels
+    double gap_mm = 0;     // paper between tags, at least one quiet zone
+    double margin_mm = 0;
+    double footer_mm = 0;  // band above the bottom margin: scale bar, palette patches, notes
+    bool per_tag = false;
     std::vector<Page> pages;
 };
+
+// Name of a per-tag file: family and ids, e.g. "tag36h11-12" or "tag36h11-12_40".
+std::string tag_file_stem(const std::string& family, const TagSpec& spec);
 
 class LayoutError : public std::invalid_argument {
 public:

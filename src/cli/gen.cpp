@@ -2,6 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -19,14 +22,39 @@ using namespace chromatag;
 namespace {
 
 const char* kProgram = "chromatag-gen";
+constexpr double kMinContrast = 10;  // Lab units on each axis
+
+// "300%" or "300" to 300; throws std::invalid_argument naming the text.
+double parse_percent(const std::string& text) {
+    std::string t = text;
+    if (!t.empty() && t.back() == '%') t.pop_back();
+    std::size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(t, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != t.size() || !(v > 0) || v > 400)
+        throw std::invalid_argument("bad ink limit '" + text + "' (a percentage above 0 and at most 400, e.g. 300%)");
+    return v;
+}
+
+// How far the camera's clipping to sRGB moves each printed colour (Lab
+// units): 0 when the camera records the print as it is.
+double gamut_distance(const Palette& p, const Swatch& s) {
+    const Lab printed = CameraView(p.profile).device_lab(s.device).front();
+    return std::hypot(printed.L - s.lab.L, printed.a - s.lab.a, printed.b - s.lab.b);
+}
 
 nlohmann::ordered_json palette_json(const Palette& p) {
     nlohmann::ordered_json out;
-    out["profile"] = p.profile;
+    out["profile"] = {{"name", p.profile.name()}, {"source", p.profile.source()}, {"md5", p.profile.md5()}};
     for (int bits = 0; bits < 4; ++bits) {
         const Swatch& s = p.swatches[static_cast<std::size_t>(bits)];
         out["swatches"].push_back({{"a_bit", bits & 1}, {"b_bit", bits >> 1},
-                                   {"lab", {s.lab.L, s.lab.a, s.lab.b}}, {"device", s.device}});
+                                   {"lab", {s.lab.L, s.lab.a, s.lab.b}}, {"device", s.device},
+                                   {"srgb", s.srgb}, {"gamut_distance", gamut_distance(p, s)}});
     }
     out["contrast_a"] = p.contrast().a;
     out["contrast_b"] = p.contrast().b;
@@ -34,16 +62,27 @@ nlohmann::ordered_json palette_json(const Palette& p) {
 }
 
 void print_palette(const Palette& p) {
-    std::printf("palette for profile %s (Lab as an sRGB camera sees it, D65)\n", p.profile.c_str());
-    std::printf("  a b      L*      a*      b*   device\n");
+    std::printf("palette for %s (%s)\n", p.profile.name().c_str(), p.profile.description().c_str());
+    std::printf("Lab targets as a white-balanced sRGB camera sees the print (D65)\n");
+    std::printf("  a b      L*      a*      b*   gamut  device values (0-1)\n");
     for (int bits = 0; bits < 4; ++bits) {
         const Swatch& s = p.swatches[static_cast<std::size_t>(bits)];
-        std::printf("  %d %d  %6.1f  %6.1f  %6.1f  ", bits & 1, bits >> 1, s.lab.L, s.lab.a, s.lab.b);
+        std::printf("  %d %d  %6.1f  %6.1f  %6.1f  %5.1f  ", bits & 1, bits >> 1, s.lab.L, s.lab.a, s.lab.b,
+                    gamut_distance(p, s));
         for (double v : s.device) std::printf(" %.4f", v);
         std::printf("\n");
     }
     const Contrast c = p.contrast();
-    std::printf("contrast: a* %.1f, b* %.1f (the smaller, %.1f, is what the palette maximises)\n", c.a, c.b, c.min());
+    std::printf("predicted contrast: a* %.1f, b* %.1f (the smaller, %.1f, is what the palette maximises)\n", c.a, c.b,
+                c.min());
+    std::printf("gamut: how far the camera's sRGB clipping moves the printed colour, in Lab units\n");
+}
+
+std::atomic<int> interrupted{0};
+void on_signal(int sig) {
+    interrupted = sig;
+    request_cancel();
+    std::signal(sig, SIG_DFL);  // a second signal ends the run at once
 }
 
 }  // namespace
@@ -57,11 +96,16 @@ int main(int argc, char** argv) {
                "  chromatag-gen --ids 12,40 --size 3cm           the same, said out loud\n"
                "  chromatag-gen --ids 5:9,100-120 --size 1in     code 5 on a*, 9 on b*; then 100..120\n"
                "  chromatag-gen --ids all --family tag16h5 --out family16h5 --format pdf\n"
-               "  chromatag-gen --palette --json                 the four colours and their contrasts\n"
+               "  chromatag-gen --profile swop --ink-limit 280%   colours a SWOP press can print, CMYK PDF\n"
+               "  chromatag-gen --ids all --per-tag --format png  one PNG per tag of tag36h11\n"
+               "  chromatag-gen --palette --profile swop         the four colours, their contrasts and a chart\n"
                "\nThe size is the edge where the black and white borders meet (the size pose\n"
                "estimation wants); the quiet zone is drawn outside it.");
     std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
-    std::string out_dir = "chromatag-out", basename = "sheet";
+    std::string out_dir = "chromatag-out", basename = "sheet", profile_name = "srgb", ink_text = "300%";
+    std::string orientation = "portrait", manifest_path;
+    int threads = 0;
+    bool per_tag = false;
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     bool force = false, json = false, palette_only = false, quiet = false;
@@ -71,6 +115,15 @@ int main(int argc, char** argv) {
     app.add_option("--size", size_text, "Tag size with unit: mm, cm, in, pt")->capture_default_str();
     app.add_option("--paper", paper_name, "A3, A4, A5, Letter, Legal or WxH (e.g. 100x150mm)")->capture_default_str();
     app.add_option("--margin", margin_text, "Page margin with unit")->capture_default_str();
+    app.add_option("--orientation", orientation, "portrait or landscape")
+        ->check(CLI::IsMember({"portrait", "landscape"}))
+        ->capture_default_str();
+    app.add_option("--profile", profile_name, "Output device: a preset in profiles/ (srgb, swop, ...) or an ICC file")
+        ->capture_default_str();
+    app.add_option("--ink-limit", ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
+    app.add_flag("--per-tag", per_tag, "One file per tag, named by family and ids, instead of sheets");
+    app.add_option("--manifest", manifest_path, "Also write the manifest (what the files carry) to this JSON file");
+    app.add_option("--threads", threads, "Rendering threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
     app.add_option("-o,--out", out_dir, "Output folder (created if missing)")->capture_default_str();
     app.add_option("--name", basename, "Base name of the output files")->capture_default_str();
     app.add_option("--format", formats, "Formats to write")
@@ -79,7 +132,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--dpi", dpi, "PNG resolution")->check(CLI::Range(36.0, 2400.0))->capture_default_str();
     app.add_flag("-f,--force", force, "Replace existing output files");
-    app.add_flag("--palette", palette_only, "Report the palette and write nothing");
+    app.add_flag("--palette", palette_only,
+                 "Report the palette (Lab targets, device values, contrasts, gamut distance) and write its chart, "
+                 "NAME-palette.png, instead of sheets");
     app.add_flag("--json", json, "Machine-readable report on stdout");
     app.add_flag("-q,--quiet", quiet, "No progress on stderr");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
@@ -97,17 +152,38 @@ int main(int argc, char** argv) {
     }
 
     try {
+        std::signal(SIGINT, on_signal);
+        std::signal(SIGTERM, on_signal);
         const Family& family = Family::get(family_name);
-        const Profile profile = Profile::srgb();
-        const Palette palette = choose_palette(profile, 256);
+        const Profile profile = Profile::load(profile_name);
+        GamutOptions gamut;
+        gamut.ink_limit = parse_percent(ink_text) / 100;
+        const std::vector<GamutSample> samples = sample_gamut(profile, gamut);
+        const Palette palette = choose_palette(profile, samples);
+        if (palette.contrast().min() < kMinContrast)
+            throw std::invalid_argument("profile " + profile.name() + " cannot print ChromaTags: its best palette reaches a* " +
+                                        std::to_string(palette.contrast().a) + ", b* " +
+                                        std::to_string(palette.contrast().b) + " (needs colour on both axes)");
         if (palette_only) {
-            if (json) std::cout << palette_json(palette).dump(2) << "\n";
-            else print_palette(palette);
+            ensure_directory(out_dir);
+            AtomicFileSet files(force);
+            files.add(std::filesystem::path(out_dir) / (basename + "-palette.png"), render_palette_chart(palette, samples));
+            const auto written = files.commit();
+            if (json) {
+                auto j = palette_json(palette);
+                j["chart"] = written.front().string();
+                std::cout << j.dump(2) << "\n";
+            } else {
+                print_palette(palette);
+                if (!quiet) std::printf("chart: %s\n", written.front().c_str());
+            }
             return cli::kOk;
         }
         const std::vector<TagSpec> specs = parse_tag_specs(ids, family);
         SheetOptions so;
         so.paper = paper_by_name(paper_name);
+        so.landscape = orientation == "landscape";
+        so.per_tag = per_tag;
         so.tag_size_mm = parse_length_mm(size_text);
         so.margin_mm = parse_length_mm(margin_text);
         const Sheet sheet = layout_sheet(family, specs, palette, so);
@@ -117,6 +193,8 @@ int main(int argc, char** argv) {
         oo.basename = basename;
         oo.dpi = dpi;
         oo.force = force;
+        oo.manifest = manifest_path;
+        oo.threads = threads;
         oo.formats.clear();
         for (const std::string& f : formats)
             oo.formats.push_back(f == "pdf" ? Format::pdf : f == "svg" ? Format::svg : Format::png);
@@ -148,7 +226,7 @@ int main(int argc, char** argv) {
         return cli::kOk;
     } catch (const OutputError& e) {
         cli::error(kProgram, e.what());
-        return cli::kOutput;
+        return interrupted ? 128 + interrupted.load() : cli::kOutput;
     } catch (const std::invalid_argument& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;

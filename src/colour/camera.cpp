@@ -1,13 +1,28 @@
 #include <lcms2.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
 
+#ifndef CHROMATAG_PROFILES_DIR
+#define CHROMATAG_PROFILES_DIR "profiles"
+#endif
+
 namespace chromatag {
 namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kBuiltinSrgb = "builtin:srgb";
 
 std::shared_ptr<void> own_profile(cmsHPROFILE p) {
     if (!p) throw std::runtime_error("Little CMS could not create a profile");
@@ -28,11 +43,308 @@ cmsUInt32Number double_format(DeviceSpace space) {
     return TYPE_RGB_DBL;
 }
 
+// A Little CMS context whose errors are collected here instead of going to
+// whatever handler the process has: validation reports them in its message.
+class QuietContext {
+public:
+    QuietContext() : ctx_(cmsCreateContext(nullptr, this)) {
+        if (!ctx_) throw std::runtime_error("Little CMS could not create a context");
+        cmsSetLogErrorHandlerTHR(ctx_, &QuietContext::collect);
+    }
+    ~QuietContext() { cmsDeleteContext(ctx_); }
+    QuietContext(const QuietContext&) = delete;
+    QuietContext& operator=(const QuietContext&) = delete;
+
+    cmsContext get() const { return ctx_; }
+    // What Little CMS said since the last call, as " (Little CMS: ...)".
+    std::string take() {
+        std::string said = messages_.empty() ? std::string() : " (Little CMS: " + messages_ + ")";
+        messages_.clear();
+        return said;
+    }
+
+private:
+    static void collect(cmsContext ctx, cmsUInt32Number, const char* text) {
+        auto* self = static_cast<QuietContext*>(cmsGetContextUserData(ctx));
+        if (!self || !text) return;
+        if (!self->messages_.empty()) self->messages_ += "; ";
+        self->messages_ += text;
+    }
+    cmsContext ctx_;
+    std::string messages_;
+};
+
+struct ProfileCloser {
+    void operator()(void* h) const { cmsCloseProfile(static_cast<cmsHPROFILE>(h)); }
+};
+struct TransformDeleter {
+    void operator()(void* h) const { cmsDeleteTransform(static_cast<cmsHTRANSFORM>(h)); }
+};
+using UniqueProfile = std::unique_ptr<void, ProfileCloser>;
+using UniqueTransform = std::unique_ptr<void, TransformDeleter>;
+
+std::string trim(std::string s) {
+    while (!s.empty() && (std::isspace(static_cast<unsigned char>(s.back())) || s.back() == '\0')) s.pop_back();
+    std::size_t i = 0;
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    return s.substr(i);
+}
+
+void append_utf8(std::string& out, char32_t c) {
+    if (c < 0x80) {
+        out += static_cast<char>(c);
+    } else if (c < 0x800) {
+        out += static_cast<char>(0xc0 | (c >> 6));
+        out += static_cast<char>(0x80 | (c & 0x3f));
+    } else if (c < 0x10000) {
+        out += static_cast<char>(0xe0 | (c >> 12));
+        out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+        out += static_cast<char>(0x80 | (c & 0x3f));
+    } else if (c < 0x110000) {
+        out += static_cast<char>(0xf0 | (c >> 18));
+        out += static_cast<char>(0x80 | ((c >> 12) & 0x3f));
+        out += static_cast<char>(0x80 | ((c >> 6) & 0x3f));
+        out += static_cast<char>(0x80 | (c & 0x3f));
+    }
+}
+
+// The profile's description tag as UTF-8, trimmed; empty if it has none.
+std::string description_tag(cmsHPROFILE h) {
+    const cmsUInt32Number n = cmsGetProfileInfo(h, cmsInfoDescription, "en", "US", nullptr, 0);
+    if (n == 0) return {};
+    std::vector<wchar_t> wide(n / sizeof(wchar_t) + 1, L'\0');
+    cmsGetProfileInfo(h, cmsInfoDescription, "en", "US", wide.data(), static_cast<cmsUInt32Number>(wide.size() * sizeof(wchar_t)));
+    std::string out;
+    for (wchar_t c : wide) {
+        if (c == L'\0') break;
+        append_utf8(out, static_cast<char32_t>(c));
+    }
+    return trim(out);
+}
+
+// A four-character ICC signature as text ("Lab", "GRAY"), trailing blanks dropped.
+std::string signature_text(cmsUInt32Number sig) {
+    std::string s;
+    for (int shift = 24; shift >= 0; shift -= 8) {
+        const auto c = static_cast<unsigned char>((sig >> shift) & 0xff);
+        s += std::isprint(c) ? static_cast<char>(c) : '?';
+    }
+    return trim(s);
+}
+
+std::string class_problem(cmsProfileClassSignature cls) {
+    const std::string need = "; an output or display profile is needed";
+    switch (cls) {
+    case cmsSigInputClass: return "is an input (scanner/camera) profile" + need;
+    case cmsSigLinkClass: return "is a device link profile" + need;
+    case cmsSigAbstractClass: return "is an abstract profile" + need;
+    case cmsSigColorSpaceClass: return "is a colour space conversion profile" + need;
+    case cmsSigNamedColorClass: return "is a named colour profile" + need;
+    default: return "has unknown device class '" + signature_text(cls) + "'" + need;
+    }
+}
+
+bool ends_with_icc_extension(std::string_view s) {
+    if (s.size() < 4) return false;
+    std::string ext(s.substr(s.size() - 4));
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".icc" || ext == ".icm";
+}
+
+std::uint32_t be32(const std::vector<std::uint8_t>& b, std::size_t at) {
+    return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) |
+           std::uint32_t{b[at + 3]};
+}
+
+// What a validated ICC file gives a Profile.
+struct CheckedFile {
+    std::shared_ptr<const std::vector<std::uint8_t>> bytes;
+    std::shared_ptr<void> handle;  // in Little CMS's default context
+    DeviceSpace space;
+    std::string description;
+};
+
+// Reads and validates an ICC file; `what` starts every error message and
+// `missing_hint` is added when the file does not exist.
+CheckedFile check_icc_file(const std::string& path, const std::string& what, const std::string& missing_hint) {
+    const auto fail = [&](const std::string& problem) { throw ProfileError(what + ": " + problem); };
+
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) fail("no such file" + missing_hint);
+    if (fs::is_directory(st)) fail("is a directory, not an ICC file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(std::string("cannot be read (") + std::strerror(errno) + ")");
+    auto bytes = std::make_shared<std::vector<std::uint8_t>>(std::istreambuf_iterator<char>(in),
+                                                             std::istreambuf_iterator<char>());
+    if (in.bad()) fail("cannot be read (I/O error)");
+
+    // The header: 128 bytes, its size first and 'acsp' at byte 36.
+    if (bytes->size() < 128 || std::memcmp(bytes->data() + 36, "acsp", 4) != 0) fail("not an ICC profile");
+    const std::uint32_t declared = be32(*bytes, 0);
+    if (declared > bytes->size())
+        fail("truncated ICC profile (its header declares " + std::to_string(declared) + " bytes, the file has " +
+             std::to_string(bytes->size()) + ")");
+    if (declared < bytes->size())
+        fail("corrupt ICC profile (its header declares " + std::to_string(declared) + " bytes, the file has " +
+             std::to_string(bytes->size()) + ")");
+
+    QuietContext quiet;
+    UniqueProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes->data(), static_cast<cmsUInt32Number>(bytes->size())));
+    if (!p) fail("corrupt ICC profile, Little CMS cannot open it" + quiet.take());
+    auto* h = static_cast<cmsHPROFILE>(p.get());
+
+    const cmsProfileClassSignature cls = cmsGetDeviceClass(h);
+    if (cls != cmsSigOutputClass && cls != cmsSigDisplayClass) fail(class_problem(cls));
+    DeviceSpace space{};
+    switch (const cmsColorSpaceSignature cs = cmsGetColorSpace(h)) {
+    case cmsSigRgbData: space = DeviceSpace::rgb; break;
+    case cmsSigCmykData: space = DeviceSpace::cmyk; break;
+    case cmsSigGrayData: space = DeviceSpace::grey; break;
+    default: fail("colour space " + signature_text(cs) + " is not RGB, CMYK or grey");
+    }
+
+    // Both directions the toolkit uses, relative colorimetric: sRGB design
+    // colours onto the device, and device colours back to the camera.
+    UniqueProfile srgb(cmsCreate_sRGBProfileTHR(quiet.get()));
+    if (!srgb) throw std::runtime_error("Little CMS could not create an sRGB profile");
+    quiet.take();
+    UniqueTransform to_device(cmsCreateTransformTHR(quiet.get(), srgb.get(), TYPE_RGB_DBL, h, double_format(space),
+                                                    INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    if (!to_device)
+        fail("cannot be the output of a relative colorimetric transform from sRGB (tables or tags missing or damaged)" +
+             quiet.take());
+    UniqueTransform from_device(cmsCreateTransformTHR(quiet.get(), h, double_format(space), srgb.get(), TYPE_RGB_DBL,
+                                                      INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    if (!from_device)
+        fail("cannot be the input of a relative colorimetric transform to sRGB (tables or tags missing or damaged)" +
+             quiet.take());
+
+    CheckedFile out;
+    out.description = description_tag(h);
+    out.space = space;
+    out.handle = own_profile(cmsOpenProfileFromMem(bytes->data(), static_cast<cmsUInt32Number>(bytes->size())));
+    out.bytes = std::move(bytes);
+    return out;
+}
+
+fs::path presets_dir() {
+    const char* env = std::getenv("CHROMATAG_PROFILES");
+    return (env && *env) ? fs::path(env) : fs::path(CHROMATAG_PROFILES_DIR);
+}
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+// Little CMS's built-in sRGB as the bytes icc() gives.
+void fix_creation_date(std::vector<std::uint8_t>& bytes) {
+    if (bytes.size() < 36) return;
+    // Little CMS stamps profiles it creates with the current time (header
+    // bytes 24-35); a fixed date keeps output files byte-identical.
+    static constexpr std::uint8_t kDate[12] = {0x07, 0xd0, 0, 1, 0, 1, 0, 0, 0, 0, 0, 0};  // 2000-01-01
+    std::copy(std::begin(kDate), std::end(kDate), bytes.begin() + 24);
+}
+
+// XYZ relative to the D50 PCS to Lab relative to D65: undo the profile's
+// adaptation to D50 so white is D65, as the camera's white balance and
+// OpenCV's Lab both assume.
+std::vector<Lab> pcs_xyz_to_lab_d65(const std::vector<cmsCIEXYZ>& xyz) {
+    cmsCIEXYZ d65;
+    const cmsCIExyY d65_xyY{0.3127, 0.3290, 1.0};
+    cmsxyY2XYZ(&d65, &d65_xyY);
+    std::vector<Lab> out(xyz.size());
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+        cmsCIEXYZ adapted;
+        cmsAdaptToIlluminant(&adapted, cmsD50_XYZ(), &d65, &xyz[i]);
+        cmsCIELab lab;
+        cmsXYZ2Lab(&d65, &lab, &adapted);
+        out[i] = {lab.L, lab.a, lab.b};
+    }
+    return out;
+}
+
 }  // namespace
 
 Profile Profile::srgb() {
     Profile p("srgb", DeviceSpace::rgb, own_profile(cmsCreate_sRGBProfile()));
     p.built_in_ = true;
+    p.source_ = kBuiltinSrgb;
+    p.description_ = description_tag(static_cast<cmsHPROFILE>(p.handle()));
+    return p;
+}
+
+std::vector<std::string> Profile::presets() {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (fs::directory_iterator it(presets_dir(), ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().extension() == ".json" && it->is_regular_file(ec)) names.push_back(it->path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+Profile Profile::load(std::string_view name_or_path) {
+    const std::string arg(name_or_path);
+    if (arg.empty()) throw ProfileError("empty profile name: give a preset name or an ICC file path");
+
+    if (arg.find('/') != std::string::npos || ends_with_icc_extension(arg)) {
+        CheckedFile f = check_icc_file(arg, arg, "");
+        Profile p(arg, f.space, std::move(f.handle));
+        p.description_ = std::move(f.description);
+        p.source_ = arg;
+        p.file_bytes_ = std::move(f.bytes);
+        return p;
+    }
+
+    const fs::path dir = presets_dir();
+    const fs::path file = dir / (arg + ".json");
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+        const std::vector<std::string> names = presets();
+        throw ProfileError("unknown profile preset '" + arg + "'; " +
+                           (names.empty() ? "no presets found in " + dir.string()
+                                          : "available: " + joined(names) + " (in " + dir.string() + ")") +
+                           "; or give the path of an ICC file");
+    }
+    const std::string what = "preset '" + arg + "' (" + file.string() + ")";
+    nlohmann::json j;
+    {
+        std::ifstream in(file);
+        if (!in) throw ProfileError(what + ": cannot be read (" + std::strerror(errno) + ")");
+        try {
+            j = nlohmann::json::parse(in);
+        } catch (const nlohmann::json::exception& e) {
+            throw ProfileError(what + ": not valid JSON (" + e.what() + ")");
+        }
+    }
+    if (!j.is_object() || !j.contains("icc") || !j["icc"].is_string())
+        throw ProfileError(what + ": needs an \"icc\" string (an ICC file path or \"" + kBuiltinSrgb + "\")");
+    for (const char* key : {"description", "package"})
+        if (j.contains(key) && !j[key].is_string())
+            throw ProfileError(what + ": \"" + key + "\" must be a string");
+    const std::string icc = j["icc"].get<std::string>();
+    const std::string description = j.value("description", std::string());
+    const std::string package = j.value("package", std::string());
+
+    if (icc.rfind("builtin:", 0) == 0) {
+        if (icc != kBuiltinSrgb)
+            throw ProfileError(what + ": unknown built-in profile '" + icc + "' (only " + kBuiltinSrgb + ")");
+        Profile p = srgb();
+        p.name_ = arg;
+        if (!description.empty()) p.description_ = description;
+        return p;
+    }
+
+    fs::path icc_path(icc);
+    if (icc_path.is_relative()) icc_path = dir / icc_path;
+    const std::string hint = package.empty() ? "" : " (Debian package " + package + " provides it)";
+    CheckedFile f = check_icc_file(icc_path.string(), "preset '" + arg + "' (" + icc_path.string() + ")", hint);
+    Profile p(arg, f.space, std::move(f.handle));
+    p.description_ = description.empty() ? std::move(f.description) : description;
+    p.source_ = icc_path.string();
+    p.file_bytes_ = std::move(f.bytes);
     return p;
 }
 
@@ -46,39 +358,65 @@ int Profile::channels() const {
 }
 
 std::vector<std::uint8_t> Profile::icc() const {
+    if (file_bytes_) return *file_bytes_;
     cmsUInt32Number size = 0;
     auto* h = static_cast<cmsHPROFILE>(handle_.get());
     if (!cmsSaveProfileToMem(h, nullptr, &size)) throw std::runtime_error("cannot serialise profile " + name_);
     std::vector<std::uint8_t> bytes(size);
     if (!cmsSaveProfileToMem(h, bytes.data(), &size)) throw std::runtime_error("cannot serialise profile " + name_);
     bytes.resize(size);
-    if (built_in_ && bytes.size() >= 36) {
-        // Little CMS stamps profiles it creates with the current time (header
-        // bytes 24-35); a fixed date keeps output files byte-identical.
-        static constexpr std::uint8_t kDate[12] = {0x07, 0xd0, 0, 1, 0, 1, 0, 0, 0, 0, 0, 0};  // 2000-01-01
-        std::copy(std::begin(kDate), std::end(kDate), bytes.begin() + 24);
-    }
+    if (built_in_) fix_creation_date(bytes);
     return bytes;
+}
+
+std::string Profile::md5() const {
+    // Over icc() (so a built-in profile's ID does not depend on the clock),
+    // opened afresh so the result does not depend on what was read before.
+    const std::vector<std::uint8_t> bytes = icc();
+    QuietContext quiet;
+    UniqueProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes.data(), static_cast<cmsUInt32Number>(bytes.size())));
+    if (!p || !cmsMD5computeID(static_cast<cmsHPROFILE>(p.get())))
+        throw std::runtime_error("cannot compute the MD5 of profile " + name_ + quiet.take());
+    cmsUInt8Number id[16];
+    cmsGetHeaderProfileID(static_cast<cmsHPROFILE>(p.get()), id);
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string hex;
+    for (cmsUInt8Number byte : id) {
+        hex += kHex[byte >> 4];
+        hex += kHex[byte & 0xf];
+    }
+    return hex;
 }
 
 CameraView::CameraView(const Profile& device) : channels_(device.channels()) {
     auto srgb = own_profile(cmsCreate_sRGBProfile());
     auto xyz = own_profile(cmsCreateXYZProfile());
-    // CMYK sources are scaled 0..100 in Little CMS's double format.
-    to_srgb_ = own_transform(cmsCreateTransform(static_cast<cmsHPROFILE>(device.handle()),
-                                                double_format(device.space()),
-                                                static_cast<cmsHPROFILE>(srgb.get()), TYPE_RGB_DBL,
-                                                INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    auto* dev = static_cast<cmsHPROFILE>(device.handle());
+    to_srgb_ = own_transform(cmsCreateTransform(dev, double_format(device.space()), static_cast<cmsHPROFILE>(srgb.get()),
+                                                TYPE_RGB_DBL, INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
     to_xyz_ = own_transform(cmsCreateTransform(static_cast<cmsHPROFILE>(srgb.get()), TYPE_RGB_DBL,
                                                static_cast<cmsHPROFILE>(xyz.get()), TYPE_XYZ_DBL,
                                                INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    device_to_xyz_ = own_transform(cmsCreateTransform(dev, double_format(device.space()),
+                                                      static_cast<cmsHPROFILE>(xyz.get()), TYPE_XYZ_DBL,
+                                                      INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+}
+
+std::vector<double> CameraView::scaled(std::span<const double> device_values) const {
+    if (device_values.size() % static_cast<std::size_t>(channels_) != 0)
+        throw std::invalid_argument("device values come " + std::to_string(channels_) + " a colour, got " +
+                                    std::to_string(device_values.size()));
+    std::vector<double> in(device_values.begin(), device_values.end());
+    // Little CMS's double formats take ink spaces (CMYK) as 0..100 per
+    // cent, RGB and grey as 0..1.
+    if (channels_ == 4)
+        for (double& v : in) v *= 100.0;
+    return in;
 }
 
 std::vector<double> CameraView::srgb(std::span<const double> device_values) const {
-    const std::size_t n = device_values.size() / static_cast<std::size_t>(channels_);
-    std::vector<double> in(device_values.begin(), device_values.end());
-    if (channels_ == 4)
-        for (double& v : in) v *= 100.0;
+    const std::vector<double> in = scaled(device_values);
+    const std::size_t n = in.size() / static_cast<std::size_t>(channels_);
     std::vector<double> rgb(n * 3);
     cmsDoTransform(static_cast<cmsHTRANSFORM>(to_srgb_.get()), in.data(), rgb.data(),
                    static_cast<cmsUInt32Number>(n));
@@ -92,20 +430,16 @@ std::vector<Lab> CameraView::lab(std::span<const double> device_values) const {
     std::vector<cmsCIEXYZ> xyz(n);
     cmsDoTransform(static_cast<cmsHTRANSFORM>(to_xyz_.get()), rgb.data(), xyz.data(),
                    static_cast<cmsUInt32Number>(n));
-    // Undo the profile's adaptation to D50 so white is D65, as the camera's
-    // white balance and OpenCV's Lab both assume.
-    cmsCIEXYZ d65;
-    const cmsCIExyY d65_xyY{0.3127, 0.3290, 1.0};
-    cmsxyY2XYZ(&d65, &d65_xyY);
-    std::vector<Lab> out(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        cmsCIEXYZ adapted;
-        cmsAdaptToIlluminant(&adapted, cmsD50_XYZ(), &d65, &xyz[i]);
-        cmsCIELab lab;
-        cmsXYZ2Lab(&d65, &lab, &adapted);
-        out[i] = {lab.L, lab.a, lab.b};
-    }
-    return out;
+    return pcs_xyz_to_lab_d65(xyz);
+}
+
+std::vector<Lab> CameraView::device_lab(std::span<const double> device_values) const {
+    const std::vector<double> in = scaled(device_values);
+    const std::size_t n = in.size() / static_cast<std::size_t>(channels_);
+    std::vector<cmsCIEXYZ> xyz(n);
+    cmsDoTransform(static_cast<cmsHTRANSFORM>(device_to_xyz_.get()), in.data(), xyz.data(),
+                   static_cast<cmsUInt32Number>(n));
+    return pcs_xyz_to_lab_d65(xyz);
 }
 
 Lab CameraView::lab_of(std::span<const double> one_colour) const { return lab(one_colour).front(); }

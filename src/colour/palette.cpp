@@ -90,12 +90,16 @@ Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& s
     }
 
     Palette p;
-    p.profile = profile.name();
+    p.profile = profile;
     const std::size_t pick[4] = {lo_min[best_j], hi_min[best_i], lo_max[best_j], hi_max[best_i]};
+    const CameraView camera(profile);
     for (int bits = 0; bits < 4; ++bits) {
         const GamutSample& s = samples[order[pick[bits]]];
-        p.swatches[static_cast<std::size_t>(bits)] = {
-            std::vector<double>(s.device.begin(), s.device.begin() + profile.channels()), s.lab};
+        Swatch& w = p.swatches[static_cast<std::size_t>(bits)];
+        w.device.assign(s.device.begin(), s.device.begin() + profile.channels());
+        w.lab = s.lab;
+        const std::vector<double> rgb = camera.srgb(w.device);
+        w.srgb = {rgb[0], rgb[1], rgb[2]};
     }
     return p;
 }
@@ -104,16 +108,41 @@ Palette choose_palette(const Profile& profile, int levels) {
     return choose_palette(profile, sample_gamut_surface(profile, levels));
 }
 
+std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions& options) {
+    if (profile.space() != DeviceSpace::cmyk) return sample_gamut_surface(profile, 256);
+    if (!(options.ink_limit > 0) || options.ink_limit > 4)
+        throw std::invalid_argument("ink limit must be above 0% and at most 400%");
+    constexpr int kCmy = 33, kK = 9;
+    std::vector<GamutSample> samples;
+    std::vector<double> device;
+    for (int k = 0; k < kK; ++k)
+        for (int c = 0; c < kCmy; ++c)
+            for (int m = 0; m < kCmy; ++m)
+                for (int y = 0; y < kCmy; ++y) {
+                    const std::array<double, 4> v{c / (kCmy - 1.0), m / (kCmy - 1.0), y / (kCmy - 1.0), k / (kK - 1.0)};
+                    if (v[0] + v[1] + v[2] + v[3] > options.ink_limit + 1e-9) continue;
+                    samples.push_back({v, {}});
+                    device.insert(device.end(), v.begin(), v.end());
+                }
+    const std::vector<Lab> labs = CameraView(profile).lab(device);
+    for (std::size_t i = 0; i < samples.size(); ++i) samples[i].lab = labs[i];
+    return samples;
+}
+
+Palette choose_palette(const Profile& profile, const GamutOptions& options) {
+    return choose_palette(profile, sample_gamut(profile, options));
+}
+
 Palette seed_palette() {
     // (a-,b-), (a+,b-), (a-,b+), (a+,b+) in the paper's sRGB, indexed by bits.
     const double rgb[4][3] = {{25, 255, 255}, {200, 114, 239}, {82, 255, 0}, {255, 125, 42}};
     const Profile srgb = Profile::srgb();
     const CameraView camera(srgb);
     Palette p;
-    p.profile = "srgb";
+    p.profile = srgb;
     for (std::size_t bits = 0; bits < 4; ++bits) {
         std::vector<double> d{rgb[bits][0] / 255, rgb[bits][1] / 255, rgb[bits][2] / 255};
-        p.swatches[bits] = {d, camera.lab_of(d)};
+        p.swatches[bits] = {d, camera.lab_of(d), {d[0], d[1], d[2]}};
     }
     return p;
 }

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,7 +24,12 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesyste
     }
 }
 
+std::atomic<bool> cancelled{false};
+
 }  // namespace
+
+void request_cancel() noexcept { cancelled.store(true); }
+bool cancel_requested() noexcept { return cancelled.load(); }
 
 void ensure_directory(const std::filesystem::path& dir) {
     std::error_code ec;
@@ -42,6 +48,7 @@ void AtomicFileSet::add(const std::filesystem::path& path, const std::string& te
 }
 
 void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+    if (cancel_requested()) throw OutputError("interrupted: nothing was written");
     for (const Staged& s : staged_)
         if (s.final == path) throw OutputError("two outputs would be written to " + path.string());
     if (!force_ && std::filesystem::exists(path))
@@ -55,7 +62,9 @@ void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::
     staged_.push_back({temp, path});
     try {
         write_all(fd, bytes, path);
-        if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) throw OutputError("cannot write " + path.string() + ": " + why());
+        // No fsync: the rename makes a file appear whole; durability across
+        // a power cut is not worth a disk flush per tag file.
+        if (::fchmod(fd, 0644) != 0) throw OutputError("cannot write " + path.string() + ": " + why());
     } catch (...) {
         ::close(fd);
         throw;
@@ -64,6 +73,7 @@ void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::
 }
 
 std::vector<std::filesystem::path> AtomicFileSet::commit() {
+    if (cancel_requested()) throw OutputError("interrupted: nothing was written");
     std::vector<std::filesystem::path> done;
     for (const Staged& s : staged_) {
         // Without --force, refuse to replace a file that appeared meanwhile.

@@ -22,6 +22,8 @@ std::string format_mm(double mm) {
     return buf;
 }
 
+constexpr double kFooterMm = 24;  // scale bar, palette patches, notes
+
 }  // namespace
 
 Paper paper_by_name(std::string_view name) {
@@ -46,50 +48,74 @@ Paper paper_by_name(std::string_view name) {
                                 "' (use A3, A4, A5, Letter, Legal or WxH such as 100x150mm)");
 }
 
+std::string tag_file_stem(const std::string& family, const TagSpec& spec) {
+    return family + "-" + std::to_string(spec.a) + (spec.a == spec.b ? "" : "_" + std::to_string(spec.b));
+}
+
 Sheet layout_sheet(const Family& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options) {
     if (!(options.tag_size_mm > 0)) throw LayoutError("tag size must be positive");
+    if (options.margin_mm < 0) throw LayoutError("margin must not be negative");
     Sheet sheet;
     sheet.family = family.name();
-    sheet.paper = options.paper;
     sheet.palette = palette;
     sheet.tag_size_mm = options.tag_size_mm;
+    sheet.per_tag = options.per_tag;
+    sheet.margin_mm = options.margin_mm;
 
     const double cell = options.tag_size_mm / family.width_at_border();
     const double grid = cell * family.total_width();
     // Labels scale with the tag, within what stays legible and unobtrusive.
     sheet.label_pt = std::clamp(options.tag_size_mm * 0.2, 5.0, 9.0);
     const double label_h = sheet.label_pt / kPtPerMm * 1.8;
-    const double gap = std::max(cell, 4.0);  // never less than one quiet zone
+    sheet.gap_mm = std::max(cell, 4.0);  // never less than one quiet zone
+    const double gap = sheet.gap_mm;
 
-    const double usable_w = options.paper.width_mm - 2 * options.margin_mm;
-    const double usable_h = options.paper.height_mm - 2 * options.margin_mm;
+    const auto place = [&](const TagSpec& spec, double x, double y) {
+        PlacedTag t;
+        t.spec = spec;
+        t.cells = compose(family, spec);
+        t.cell_mm = cell;
+        t.size_mm = options.tag_size_mm;
+        t.x_mm = x;
+        t.y_mm = y;
+        t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm);
+        return t;
+    };
+
+    if (options.per_tag) {
+        // A page just big enough for the tag, its label and a margin of one gap.
+        sheet.margin_mm = gap;
+        sheet.paper = {"tag", grid + 2 * gap, grid + label_h + 2 * gap};
+        for (const TagSpec& spec : specs) sheet.pages.push_back({{place(spec, gap, gap)}});
+        return sheet;
+    }
+
+    sheet.paper = options.paper;
+    if (options.landscape != (sheet.paper.width_mm > sheet.paper.height_mm))
+        std::swap(sheet.paper.width_mm, sheet.paper.height_mm);
+    sheet.footer_mm = kFooterMm;
+    const double usable_w = sheet.paper.width_mm - 2 * options.margin_mm;
+    const double usable_h = sheet.paper.height_mm - 2 * options.margin_mm - sheet.footer_mm;
     const double pitch_x = grid + gap, pitch_y = grid + label_h + gap;
     const int cols = static_cast<int>(std::floor((usable_w + gap) / pitch_x));
     const int rows = static_cast<int>(std::floor((usable_h + gap) / pitch_y));
-    if (cols < 1 || rows < 1)
+    if (cols < 1 || rows < 1 || usable_w < 60)
         throw LayoutError("a " + format_mm(options.tag_size_mm) + " tag (" + format_mm(grid) +
-                          " with its quiet zone) does not fit on " + options.paper.name + " within " +
-                          format_mm(options.margin_mm) + " margins");
+                          " with its quiet zone) does not fit on " + sheet.paper.name + " within " +
+                          format_mm(options.margin_mm) + " margins and the " + format_mm(sheet.footer_mm) +
+                          " footer (try a larger paper, a smaller tag or --per-tag)");
 
     // Centre the block of used columns on the page.
     const int used_cols = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cols), specs.size()));
     const double block_w = used_cols * grid + (used_cols - 1) * gap;
-    const double x0 = (options.paper.width_mm - block_w) / 2;
+    const double x0 = (sheet.paper.width_mm - block_w) / 2;
     const double y0 = options.margin_mm;
     const std::size_t per_page = static_cast<std::size_t>(cols * rows);
     for (std::size_t i = 0; i < specs.size(); ++i) {
         if (i % per_page == 0) sheet.pages.emplace_back();
         const int slot = static_cast<int>(i % per_page);
-        PlacedTag t;
-        t.spec = specs[i];
-        t.cells = compose(family, specs[i]);
-        t.cell_mm = cell;
-        t.size_mm = options.tag_size_mm;
-        t.x_mm = x0 + (slot % cols) * pitch_x;
-        t.y_mm = y0 + (slot / cols) * pitch_y;
-        t.label = family.name() + "  " + to_string(specs[i]) + "  " + format_mm(options.tag_size_mm);
-        sheet.pages.back().tags.push_back(std::move(t));
+        sheet.pages.back().tags.push_back(place(specs[i], x0 + (slot % cols) * pitch_x, y0 + (slot / cols) * pitch_y));
     }
     return sheet;
 }

@@ -1,31 +1,15 @@
 #include <png.h>
+#include <zlib.h>
 
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
-#include "render/draw.hpp"
+#include "render/raster.hpp"
 
 namespace chromatag {
 namespace {
-
-// The page with every tag moved to whole pixels and every cell a whole
-// number of pixels wide, so cell edges are sharp and sizes exact in pixels.
-Sheet snapped(const Sheet& sheet, std::size_t page, double dpi, double* worst) {
-    Sheet out = sheet;
-    const double px_per_mm = dpi / kMmPerInch;
-    *worst = 0;
-    for (PlacedTag& t : out.pages[page].tags) {
-        const double cell_px = std::max(1.0, std::round(t.cell_mm * px_per_mm));
-        *worst = std::max(*worst, std::abs(cell_px / px_per_mm - t.cell_mm) / t.cell_mm);
-        t.x_mm = std::round(t.x_mm * px_per_mm) / px_per_mm;
-        t.y_mm = std::round(t.y_mm * px_per_mm) / px_per_mm;
-        t.cell_mm = cell_px / px_per_mm;
-    }
-    return out;
-}
 
 void append(png_structp png, png_bytep data, png_size_t length) {
     auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
@@ -33,15 +17,18 @@ void append(png_structp png, png_bytep data, png_size_t length) {
 }
 
 struct EncodeInput {
-    const unsigned char* pixels;  // Cairo RGB24 rows
-    int width, height, stride;
+    const render::IndexedImage* image;
+    const std::vector<render::Rgb>* colours;
     double dpi;
+    const char* profile_name;
     const std::vector<std::uint8_t>* icc;
     std::string* manifest;
-    png_byte* row;  // width * 3 bytes of scratch
+    png_byte* row;  // (width + 1) / 2 bytes of scratch
 };
 
 // libpng reports errors by longjmp, so nothing with a destructor lives here.
+// Four bits a pixel and the Up filter: a page is mostly rows equal to the
+// one above, which filter to zeros and deflate at memory speed.
 bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     if (!png) return false;
@@ -50,12 +37,21 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
         png_destroy_write_struct(&png, &info);
         return false;
     }
+    const render::IndexedImage& img = *in.image;
     png_set_write_fn(png, out, append, nullptr);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(in.width), static_cast<png_uint_32>(in.height), 8,
-                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 4,
+                 PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_color plte[16];
+    const std::size_t n = in.colours->size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& c = (*in.colours)[i];
+        plte[i] = {static_cast<png_byte>(std::lround(c[0] * 255)), static_cast<png_byte>(std::lround(c[1] * 255)),
+                   static_cast<png_byte>(std::lround(c[2] * 255))};
+    }
+    png_set_PLTE(png, info, plte, static_cast<int>(n));
     const auto ppm = static_cast<png_uint_32>(std::lround(in.dpi / 0.0254));
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
-    png_set_iCCP(png, info, "sRGB", PNG_COMPRESSION_TYPE_BASE, in.icc->data(),
+    png_set_iCCP(png, info, in.profile_name, PNG_COMPRESSION_TYPE_BASE, in.icc->data(),
                  static_cast<png_uint_32>(in.icc->size()));
     png_text text{};
     text.compression = PNG_ITXT_COMPRESSION_zTXt;
@@ -63,14 +59,16 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
     text.text = in.manifest->data();
     text.itxt_length = in.manifest->size();
     png_set_text(png, info, &text, 1);
-    png_set_compression_level(png, 6);
+    png_set_filter(png, 0, PNG_FILTER_UP);
+    png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, Z_RLE);
     png_write_info(png, info);
-    for (int y = 0; y < in.height; ++y) {
-        const auto* px = reinterpret_cast<const std::uint32_t*>(in.pixels + static_cast<std::ptrdiff_t>(y) * in.stride);
-        for (int x = 0; x < in.width; ++x) {
-            in.row[x * 3 + 0] = static_cast<png_byte>((px[x] >> 16) & 0xff);
-            in.row[x * 3 + 1] = static_cast<png_byte>((px[x] >> 8) & 0xff);
-            in.row[x * 3 + 2] = static_cast<png_byte>(px[x] & 0xff);
+    const int bytes = (img.width + 1) / 2;
+    for (int y = 0; y < img.height; ++y) {
+        const std::uint8_t* px = img.index.data() + static_cast<std::size_t>(y) * img.width;
+        for (int i = 0; i < bytes; ++i) {
+            const int hi = px[2 * i], lo = 2 * i + 1 < img.width ? px[2 * i + 1] : 0;
+            in.row[i] = static_cast<png_byte>((hi << 4) | lo);
         }
         png_write_row(png, in.row);
     }
@@ -82,29 +80,20 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
 }  // namespace
 
 std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report) {
+    const double ppm = dpi / kMmPerInch;
     double worst = 0;
-    const Sheet s = snapped(sheet, page, dpi, &worst);
+    const render::IndexedImage img = render::rasterise(render::page_scene(sheet, page, ppm, &worst), ppm);
     if (report) report->worst_size_change = worst;
 
-    const double px_per_mm = dpi / kMmPerInch;
-    const int width = static_cast<int>(std::lround(sheet.paper.width_mm * px_per_mm));
-    const int height = static_cast<int>(std::lround(sheet.paper.height_mm * px_per_mm));
-    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-        cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), cairo_surface_destroy);
-    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
-        throw std::runtime_error("cannot allocate a " + std::to_string(width) + "x" + std::to_string(height) +
-                                 " image at " + std::to_string(dpi) + " dpi");
-    cairo_t* cr = cairo_create(surface.get());
-    cairo_scale(cr, px_per_mm, px_per_mm);
-    render::draw_page(cr, s, page, {.crisp_cells = true});
-    cairo_destroy(cr);
-    cairo_surface_flush(surface.get());
-
-    const std::vector<std::uint8_t> icc = Profile::srgb().icc();
-    std::string manifest = manifest_json(sheet, static_cast<int>(page));
-    std::vector<png_byte> row(static_cast<std::size_t>(width) * 3);
-    const EncodeInput in{cairo_image_surface_get_data(surface.get()), width, height,
-                         cairo_image_surface_get_stride(surface.get()), dpi, &icc, &manifest, row.data()};
+    // RGB devices get their own values and profile; others an sRGB proof.
+    const bool own = render::device_is_rgb(sheet.palette);
+    const std::vector<render::Rgb> colours = render::raster_colours(render::rgb_inks(sheet.palette, own));
+    const Profile profile = own ? sheet.palette.profile : Profile::srgb();
+    const std::vector<std::uint8_t> icc = profile.icc();
+    std::string manifest = manifest_json(sheet, page, 1);
+    std::vector<png_byte> row(static_cast<std::size_t>(img.width + 1) / 2);
+    const std::string name = own ? profile.name() : "sRGB";
+    const EncodeInput in{&img, &colours, dpi, name.c_str(), &icc, &manifest, row.data()};
     std::vector<std::uint8_t> out;
     if (!encode(in, &out)) throw std::runtime_error("PNG encoding failed");
     return out;

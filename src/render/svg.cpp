@@ -6,7 +6,7 @@
 #include <string>
 
 #include "chromatag/render.hpp"
-#include "render/draw.hpp"
+#include "render/cairo_scene.hpp"
 
 namespace chromatag {
 namespace {
@@ -53,7 +53,10 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
     cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_2);
     cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_MM);
     cairo_t* cr = cairo_create(surface);
-    render::draw_page(cr, sheet, page, {});
+    // SVG is for screens: white paper, the sRGB proof of the colours.
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    render::draw_scene(cr, render::page_scene(sheet, page), render::rgb_inks(sheet.palette, false));
     cairo_destroy(cr);
     cairo_surface_finish(surface);
     const cairo_status_t status = cairo_surface_status(surface);
@@ -66,8 +69,8 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
     const std::size_t root = svg.find("<svg");
     const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
     if (open_end == std::string::npos) throw std::runtime_error("SVG rendering produced no <svg> element");
-    const std::string meta = "\n<metadata id=\"chromatag-manifest\">" + xml_escape(manifest_json(sheet, static_cast<int>(page))) +
-                             "</metadata>";
+    const std::string meta = "\n<metadata id=\"chromatag-manifest\">" +
+                             xml_escape(manifest_json(sheet, page, 1)) + "</metadata>";
     svg.insert(open_end + 1, meta);
     return {svg.begin(), svg.end()};
 }

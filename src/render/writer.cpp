@@ -1,5 +1,9 @@
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "chromatag/io.hpp"
 #include "chromatag/render.hpp"
@@ -13,48 +17,101 @@ void check_request(const Sheet& sheet, const OutputOptions& options) {
     const std::string& name = options.basename;
     if (name.empty() || name.find('/') != std::string::npos || name[0] == '.')
         throw std::invalid_argument("bad output name '" + name + "' (a plain file name, without folders)");
-    const bool png = std::find(options.formats.begin(), options.formats.end(), Format::png) != options.formats.end();
+    if (options.formats.empty()) throw std::invalid_argument("no output format chosen");
+    // Cells under two device dots print as mush, whichever the format.
     for (const Page& page : sheet.pages)
         for (const PlacedTag& t : page.tags)
-            if (png && t.cell_mm * options.dpi / kMmPerInch < 2) {
+            if (t.cell_mm * options.dpi / kMmPerInch < 2) {
                 char msg[200];
                 std::snprintf(msg, sizeof msg,
-                              "a %.4g mm tag has cells of %.3g mm, under two pixels at %g dpi (raise --dpi or --size)",
+                              "a %.4g mm tag has cells of %.3g mm, under two dots at %g dpi (raise --size or --dpi)",
                               t.size_mm, t.cell_mm, options.dpi);
                 throw LayoutError(msg);
             }
 }
 
+struct Job {
+    std::filesystem::path path;
+    std::function<std::vector<std::uint8_t>(double* snap)> render;
+};
+
+std::vector<Job> plan(const Sheet& sheet, const OutputOptions& o) {
+    std::vector<Job> jobs;
+    const auto has = [&](Format f) { return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end(); };
+    const auto png = [&sheet, dpi = o.dpi](std::size_t p) {
+        return [&sheet, dpi, p](double* snap) {
+            PngReport r;
+            auto bytes = render_png(sheet, p, dpi, &r);
+            *snap = r.worst_size_change;
+            return bytes;
+        };
+    };
+    const auto svg = [&sheet](std::size_t p) { return [&sheet, p](double*) { return render_svg(sheet, p); }; };
+    if (sheet.per_tag) {
+        for (std::size_t p = 0; p < sheet.pages.size(); ++p) {
+            const std::string stem = tag_file_stem(sheet.family, sheet.pages[p].tags.front().spec);
+            if (has(Format::pdf)) jobs.push_back({o.dir / (stem + ".pdf"), [&sheet, p](double*) { return render_pdf(sheet, p, 1); }});
+            if (has(Format::svg)) jobs.push_back({o.dir / (stem + ".svg"), svg(p)});
+            if (has(Format::png)) jobs.push_back({o.dir / (stem + ".png"), png(p)});
+        }
+        return jobs;
+    }
+    const bool many = sheet.pages.size() > 1;
+    const auto page_path = [&](std::size_t p, const char* ext) {
+        return o.dir / (o.basename + (many ? "-p" + std::to_string(p + 1) : "") + ext);
+    };
+    if (has(Format::pdf)) jobs.push_back({o.dir / (o.basename + ".pdf"), [&sheet](double*) { return render_pdf(sheet); }});
+    if (has(Format::svg))
+        for (std::size_t p = 0; p < sheet.pages.size(); ++p) jobs.push_back({page_path(p, ".svg"), svg(p)});
+    if (has(Format::png))
+        for (std::size_t p = 0; p < sheet.pages.size(); ++p) jobs.push_back({page_path(p, ".png"), png(p)});
+    return jobs;
+}
+
 std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks) {
     AtomicFileSet files(options.force);
-    const bool many = sheet.pages.size() > 1;
-    const auto page_path = [&](std::size_t page, const char* ext) {
-        const std::string suffix = many ? "-p" + std::to_string(page + 1) : "";
-        return options.dir / (options.basename + suffix + ext);
-    };
-    std::size_t total = 0, done = 0;
-    for (Format f : options.formats) total += f == Format::pdf ? 1 : sheet.pages.size();
+    const std::vector<Job> jobs = plan(sheet, options);
+    const std::size_t total = jobs.size() + (options.manifest.empty() ? 0 : 1);
+
+    // Workers take jobs in turn; each holds one rendered file at a time.
+    std::mutex mutex;
+    std::atomic<std::size_t> next{0};
+    std::size_t done = 0;
+    double worst_snap = 0;
+    std::exception_ptr failure;
     const auto stage = [&](const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+        std::lock_guard lock(mutex);
         files.add(path, bytes);
         if (hooks.progress) hooks.progress(++done, total, path);
     };
-    double worst_snap = 0;
-    for (Format f : options.formats) {
-        switch (f) {
-        case Format::pdf: stage(options.dir / (options.basename + ".pdf"), render_pdf(sheet)); break;
-        case Format::svg:
-            for (std::size_t p = 0; p < sheet.pages.size(); ++p) stage(page_path(p, ".svg"), render_svg(sheet, p));
-            break;
-        case Format::png:
-            for (std::size_t p = 0; p < sheet.pages.size(); ++p) {
-                PngReport report;
-                stage(page_path(p, ".png"), render_png(sheet, p, options.dpi, &report));
-                worst_snap = std::max(worst_snap, report.worst_size_change);
+    const auto work = [&] {
+        for (std::size_t i; (i = next++) < jobs.size();) {
+            try {
+                double snap = 0;
+                const std::vector<std::uint8_t> bytes = jobs[i].render(&snap);
+                stage(jobs[i].path, bytes);
+                std::lock_guard lock(mutex);
+                worst_snap = std::max(worst_snap, snap);
+            } catch (...) {
+                std::lock_guard lock(mutex);
+                if (!failure) failure = std::current_exception();
+                next = jobs.size();  // stop the others
             }
-            break;
         }
-    }
+    };
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t n = std::min<std::size_t>(options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores, jobs.size());
+    std::vector<std::thread> workers;
+    for (std::size_t t = 1; t < n; ++t) workers.emplace_back(work);
+    work();
+    for (std::thread& t : workers) t.join();
+    if (failure) std::rethrow_exception(failure);
+
+    if (!options.manifest.empty()) stage(options.manifest, [&] {
+        const std::string m = manifest_json(sheet);
+        return std::vector<std::uint8_t>(m.begin(), m.end());
+    }());
     if (worst_snap > 0.005 && hooks.warn) {
         char msg[160];
         std::snprintf(msg, sizeof msg,
@@ -62,7 +119,9 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
                       options.dpi, worst_snap * 100);
         hooks.warn(msg);
     }
-    return files.commit();
+    std::vector<std::filesystem::path> written = files.commit();
+    std::sort(written.begin(), written.end());
+    return written;
 }
 
 }  // namespace

@@ -1,0 +1,21 @@
+# chromatag-bench-gen: chromatag-gen's speed against a plain OpenCV aruco loop,
+# and its peak memory against the number of pages. See README.md here.
+# Included from the top level with add_subdirectory(bench).
+
+# The top level asks only for core, imgproc and imgcodecs; the baseline
+# needs aruco (libopencv-contrib-dev on Debian).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs aruco)
+
+add_executable(chromatag-bench-gen gen_bench.cpp)
+target_compile_features(chromatag-bench-gen PRIVATE cxx_std_20)
+target_include_directories(chromatag-bench-gen SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(chromatag-bench-gen PRIVATE ${OpenCV_LIBS})
+if(DEFINED CHROMATAG_WARNINGS)
+  target_compile_options(chromatag-bench-gen PRIVATE ${CHROMATAG_WARNINGS})
+endif()
+
+# The default generator is the one this build makes (--gen overrides it);
+# the path alone does not make the bench depend on it, hence add_dependencies.
+target_compile_definitions(chromatag-bench-gen PRIVATE
+  CHROMATAG_GEN_PATH="$<TARGET_FILE:chromatag-gen>")
+add_dependencies(chromatag-bench-gen chromatag-gen)
