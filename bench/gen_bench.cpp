@@ -138,9 +138,11 @@ Proc spawn(const std::vector<std::string>& args, const fs::path& out_file, const
     int status = 0;
     rusage ru{};
     bool forwarded = false;
-    while (wait4(pid, &status, 0, &ru) < 0) {
-        if (errno != EINTR) throw Failure("wait4: " + std::string(std::strerror(errno)));
+    for (;;) {
+        // A signal sent to this process alone still stops the child.
         if (g_stop && !forwarded) kill(pid, SIGTERM), forwarded = true;
+        if (wait4(pid, &status, 0, &ru) >= 0) break;
+        if (errno != EINTR) throw Failure("wait4: " + std::string(std::strerror(errno)));
     }
     Proc p;
     p.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

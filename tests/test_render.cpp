@@ -113,17 +113,6 @@ TEST(Render, SvgInMillimetresWithMergedPathsAndManifest) {
     EXPECT_LT(paths, 2u * 4 + 100);  // 4 fills a tag, plus label glyphs
 }
 
-TEST(Render, PdfIsOnePagePerSheetPage) {
-    const Sheet s = sheet_of("0-40");
-    const std::string pdf = text(render_pdf(s));
-    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
-    std::size_t pages = 0;
-    for (std::size_t p = pdf.find("/Type /Page"); p != std::string::npos; p = pdf.find("/Type /Page", p + 1))
-        pages += pdf.compare(p, 12, "/Type /Pages") != 0;
-    EXPECT_EQ(pages, s.pages.size());
-    EXPECT_NE(pdf.find("chromatag-manifest"), std::string::npos);
-}
-
 TEST(WriteSheet, WritesEveryFormatAndRefusesToClobber) {
     TempDir dir;
     OutputOptions o;

@@ -158,8 +158,7 @@ int main(int argc, char** argv) {
         const Profile profile = Profile::load(profile_name);
         GamutOptions gamut;
         gamut.ink_limit = parse_percent(ink_text) / 100;
-        const std::vector<GamutSample> samples = sample_gamut(profile, gamut);
-        const Palette palette = choose_palette(profile, samples);
+        const Palette palette = choose_palette(profile, gamut);
         if (palette.contrast().min() < kMinContrast)
             throw std::invalid_argument("profile " + profile.name() + " cannot print ChromaTags: its best palette reaches a* " +
                                         std::to_string(palette.contrast().a) + ", b* " +
@@ -167,7 +166,7 @@ int main(int argc, char** argv) {
         if (palette_only) {
             ensure_directory(out_dir);
             AtomicFileSet files(force);
-            files.add(std::filesystem::path(out_dir) / (basename + "-palette.png"), render_palette_chart(palette, samples));
+            files.add(std::filesystem::path(out_dir) / (basename + "-palette.png"), render_palette_chart(palette, sample_gamut(profile, gamut)));
             const auto written = files.commit();
             if (json) {
                 auto j = palette_json(palette);

@@ -171,8 +171,13 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
 
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
-    if (!fs::exists(st)) fail("no such file" + missing_hint);
+    if (!fs::exists(st)) {
+        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+            fail("cannot be read (" + ec.message() + ")");
+        fail("no such file" + missing_hint);
+    }
     if (fs::is_directory(st)) fail("is a directory, not an ICC file");
+    if (!fs::is_regular_file(st)) fail("is not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(std::string("cannot be read (") + std::strerror(errno) + ")");
     auto bytes = std::make_shared<std::vector<std::uint8_t>>(std::istreambuf_iterator<char>(in),

@@ -1,7 +1,9 @@
 #include "chromatag/palette.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 
 #include "chromatag/tag.hpp"
@@ -19,27 +21,35 @@ Contrast Palette::contrast() const {
 
 std::vector<GamutSample> sample_gamut_surface(const Profile& profile, int levels) {
     if (levels < 2) throw std::invalid_argument("gamut sampling needs at least 2 levels");
-    const int n = profile.channels();
+    const std::size_t n = static_cast<std::size_t>(profile.channels());
+    const auto step = [&](int i) { return static_cast<double>(i) / (levels - 1); };
     std::vector<GamutSample> samples;
     std::vector<double> device;
-    // Every grid point with at least one channel at 0 or 1.
-    std::vector<int> idx(static_cast<std::size_t>(n), 0);
-    const auto step = [&](int i) { return static_cast<double>(i) / (levels - 1); };
-    for (;;) {
-        bool on_surface = false;
-        for (int v : idx) on_surface |= (v == 0 || v == levels - 1);
-        if (on_surface) {
-            GamutSample s;
-            for (int c = 0; c < n; ++c) {
-                s.device[static_cast<std::size_t>(c)] = step(idx[static_cast<std::size_t>(c)]);
-                device.push_back(s.device[static_cast<std::size_t>(c)]);
+    // Each face of the cube: one channel pinned at 0 or 1, the others free.
+    // A point on several faces is taken on the first only.
+    std::vector<int> idx(n);
+    for (std::size_t pinned = 0; pinned < n; ++pinned)
+        for (int end : {0, levels - 1}) {
+            std::fill(idx.begin(), idx.end(), 0);
+            idx[pinned] = end;
+            for (;;) {
+                bool earlier = false;  // also on a face of a lower channel
+                for (std::size_t c = 0; c < pinned; ++c) earlier |= idx[c] == 0 || idx[c] == levels - 1;
+                if (!earlier) {
+                    GamutSample s;
+                    for (std::size_t c = 0; c < n; ++c) s.device[c] = step(idx[c]);
+                    device.insert(device.end(), s.device.begin(), s.device.begin() + static_cast<std::ptrdiff_t>(n));
+                    samples.push_back(s);
+                }
+                std::size_t c = 0;
+                for (; c < n; ++c) {
+                    if (c == pinned) continue;
+                    if (++idx[c] < levels) break;
+                    idx[c] = 0;
+                }
+                if (c == n) break;
             }
-            samples.push_back(s);
         }
-        int c = 0;
-        while (c < n && ++idx[static_cast<std::size_t>(c)] == levels) idx[static_cast<std::size_t>(c++)] = 0;
-        if (c == n) break;
-    }
     const std::vector<Lab> labs = CameraView(profile).lab(device);
     for (std::size_t i = 0; i < samples.size(); ++i) samples[i].lab = labs[i];
     return samples;
@@ -108,29 +118,95 @@ Palette choose_palette(const Profile& profile, int levels) {
     return choose_palette(profile, sample_gamut_surface(profile, levels));
 }
 
-std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions& options) {
-    if (profile.space() != DeviceSpace::cmyk) return sample_gamut_surface(profile, 256);
-    if (!(options.ink_limit > 0) || options.ink_limit > 4)
-        throw std::invalid_argument("ink limit must be above 0% and at most 400%");
-    constexpr int kCmy = 33, kK = 9;
-    std::vector<GamutSample> samples;
+namespace {
+
+// A device grid: `steps[c]` intervals on channel c; RGB and grey keep only
+// the cube's surface, CMYK the points within the ink limit.
+struct Grid {
+    std::vector<int> steps;
+    bool surface_only;
+    double ink_limit;
+};
+
+void convert(const Profile& profile, std::vector<GamutSample>& samples) {
+    const std::size_t n = static_cast<std::size_t>(profile.channels());
     std::vector<double> device;
-    for (int k = 0; k < kK; ++k)
-        for (int c = 0; c < kCmy; ++c)
-            for (int m = 0; m < kCmy; ++m)
-                for (int y = 0; y < kCmy; ++y) {
-                    const std::array<double, 4> v{c / (kCmy - 1.0), m / (kCmy - 1.0), y / (kCmy - 1.0), k / (kK - 1.0)};
-                    if (v[0] + v[1] + v[2] + v[3] > options.ink_limit + 1e-9) continue;
-                    samples.push_back({v, {}});
-                    device.insert(device.end(), v.begin(), v.end());
-                }
+    device.reserve(samples.size() * n);
+    for (const GamutSample& s : samples) device.insert(device.end(), s.device.begin(), s.device.begin() + static_cast<std::ptrdiff_t>(n));
     const std::vector<Lab> labs = CameraView(profile).lab(device);
     for (std::size_t i = 0; i < samples.size(); ++i) samples[i].lab = labs[i];
+}
+
+// Grid points with every channel c within [lo[c], hi[c]] (in grid steps).
+void enumerate(const Grid& g, const std::vector<int>& lo, const std::vector<int>& hi, std::vector<GamutSample>& out) {
+    const std::size_t n = g.steps.size();
+    std::vector<int> idx(lo);
+    for (;;) {
+        GamutSample s;
+        double ink = 0;
+        bool on_surface = false;
+        for (std::size_t c = 0; c < n; ++c) {
+            s.device[c] = static_cast<double>(idx[c]) / g.steps[c];
+            ink += s.device[c];
+            on_surface |= idx[c] == 0 || idx[c] == g.steps[c];
+        }
+        if ((!g.surface_only || on_surface) && ink <= g.ink_limit + 1e-9) out.push_back(s);
+        std::size_t c = 0;
+        while (c < n && ++idx[c] > hi[c]) idx[c] = lo[c], ++c;
+        if (c == n) break;
+    }
+}
+
+Grid coarse_grid(const Profile& profile, const GamutOptions& options) {
+    if (profile.space() == DeviceSpace::cmyk) {
+        if (!(options.ink_limit > 0) || options.ink_limit > 4)
+            throw std::invalid_argument("ink limit must be above 0% and at most 400%");
+        return {{16, 16, 16, 8}, false, options.ink_limit};
+    }
+    // 51 steps: every fifth 8-bit value, so refinement lands on 8-bit values.
+    return {std::vector<int>(static_cast<std::size_t>(profile.channels()), 51), true, 4.0};
+}
+
+}  // namespace
+
+std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions& options) {
+    const Grid g = coarse_grid(profile, options);
+    std::vector<GamutSample> samples;
+    enumerate(g, std::vector<int>(g.steps.size(), 0), g.steps, samples);
+    convert(profile, samples);
     return samples;
 }
 
 Palette choose_palette(const Profile& profile, const GamutOptions& options) {
-    return choose_palette(profile, sample_gamut(profile, options));
+    // Coarse to fine: the best palette on the coarse grid, then the sweep
+    // again with every finer grid point around each of its four colours
+    // added (8-bit steps for RGB, 1/64 for CMYK), until the palette settles.
+    std::vector<GamutSample> samples = sample_gamut(profile, options);
+    Palette best = choose_palette(profile, samples);
+    const Grid coarse = coarse_grid(profile, options);
+    Grid fine = coarse;
+    for (int& st : fine.steps) st = profile.space() == DeviceSpace::cmyk ? 64 : 255;
+    std::set<std::vector<long>> refined;  // neighbourhoods already added
+    for (int round = 0; round < 8; ++round) {
+        std::vector<GamutSample> extra;
+        for (const Swatch& w : best.swatches) {
+            std::vector<int> lo, hi;
+            std::vector<long> key;
+            for (std::size_t c = 0; c < fine.steps.size(); ++c) {
+                const int centre = static_cast<int>(std::lround(w.device[c] * fine.steps[c]));
+                const int reach = 2 * fine.steps[c] / coarse.steps[c];  // two coarse steps either side
+                lo.push_back(std::max(0, centre - reach));
+                hi.push_back(std::min(fine.steps[c], centre + reach));
+                key.push_back(centre);
+            }
+            if (refined.insert(key).second) enumerate(fine, lo, hi, extra);
+        }
+        if (extra.empty()) break;  // every colour already refined around: settled
+        convert(profile, extra);
+        samples.insert(samples.end(), extra.begin(), extra.end());
+        best = choose_palette(profile, samples);
+    }
+    return best;
 }
 
 Palette seed_palette() {

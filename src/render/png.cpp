@@ -2,6 +2,7 @@
 #include <zlib.h>
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "chromatag/render.hpp"
@@ -49,6 +50,9 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
                    static_cast<png_byte>(std::lround(c[2] * 255))};
     }
     png_set_PLTE(png, info, plte, static_cast<int>(n));
+    // Indices come from the ink table and are always in range; libpng's
+    // per-pixel check of that costs more than compressing the page.
+    png_set_check_for_invalid_index(png, 0);
     const auto ppm = static_cast<png_uint_32>(std::lround(in.dpi / 0.0254));
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
     png_set_iCCP(png, info, in.profile_name, PNG_COMPRESSION_TYPE_BASE, in.icc->data(),
@@ -59,16 +63,19 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
     text.text = in.manifest->data();
     text.itxt_length = in.manifest->size();
     png_set_text(png, info, &text, 1);
-    png_set_filter(png, 0, PNG_FILTER_UP);
+    // No filter: deflate's fastest level finds a row equal to the one above
+    // as a few long matches, cheaper than filtering it to zeros first.
+    png_set_filter(png, 0, PNG_NO_FILTERS);
     png_set_compression_level(png, 1);
-    png_set_compression_strategy(png, Z_RLE);
+    png_set_compression_buffer_size(png, 1 << 20);
     png_write_info(png, info);
-    const int bytes = (img.width + 1) / 2;
+    const int pairs = img.width / 2;
     for (int y = 0; y < img.height; ++y) {
         const std::uint8_t* px = img.index.data() + static_cast<std::size_t>(y) * img.width;
-        for (int i = 0; i < bytes; ++i) {
-            const int hi = px[2 * i], lo = 2 * i + 1 < img.width ? px[2 * i + 1] : 0;
-            in.row[i] = static_cast<png_byte>((hi << 4) | lo);
+        // Most rows repeat the one above: pack only those that differ.
+        if (y == 0 || std::memcmp(px, px - img.width, static_cast<std::size_t>(img.width)) != 0) {
+            for (int i = 0; i < pairs; ++i) in.row[i] = static_cast<png_byte>((px[2 * i] << 4) | px[2 * i + 1]);
+            if (img.width % 2) in.row[pairs] = static_cast<png_byte>(px[img.width - 1] << 4);
         }
         png_write_row(png, in.row);
     }
