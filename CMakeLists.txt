@@ -85,6 +85,11 @@ foreach(tool gen detect)
   target_link_libraries(chromatag-${tool} PRIVATE CLI11::CLI11)
 endforeach()
 
+option(CHROMATAG_BENCH "Build the benchmarks" ON)
+if(CHROMATAG_BENCH)
+  add_subdirectory(bench)
+endif()
+
 if(CHROMATAG_TESTS)
   enable_testing()
   add_subdirectory(tests)
