@@ -40,6 +40,7 @@ configure_file(include/chromatag/version.hpp.in
 # The toolkit: one library, one folder per stage.
 add_library(chromatag
   src/tags/family.cpp
+  src/tags/chroma_family.cpp
   src/tags/spec.cpp
   src/tags/compose.cpp
   src/colour/camera.cpp

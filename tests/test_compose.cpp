@@ -26,8 +26,10 @@ std::vector<std::uint8_t> libapriltag_image(const Family& f, std::uint32_t id, i
 
 void expect_matches_libapriltag(const char* family_name, TagSpec spec) {
     SCOPED_TRACE(std::string(family_name) + " " + to_string(spec));
-    const Family& f = Family::get(family_name);
-    const CellGrid g = compose(f, spec);
+    const ChromaFamily& cf = ChromaFamily::get(family_name);
+    ASSERT_EQ(cf.b_quarter_turns(), 2);
+    const Family& f = cf.a();
+    const CellGrid g = compose(cf, spec);
     int w = 0;
     const auto a = libapriltag_image(f, spec.a, &w);
     const auto b = libapriltag_image(f, spec.b, &w);
@@ -73,7 +75,7 @@ TEST(Compose, ReversedBorderStandard41h12) {
 TEST(Compose, CircleFamily) { expect_matches_libapriltag("tagCircle21h7", {5, 11}); }
 
 TEST(Compose, Tag36h11QuietZoneAndBorderColours) {
-    const CellGrid g = compose(Family::get("tag36h11"), {12, 40});
+    const CellGrid g = compose(ChromaFamily::get("tag36h11"), {12, 40});
     for (int i = 0; i < 10; ++i) {
         // White quiet zone on both codes: high a* and high b*.
         EXPECT_EQ(g.at(i, 0), kBitA | kBitB);
@@ -92,7 +94,7 @@ TEST(Compose, Tag36h11QuietZoneAndBorderColours) {
 
 TEST(Compose, SameCodeIsNotSymmetricUnderHalfTurn) {
     // If it were, the b* rotation check could not tell the axes apart.
-    const CellGrid g = compose(Family::get("tag36h11"), {12, 12});
+    const CellGrid g = compose(ChromaFamily::get("tag36h11"), {12, 12});
     int differ = 0;
     for (std::uint8_t c : g.cells) differ += ((c & kBitA) != 0) != ((c & kBitB) != 0);
     EXPECT_GT(differ, 0);

@@ -15,7 +15,7 @@ const Palette& palette() {
 }  // namespace
 
 TEST(Detect, FindsBothCodesAndTheCorners) {
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const cv::Mat img = draw_grid(compose(f, {12, 40}), palette(), 20, 40);
     Detector det(f);
     DetectStats stats;
@@ -37,7 +37,7 @@ TEST(Detect, FindsBothCodesAndTheCorners) {
 }
 
 TEST(Detect, AnyOrientationOfTheWholeTag) {
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     cv::Mat img = draw_grid(compose(f, {7, 300}), palette(), 16, 32);
     Detector det(f);
     for (int turn = 0; turn < 4; ++turn) {
@@ -52,9 +52,9 @@ TEST(Detect, AnyOrientationOfTheWholeTag) {
 TEST(Detect, BCodeMustBeTurnedHalfWay) {
     // Code B drawn the same way up as code A: a* decodes, the b* rotation
     // check rejects it.
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     CellGrid g = compose(f, {12, 40});
-    const CellGrid b = f.render(40);
+    const CellGrid b = f.b().render(40);
     for (int y = 0; y < g.width; ++y)
         for (int x = 0; x < g.width; ++x)
             g.at(x, y) = static_cast<std::uint8_t>((g.at(x, y) & kBitA) | (b.at(x, y) ? kBitB : 0));
@@ -67,7 +67,7 @@ TEST(Detect, BCodeMustBeTurnedHalfWay) {
 
 TEST(Detect, NoBCodeNoDetection) {
     // Only the a* code: b* flat at the (a-bit, 0) colours.
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     CellGrid g = compose(f, {12, 40});
     for (auto& c : g.cells) c &= kBitA;
     Detector det(f);
@@ -78,8 +78,8 @@ TEST(Detect, NoBCodeNoDetection) {
 }
 
 TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
-    const Family& f = Family::get("tag36h11");
-    const CellGrid code = f.render(99);
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const CellGrid code = f.a().render(99);
     cv::Mat grey(10 * 16 + 64, 10 * 16 + 64, CV_8UC1, cv::Scalar(255));
     for (int y = 0; y < 10; ++y)
         for (int x = 0; x < 10; ++x) grey(cv::Rect(32 + x * 16, 32 + y * 16, 16, 16)).setTo(code.at(x, y) ? 255 : 0);
@@ -97,11 +97,11 @@ TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
 }
 
 TEST(Detect, RejectsFramesItCannotUse) {
-    Detector det(Family::get("tag36h11"));
+    Detector det(ChromaFamily::get("tag36h11"));
     EXPECT_THROW(det.detect(cv::Mat()), std::invalid_argument);
     EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
     EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_32FC3, cv::Scalar(0))), std::invalid_argument);
     DetectorOptions bad;
     bad.threads = 0;
-    EXPECT_THROW(Detector(Family::get("tag36h11"), bad), std::invalid_argument);
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), bad), std::invalid_argument);
 }

@@ -6,7 +6,7 @@ using namespace chromatag;
 
 namespace {
 Sheet make(const char* family, const char* ids, double size_mm, const char* paper = "A4") {
-    const Family& f = Family::get(family);
+    const ChromaFamily& f = ChromaFamily::get(family);
     SheetOptions o;
     o.paper = paper_by_name(paper);
     o.tag_size_mm = size_mm;

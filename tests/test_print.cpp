@@ -30,7 +30,7 @@ const Palette& palette_for(const char* profile) {
 }
 
 Sheet sheet_of(const char* profile, const char* ids, bool per_tag = false, bool landscape = false) {
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     SheetOptions o;
     o.per_tag = per_tag;
     o.landscape = landscape;
@@ -133,7 +133,7 @@ namespace {
 void expect_geometry(const std::filesystem::path& raster, const Sheet& s, double dpi) {
     const cv::Mat img = cv::imread(raster.string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(img.empty()) << raster;
-    Detector det(Family::get("tag36h11"));
+    Detector det(ChromaFamily::get("tag36h11"));
     const auto found = det.detect(img);
     ASSERT_EQ(found.size(), s.pages[0].tags.size()) << raster;
     const double ppm = dpi / kMmPerInch;

@@ -22,7 +22,7 @@ const Palette& palette() {
 }
 
 Sheet sheet_of(const char* ids, double size_mm = 30) {
-    const Family& f = Family::get("tag36h11");
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     SheetOptions o;
     o.tag_size_mm = size_mm;
     return layout_sheet(f, parse_tag_specs(ids, f), palette(), o);

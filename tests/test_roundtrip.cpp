@@ -18,7 +18,7 @@ const Palette& palette() {
 }
 
 Sheet sheet_of(const char* family, const char* ids, double size_mm) {
-    const Family& f = Family::get(family);
+    const ChromaFamily& f = ChromaFamily::get(family);
     SheetOptions o;
     o.tag_size_mm = size_mm;
     return layout_sheet(f, parse_tag_specs(ids, f), palette(), o);
@@ -34,7 +34,7 @@ CheckResult round_trip(const Sheet& sheet, double dpi = 150) {
     CheckResult all{true, {}};
     for (const auto& path : write_sheet(sheet, o)) {
         const PageManifest m = read_png_manifest(path);
-        Detector det(Family::get(m.family));
+        Detector det(ChromaFamily::get(m.family));
         const cv::Mat img = cv::imread(path.string(), cv::IMREAD_COLOR);
         EXPECT_FALSE(img.empty());
         const CheckResult r = check_detections(m.tags, det.detect(img));

@@ -5,7 +5,7 @@
 using namespace chromatag;
 
 namespace {
-const Family& f36() { return Family::get("tag36h11"); }
+const ChromaFamily& f36() { return ChromaFamily::get("tag36h11"); }
 }
 
 TEST(TagSpecs, SingleIdsPutOneCodeOnBothAxes) {
@@ -23,7 +23,7 @@ TEST(TagSpecs, AllIsTheWholeFamily) {
     ASSERT_EQ(specs.size(), 587u);
     EXPECT_EQ(specs.front(), (TagSpec{0, 0}));
     EXPECT_EQ(specs.back(), (TagSpec{586, 586}));
-    EXPECT_EQ(parse_tag_specs("all", Family::get("tag16h5")).size(), 30u);
+    EXPECT_EQ(parse_tag_specs("all", ChromaFamily::get("tag16h5")).size(), 30u);
 }
 
 TEST(TagSpecs, ToStringRoundTrips) {

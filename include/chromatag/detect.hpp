@@ -10,7 +10,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "chromatag/family.hpp"
+#include "chromatag/chroma_family.hpp"
 
 namespace chromatag {
 
@@ -54,7 +54,9 @@ struct DetectStats {
 
 class Detector {
 public:
-    explicit Detector(const Family& family, DetectorOptions options = {});
+    // Chroma mode finds family.a() codes on a* and reads family.b() codes on
+    // b*; april mode finds family.a() codes on grey.
+    explicit Detector(const ChromaFamily& family, DetectorOptions options = {});
     ~Detector();
     Detector(const Detector&) = delete;
     Detector& operator=(const Detector&) = delete;
@@ -62,11 +64,11 @@ public:
     // `frame` is 8-bit BGR (or grey, in april mode).
     std::vector<Detection> detect(const cv::Mat& frame, DetectStats* stats = nullptr);
 
-    const Family& family() const { return family_; }
+    const ChromaFamily& family() const { return family_; }
     const DetectorOptions& options() const { return options_; }
 
 private:
-    const Family& family_;
+    const ChromaFamily& family_;
     DetectorOptions options_;
     struct Impl;
     std::unique_ptr<Impl> impl_;

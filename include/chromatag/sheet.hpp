@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-#include "chromatag/family.hpp"
+#include "chromatag/chroma_family.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
 
@@ -66,7 +66,7 @@ public:
 
 // Packs the tags in a grid, row by row, as many pages as they need, with
 // gaps at least one quiet zone wide. Throws LayoutError when a tag cannot fit.
-Sheet layout_sheet(const Family& family, const std::vector<TagSpec>& specs, const Palette& palette,
+Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options);
 
 }  // namespace chromatag

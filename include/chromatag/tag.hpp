@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "chromatag/family.hpp"
+#include "chromatag/chroma_family.hpp"
 
 namespace chromatag {
 
@@ -29,14 +29,14 @@ public:
 // (each code on both axes) and `all`. Throws SpecError naming the item and
 // the valid range. Duplicates are kept in order: a sheet prints what it is
 // told to print.
-std::vector<TagSpec> parse_tag_specs(std::string_view text, const Family& family);
+std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family);
 
 // Bits of one cell of a composed tag.
 enum CellBits : std::uint8_t { kBitA = 1, kBitB = 2 };
 
 // The tag as a total_width grid of cells, each carrying (a-bit, b-bit):
-// a-bit from code A as libapriltag draws it, b-bit from code B turned
-// 180 degrees. The family's quiet zone is part of the grid.
-CellGrid compose(const Family& family, TagSpec spec);
+// a-bit from code A as libapriltag draws it, b-bit from code B turned as the
+// family says (180 degrees). The family's quiet zone is part of the grid.
+CellGrid compose(const ChromaFamily& family, TagSpec spec);
 
 }  // namespace chromatag

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<Detector> detector;
     try {
-        detector = std::make_unique<Detector>(Family::get(family_name), options);
+        detector = std::make_unique<Detector>(ChromaFamily::get(family_name), options);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;

@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     try {
         std::signal(SIGINT, on_signal);
         std::signal(SIGTERM, on_signal);
-        const Family& family = Family::get(family_name);
+        const ChromaFamily& family = ChromaFamily::get(family_name);
         const Profile profile = Profile::load(profile_name);
         GamutOptions gamut;
         gamut.ink_limit = parse_percent(ink_text) / 100;

@@ -1,5 +1,7 @@
 #include "detect/decode.hpp"
 
+#include "chromatag/chroma_family.hpp"
+
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -47,8 +49,8 @@ Plane fit(const std::vector<cv::Point2d>& at, const std::vector<double>& value) 
 
 // A position of the code's own image turned `r` quarter turns clockwise.
 cv::Point turn(cv::Point p, int w, int r) {
-    for (int i = 0; i < r; ++i) p = {w - 1 - p.y, p.x};
-    return p;
+    const auto [x, y] = turn_cell(p.x, p.y, w, r);
+    return {x, y};
 }
 
 }  // namespace
@@ -65,7 +67,7 @@ cv::Point2d cell_centre(const Family& family, int x, int y) {
 }
 
 std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
-                                            const cv::Matx33d& H, int max_hamming, bool rotated_180) {
+                                            const cv::Matx33d& H, int max_hamming, int quarter_turns) {
     const int w = family.total_width();
     const int off = family.border_offset();
     // Mean of a 3x3 patch in the middle half of each cell: robust to blur
@@ -97,8 +99,9 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat&
     for (int y = 0; y < w; ++y)
         for (int x = 0; x < w; ++x) {
             if (data[static_cast<std::size_t>(y * w + x)]) continue;
-            // A 180-degree turn maps the fixed cells onto fixed cells.
-            const bool is_light = rotated_180 ? fixed.at(w - 1 - x, w - 1 - y) : fixed.at(x, y);
+            // Where the turned code puts this cell (fixed cells map onto fixed cells).
+            const auto [fx, fy] = turn_cell(x, y, w, 4 - quarter_turns);
+            const bool is_light = fixed.at(fx, fy) != 0;
             (is_light ? light_at : dark_at).push_back(cell_centre(family, x, y));
             (is_light ? light : dark).push_back(value[static_cast<std::size_t>(y * w + x)]);
         }

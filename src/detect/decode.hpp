@@ -26,7 +26,8 @@ struct ChannelDecode {
 // fixed border cells, and returns the nearest code over the four rotations,
 // or nothing when no code is within `max_hamming` or the channel shows no
 // contrast between the border's light and dark cells.
+// The family's fixed cells are looked for where `quarter_turns` puts them.
 std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
-                                            const cv::Matx33d& H, int max_hamming, bool rotated_180);
+                                            const cv::Matx33d& H, int max_hamming, int quarter_turns);
 
 }  // namespace chromatag::detect

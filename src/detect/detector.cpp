@@ -21,13 +21,13 @@ struct Detector::Impl {
     }
 };
 
-Detector::Detector(const Family& family, DetectorOptions options)
+Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
     if (options_.max_hamming < 0 || options_.max_hamming > 3)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
     impl_->td = apriltag_detector_create();
-    apriltag_detector_add_family_bits(impl_->td, family.raw(), options_.max_hamming);
+    apriltag_detector_add_family_bits(impl_->td, family.a().raw(), options_.max_hamming);
     impl_->td->nthreads = options_.threads;
     impl_->td->quad_decimate = options_.quad_decimate;
     impl_->td->quad_sigma = options_.quad_sigma;
@@ -47,7 +47,7 @@ cv::Matx33d homography(const apriltag_detection_t* det) {
 }
 
 // Pixels covering the whole cell grid of the tag, quiet zone included.
-cv::Rect grid_bounds(const Family& family, const cv::Matx33d& H, cv::Size frame) {
+cv::Rect grid_bounds(const ChromaFamily& family, const cv::Matx33d& H, cv::Size frame) {
     const double e = static_cast<double>(family.total_width()) / family.width_at_border();
     std::vector<cv::Point2f> pts;
     for (double u : {-e, e})
@@ -91,12 +91,13 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
             const cv::Rect roi = grid_bounds(family_, H, bgr.size());
             std::optional<detect::ChannelDecode> b;
             if (roi.area() > 0)
-                b = detect::decode_channel(family_, detect::b_channel(bgr, roi), roi.tl(), H, options_.max_hamming, true);
+                b = detect::decode_channel(family_.b(), detect::b_channel(bgr, roi), roi.tl(), H, options_.max_hamming,
+                                           family_.b_quarter_turns());
             if (!b) {
                 ++local.rejected_b;
                 continue;
             }
-            if (b->rotation != 2) {
+            if (b->rotation != family_.b_quarter_turns()) {
                 ++local.rejected_rotation;
                 continue;
             }

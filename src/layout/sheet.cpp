@@ -52,7 +52,7 @@ std::string tag_file_stem(const std::string& family, const TagSpec& spec) {
     return family + "-" + std::to_string(spec.a) + (spec.a == spec.b ? "" : "_" + std::to_string(spec.b));
 }
 
-Sheet layout_sheet(const Family& family, const std::vector<TagSpec>& specs, const Palette& palette,
+Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options) {
     if (!(options.tag_size_mm > 0)) throw LayoutError("tag size must be positive");
     if (options.margin_mm < 0) throw LayoutError("margin must not be negative");

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <string>
 
@@ -12,20 +13,26 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 
-[[noreturn]] void fail(std::string_view item, const Family& family, std::string_view why) {
-    throw SpecError("bad id item '" + std::string(item) + "': " + std::string(why) + " (" + family.name() +
-                    " has ids 0-" + std::to_string(family.size() - 1) +
+std::string id_range(const ChromaFamily& family) {
+    const std::uint32_t a = family.a().size(), b = family.b().size();
+    if (a == b) return family.name() + " has ids 0-" + std::to_string(a - 1);
+    return family.name() + " has ids 0-" + std::to_string(a - 1) + " on a* and 0-" + std::to_string(b - 1) + " on b*";
+}
+
+[[noreturn]] void fail(std::string_view item, const ChromaFamily& family, std::string_view why) {
+    throw SpecError("bad id item '" + std::string(item) + "': " + std::string(why) + " (" + id_range(family) +
                     "; items are N, A:B, N-M or all)");
 }
 
-std::uint32_t parse_id(std::string_view text, std::string_view item, const Family& family) {
+// An id valid for the axis whose family has `size` codes.
+std::uint32_t parse_id(std::string_view text, std::string_view item, const ChromaFamily& family, std::uint32_t size) {
     text = trim(text);
     if (text.empty()) fail(item, family, "missing number");
     std::uint64_t value = 0;
     auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec == std::errc::result_out_of_range) fail(item, family, "id out of range");
     if (ec != std::errc() || end != text.data() + text.size()) fail(item, family, "not a whole number");
-    if (value >= family.size()) fail(item, family, "id out of range");
+    if (value >= size) fail(item, family, "id out of range");
     return static_cast<std::uint32_t>(value);
 }
 
@@ -35,7 +42,9 @@ std::string to_string(const TagSpec& spec) {
     return spec.a == spec.b ? std::to_string(spec.a) : std::to_string(spec.a) + ":" + std::to_string(spec.b);
 }
 
-std::vector<TagSpec> parse_tag_specs(std::string_view text, const Family& family) {
+std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family) {
+    // An id alone goes on both axes, so it must be valid on both.
+    const std::uint32_t both = std::min(family.a().size(), family.b().size());
     std::vector<TagSpec> specs;
     if (trim(text).empty()) throw SpecError("empty id list (items are N, A:B, N-M or all)");
     std::size_t start = 0;
@@ -46,17 +55,17 @@ std::vector<TagSpec> parse_tag_specs(std::string_view text, const Family& family
         start = comma + 1;
         if (item.empty()) fail(item, family, "empty item");
         if (item == "all") {
-            for (std::uint32_t id = 0; id < family.size(); ++id) specs.push_back({id, id});
+            for (std::uint32_t id = 0; id < both; ++id) specs.push_back({id, id});
         } else if (auto colon = item.find(':'); colon != std::string_view::npos) {
-            specs.push_back({parse_id(item.substr(0, colon), item, family),
-                             parse_id(item.substr(colon + 1), item, family)});
+            specs.push_back({parse_id(item.substr(0, colon), item, family, family.a().size()),
+                             parse_id(item.substr(colon + 1), item, family, family.b().size())});
         } else if (auto dash = item.find('-'); dash != std::string_view::npos) {
-            std::uint32_t lo = parse_id(item.substr(0, dash), item, family);
-            std::uint32_t hi = parse_id(item.substr(dash + 1), item, family);
+            std::uint32_t lo = parse_id(item.substr(0, dash), item, family, both);
+            std::uint32_t hi = parse_id(item.substr(dash + 1), item, family, both);
             if (hi < lo) fail(item, family, "range runs backwards");
             for (std::uint32_t id = lo; id <= hi; ++id) specs.push_back({id, id});
         } else {
-            std::uint32_t id = parse_id(item, item, family);
+            std::uint32_t id = parse_id(item, item, family, both);
             specs.push_back({id, id});
         }
         if (comma == text.size()) break;

@@ -1,0 +1,127 @@
+#include "chromatag/chroma_family.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#ifndef CHROMATAG_FAMILIES_DIR
+#define CHROMATAG_FAMILIES_DIR "families"
+#endif
+
+namespace chromatag {
+namespace {
+
+std::filesystem::path families_dir() {
+    const char* env = std::getenv("CHROMATAG_FAMILIES");
+    return env && *env ? env : CHROMATAG_FAMILIES_DIR;
+}
+
+// Cells libapriltag draws the same in every code: not a data bit.
+std::vector<bool> fixed_cells(const Family& f) {
+    const int w = f.total_width(), off = f.border_offset();
+    std::vector<bool> fixed(static_cast<std::size_t>(w * w), true);
+    for (int i = 0; i < f.bits(); ++i) fixed[static_cast<std::size_t>((f.bit_y(i) + off) * w + f.bit_x(i) + off)] = false;
+    return fixed;
+}
+
+// Rings from the outside in that are white and free of data bits.
+int white_rings(const Family& f) {
+    const int w = f.total_width();
+    const std::vector<bool> fixed = fixed_cells(f);
+    const CellGrid img = f.render(0);
+    int rings = 0;
+    for (; rings < w / 2; ++rings) {
+        bool white = true;
+        for (int i = rings; i < w - rings; ++i)
+            for (auto [x, y] : {std::pair{i, rings}, {i, w - 1 - rings}, {rings, i}, {w - 1 - rings, i}})
+                white = white && fixed[static_cast<std::size_t>(y * w + x)] && img.at(x, y);
+        if (!white) break;
+    }
+    return rings;
+}
+
+}  // namespace
+
+ChromaFamily ChromaFamily::load(const std::filesystem::path& file) {
+    const std::string where = file.string();
+    std::ifstream in(file);
+    if (!in) throw std::invalid_argument(where + ": cannot read family definition");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument(where + ": not valid JSON (" + e.what() + ")");
+    }
+    ChromaFamily f;
+    try {
+        f.name_ = j.at("name").get<std::string>();
+        f.description_ = j.value("description", "");
+        f.a_ = &Family::get(j.at("a_family").get<std::string>());
+        f.b_ = &Family::get(j.at("b_family").get<std::string>());
+        const int degrees = j.at("b_rotation_deg").get<int>();
+        if (degrees != 90 && degrees != 180 && degrees != 270)
+            throw std::invalid_argument("b_rotation_deg must be 90, 180 or 270 (a turn is what tells the axes apart)");
+        f.b_turns_ = degrees / 90;
+        f.quiet_zone_ = j.at("quiet_zone_cells").get<int>();
+    } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+    }
+    if (f.name_ != file.stem().string())
+        throw std::invalid_argument(where + ": name '" + f.name_ + "' differs from the file name");
+    // The two codes share one grid: same size, border and fixed cells.
+    const Family &a = *f.a_, &b = *f.b_;
+    if (a.total_width() != b.total_width() || a.width_at_border() != b.width_at_border() ||
+        a.reversed_border() != b.reversed_border() || fixed_cells(a) != fixed_cells(b))
+        throw std::invalid_argument(where + ": " + a.name() + " and " + b.name() + " do not share one cell layout");
+    const CellGrid ra = a.render(0), rb = b.render(0);
+    const std::vector<bool> fixed = fixed_cells(a);
+    const int w = a.total_width();
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            const auto [tx, ty] = turn_cell(x, y, w, f.b_turns_);
+            // Border cells must stay border cells of the same shade when B turns.
+            if (fixed[static_cast<std::size_t>(y * w + x)] &&
+                (!fixed[static_cast<std::size_t>(ty * w + tx)] || ra.at(x, y) != rb.at(tx, ty)))
+                throw std::invalid_argument(where + ": turning " + b.name() + " by " + std::to_string(f.b_turns_ * 90) +
+                                            " degrees does not keep its border on " + a.name() + "'s");
+        }
+    const int rings = std::min(white_rings(a), white_rings(b));
+    if (f.quiet_zone_ != rings)
+        throw std::invalid_argument(where + ": quiet_zone_cells is " + std::to_string(f.quiet_zone_) + " but libapriltag draws " +
+                                    std::to_string(rings) + " white ring(s) around these codes");
+    return f;
+}
+
+std::vector<std::string> ChromaFamily::names() {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(families_dir(), ec))
+        if (e.path().extension() == ".json") out.push_back(e.path().stem().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+const ChromaFamily& ChromaFamily::get(std::string_view name) {
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<ChromaFamily>, std::less<>> loaded;
+    std::lock_guard lock(mutex);
+    if (auto it = loaded.find(name); it != loaded.end()) return *it->second;
+    const bool plain = !name.empty() && name.find('/') == std::string_view::npos && name.find('.') == std::string_view::npos;
+    const std::filesystem::path file = families_dir() / (std::string(name) + ".json");
+    if (!plain || !std::filesystem::exists(file)) {
+        std::string known;
+        for (const std::string& n : names()) known += (known.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + known + "; definitions in " +
+                                    families_dir().string() + ")");
+    }
+    auto f = std::make_unique<ChromaFamily>(load(file));
+    return *loaded.emplace(std::string(name), std::move(f)).first->second;
+}
+
+}  // namespace chromatag
