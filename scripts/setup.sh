@@ -17,9 +17,10 @@ case "$mode" in run|test|build) ;; *) echo "usage: $0 [run|test|build]" >&2; exi
 # Every package the project needs, by Debian name (docs/dependencies.md says why).
 packages=(
   build-essential cmake ninja-build pkg-config
-  libapriltag-dev libopencv-dev liblcms2-dev libcairo2-dev libpng-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev
-  fonts-dejavu-core python3
+  libapriltag-dev libopencv-dev libopencv-contrib-dev liblcms2-dev libcairo2-dev
+  libpng-dev zlib1g-dev libqpdf-dev libcli11-dev nlohmann-json3-dev libgtest-dev
+  fonts-dejavu-core libgs-common icc-profiles-free
+  ghostscript poppler-utils qpdf librsvg2-bin python3
 )
 
 missing=()

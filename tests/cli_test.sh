@@ -163,12 +163,59 @@ bad_case "--size 3furlongs"   2 "furlongs"                   --size 3furlongs
 bad_case "--size abc"         2 "abc"                        --size abc
 bad_case "--size 40cm"        2 "40 ?cm|400 ?mm"             --size 40cm
 check "gen --size 40cm: message says the tag does not fit" stderr_has "fit|too (large|big)"
+bad_case "--size 0.3mm"       2 "two dots"                   --size 0.3mm
+bad_case "--paper A7"         2 "A7"                         --paper A7
+bad_case "--orientation up"   2 "up"                         --orientation up
+bad_case "--profile nope"     2 "nope"                       --profile nope
+bad_case "--profile missing"  2 "$TMP/none.icc"              --profile "$TMP/none.icc"
+printf 'not a profile at all, but long enough to pass a size test...............\n%.0s' $(seq 4) >"$TMP/text.icc"
+bad_case "--profile text.icc" 2 "not an ICC profile"         --profile "$TMP/text.icc"
+bad_case "--profile gray"     2 "cannot print ChromaTags"    --profile gray
+bad_case "--ink-limit 0%"     2 "0%"                         --profile swop --ink-limit 0%
+bad_case "--ink-limit 500%"   2 "500%"                       --profile swop --ink-limit 500%
+bad_case "--ink-limit lots"   2 "lots"                       --profile swop --ink-limit lots
+bad_case "--name a/b"         2 "a/b"                        --name a/b
+bad_case "--ids 12,12 --per-tag" 4 "tag36h11-12"             --ids 12,12 --per-tag
 
 # Unwritable output folder.
 run "$GEN" --dpi "$DPI" --out /proc/chromatag-test
 check "gen --out /proc/chromatag-test: exit code 4" rc_is 4
 check "gen --out /proc/chromatag-test: stderr names the folder" stderr_has_fixed "/proc/chromatag-test"
 check "gen --out /proc/chromatag-test: writes no file" absent_or_empty /proc/chromatag-test
+
+# --- print options -----------------------------------------------------------------
+PT="$TMP/pertag"
+run "$GEN" --dpi "$DPI" --out "$PT" --ids 12,5:9 --per-tag --profile swop --manifest "$TMP/manifest.json"
+check "gen --per-tag exits 0" rc_is 0
+check "gen --per-tag writes one file of each format per tag, named by family and ids" \
+    exactly_files "$PT" tag36h11-12.pdf tag36h11-12.svg tag36h11-12.png tag36h11-5_9.pdf tag36h11-5_9.svg tag36h11-5_9.png
+check "gen --manifest writes JSON naming both tags and the profile" python3 -c '
+import json, sys
+m = json.load(open(sys.argv[1]))
+tags = sorted((t["a"], t["b"]) for p in m["pages"] for t in p["tags"])
+sys.exit(0 if tags == [(5, 9), (12, 12)] and m["profile"]["name"] == "swop" else 1)
+' "$TMP/manifest.json"
+
+run "$GEN" --palette --profile swop --out "$TMP/pal" --json
+check "gen --palette --json exits 0" rc_is 0
+check "gen --palette --json reports four swatches with CMYK values and the chart" python3 -c '
+import json, os, sys
+r = json.load(sys.stdin)
+ok = len(r["swatches"]) == 4 and all(len(s["device"]) == 4 and "gamut_distance" in s for s in r["swatches"])
+sys.exit(0 if ok and min(r["contrast_a"], r["contrast_b"]) > 72.9 and os.path.getsize(r["chart"]) > 1000 else 1)
+' <"$TMP/stdout"
+
+# An interrupted run leaves nothing behind, not even temporary files.
+INT="$TMP/interrupted"
+"$GEN" --ids all --dpi 600 --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
+pid=$!
+sleep 0.4
+kill -INT "$pid" 2>/dev/null
+wait "$pid"
+RC=$?
+LAST_CMD="chromatag-gen --ids all, interrupted"
+check "gen interrupted: exits non-zero" rc_nonzero
+check "gen interrupted: leaves no file" absent_or_empty "$INT"
 
 # --- chromatag-detect on the generated sheet ---------------------------------------
 SHEET="$OUT1/sheet.png"

@@ -19,15 +19,7 @@ namespace {
 // `levels` a channel, every pair of integer a* thresholds, and for each the
 // widest b* gap the colours on either side allow. Returns the best
 // min(a*, b*) contrast (a lower bound of the optimum, within 2 units).
-double exhaustive_best(int levels) {
-    const Profile srgb = Profile::srgb();
-    std::vector<double> device;
-    for (int r = 0; r < levels; ++r)
-        for (int g = 0; g < levels; ++g)
-            for (int b = 0; b < levels; ++b)
-                for (int c : {r, g, b}) device.push_back(static_cast<double>(c) / (levels - 1));
-    const std::vector<Lab> labs = CameraView(srgb).lab(device);
-
+double exhaustive_best(const std::vector<Lab>& labs) {
     constexpr int kLo = -160, kHi = 160, kN = kHi - kLo + 1;
     const double inf = std::numeric_limits<double>::infinity();
     // Per integer t: extremes of b* over colours with a* >= t (hi) and a* <= t (lo).
@@ -47,6 +39,29 @@ double exhaustive_best(int levels) {
             best = std::max(best, std::min(static_cast<double>(hi - lo), b_gap));
         }
     return best;
+}
+
+double exhaustive_best(int levels) {
+    std::vector<double> device;
+    for (int r = 0; r < levels; ++r)
+        for (int g = 0; g < levels; ++g)
+            for (int b = 0; b < levels; ++b)
+                for (int c : {r, g, b}) device.push_back(static_cast<double>(c) / (levels - 1));
+    return exhaustive_best(CameraView(Profile::srgb()).lab(device));
+}
+
+// Every CMYK colour of a grid (26 levels of C, M and Y, 6 of K) within the
+// ink limit, as planning measured it.
+double exhaustive_best_cmyk(const Profile& press, double ink_limit) {
+    std::vector<double> device;
+    for (int k = 0; k < 6; ++k)
+        for (int c = 0; c < 26; ++c)
+            for (int m = 0; m < 26; ++m)
+                for (int y = 0; y < 26; ++y) {
+                    const double v[4] = {c / 25.0, m / 25.0, y / 25.0, k / 5.0};
+                    if (v[0] + v[1] + v[2] + v[3] <= ink_limit + 1e-9) device.insert(device.end(), v, v + 4);
+                }
+    return exhaustive_best(CameraView(press).lab(device));
 }
 
 Contrast opencv_contrast(const Palette& p) {
@@ -120,4 +135,36 @@ TEST(Palette, ExactSweepBeatsEveryRandomQuadruple) {
         for (auto& l : labs) l = samples[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(samples.size())))].lab;
         EXPECT_LE(contrast_of(labs).min(), chosen + 1e-9);
     }
+}
+
+TEST(Palette, SwopPaletteNearItsExhaustiveBestAndWellAboveTheSeed) {
+    const Profile swop = Profile::load("swop");
+    const double best = exhaustive_best_cmyk(swop, 3.0);
+    const Palette p = choose_palette(swop);
+    const Contrast c = p.contrast();
+    std::printf("swop: exhaustive best %.1f; chosen a* %.1f, b* %.1f\n", best, c.a, c.b);
+    EXPECT_GT(best, 75);  // planning measured about 79
+    EXPECT_GE(c.min(), 0.97 * best);
+    EXPECT_GE(c.min(), 1.4 * 52.1);  // the seed palette printed through SWOP
+    for (const Swatch& s : p.swatches) {
+        ASSERT_EQ(s.device.size(), 4u);
+        EXPECT_LE(s.device[0] + s.device[1] + s.device[2] + s.device[3], 3.0 + 1e-9);
+    }
+}
+
+TEST(Palette, InkLimitIsRespected) {
+    const Profile swop = Profile::load("swop");
+    GamutOptions tight;
+    tight.ink_limit = 1.6;
+    const Palette p = choose_palette(swop, tight);
+    for (const Swatch& s : p.swatches) EXPECT_LE(s.device[0] + s.device[1] + s.device[2] + s.device[3], 1.6 + 1e-9);
+    EXPECT_LT(p.contrast().min(), choose_palette(swop).contrast().min() + 1e-9);
+    tight.ink_limit = 0;
+    EXPECT_THROW(choose_palette(swop, tight), std::invalid_argument);
+}
+
+TEST(Palette, CoarseToFineMatchesTheFullSurfaceSweep) {
+    const Profile srgb = Profile::srgb();
+    const double full = choose_palette(srgb, 256).contrast().min();  // every 8-bit colour of the surface
+    EXPECT_NEAR(choose_palette(srgb).contrast().min(), full, 0.05);
 }

@@ -159,10 +159,14 @@ int main(int argc, char** argv) {
         GamutOptions gamut;
         gamut.ink_limit = parse_percent(ink_text) / 100;
         const Palette palette = choose_palette(profile, gamut);
-        if (palette.contrast().min() < kMinContrast)
-            throw std::invalid_argument("profile " + profile.name() + " cannot print ChromaTags: its best palette reaches a* " +
-                                        std::to_string(palette.contrast().a) + ", b* " +
-                                        std::to_string(palette.contrast().b) + " (needs colour on both axes)");
+        if (palette.contrast().min() < kMinContrast) {
+            char msg[256];
+            std::snprintf(msg, sizeof msg,
+                          "profile %s cannot print ChromaTags: its best palette reaches a* %.1f, b* %.1f "
+                          "(at least %.0f on both axes is needed)",
+                          profile.name().c_str(), palette.contrast().a, palette.contrast().b, kMinContrast);
+            throw std::invalid_argument(msg);
+        }
         if (palette_only) {
             ensure_directory(out_dir);
             AtomicFileSet files(force);

@@ -164,7 +164,8 @@ Grid coarse_grid(const Profile& profile, const GamutOptions& options) {
         return {{16, 16, 16, 8}, false, options.ink_limit};
     }
     // 51 steps: every fifth 8-bit value, so refinement lands on 8-bit values.
-    return {std::vector<int>(static_cast<std::size_t>(profile.channels()), 51), true, 4.0};
+    // A grey device's "surface" would be black and white alone: take it all.
+    return {std::vector<int>(static_cast<std::size_t>(profile.channels()), 51), profile.channels() > 1, 4.0};
 }
 
 }  // namespace
