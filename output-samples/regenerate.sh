@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
-# Regenerates the example sheet (IDs 12 and 40 at 3 cm on A4) in the three
-# formats, from a build made by scripts/setup.sh. Output is deterministic:
-# running this on an unchanged tree leaves git with nothing to commit.
+# Regenerates the samples from a build made by scripts/setup.sh: the example
+# sheet (IDs 12 and 40 at 3 cm on A4) for a screen (sRGB) and for a SWOP
+# press (CMYK PDF), and the palette chart of each profile. Output is
+# deterministic: on an unchanged tree git sees nothing to commit afterwards.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/chromatag-gen ] || bash scripts/setup.sh build
-build/chromatag-gen --ids 12,40 --size 3cm --out output-samples --name example-12-40 --force
-build/chromatag-gen --palette > output-samples/palette.txt
+gen=build/chromatag-gen
+$gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40
+$gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40-swop --profile swop --format pdf,png
+for profile in srgb swop; do
+  $gen -q --force --palette --profile $profile --out docs/images --name $profile > output-samples/palette-$profile.txt
+done
