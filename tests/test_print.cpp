@@ -175,6 +175,20 @@ TEST(PrintSvg, LibrsvgRendersTheGeometry) {
     expect_geometry(dir / "s.png", s, 200);
 }
 
+TEST(PrintSvg, ABrowserRendersTheSameGeometry) {
+    // Headless Chromium at two device pixels a CSS pixel: 192 dpi.
+    TempDir dir;
+    const Sheet s = sheet_of("srgb", "12,40");
+    save(dir / "s.svg", render_svg(s, 0));
+    const std::string cmd =
+        "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
+        "--disable-component-update --disable-sync --hide-scrollbars --user-data-dir=" + (dir / "profile").string() +
+        " --force-device-scale-factor=2 --window-size=794,1123 --screenshot=" + (dir / "shot.png").string() +
+        " file://" + (dir / "s.svg").string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    expect_geometry(dir / "shot.png", s, 192);
+}
+
 TEST(PrintPng, CarriesTheDeviceValuesOrTheProof) {
     TempDir dir;
     for (const char* name : {"adobergb", "swop"}) {
