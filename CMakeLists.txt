@@ -22,6 +22,7 @@ pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(QPDF REQUIRED IMPORTED_TARGET libqpdf)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 
 set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -61,6 +62,9 @@ add_library(chromatag
   src/detect/detector.cpp
   src/verify/check.cpp
   src/verify/read.cpp
+  src/verify/open.cpp
+  src/verify/verify.cpp
+  src/verify/simulate.cpp
   src/io/atomic.cpp
 )
 target_include_directories(chromatag
@@ -74,11 +78,11 @@ target_compile_definitions(chromatag PRIVATE
 target_link_libraries(chromatag
   PUBLIC  ${OpenCV_LIBS}
   PRIVATE apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
-          PkgConfig::QPDF PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
+          PkgConfig::QPDF PkgConfig::RSVG PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(chromatag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Command-line programs: thin layers over the library.
-foreach(tool gen detect)
+foreach(tool gen detect verify)
   add_executable(chromatag-${tool} src/cli/${tool}.cpp src/cli/common.cpp)
   target_include_directories(chromatag-${tool} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(chromatag-${tool} PRIVATE ${CHROMATAG_WARNINGS})

@@ -18,7 +18,7 @@ case "$mode" in run|test|build) ;; *) echo "usage: $0 [run|test|build]" >&2; exi
 packages=(
   build-essential cmake ninja-build pkg-config
   libapriltag-dev libopencv-dev libopencv-contrib-dev liblcms2-dev libcairo2-dev
-  libpng-dev zlib1g-dev libqpdf-dev libcli11-dev nlohmann-json3-dev libgtest-dev
+  libpng-dev zlib1g-dev libqpdf-dev librsvg2-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   fonts-dejavu-core libgs-common icc-profiles-free
   ghostscript poppler-utils qpdf librsvg2-bin chromium python3
 )

@@ -79,8 +79,10 @@ TEST(Render, PngCellsAreWholePixelsAtTheirPlace) {
     const auto bytes = render_png(s, 0, 254);  // 10 px a mm; a 3.75 mm cell is 37.5 -> 38 px
     const cv::Mat img = cv::imdecode(bytes, cv::IMREAD_COLOR);
     const PlacedTag& t = s.pages[0].tags[0];
-    const int x0 = static_cast<int>(std::lround(t.x_mm * 10)), y0 = static_cast<int>(std::lround(t.y_mm * 10));
     const int cell = 38;
+    // The grid stays centred where the layout put it, on whole pixels.
+    const int x0 = static_cast<int>(std::lround(t.centre_x_mm() * 10 - cell * 5));
+    const int y0 = static_cast<int>(std::lround(t.centre_y_mm() * 10 - cell * 5));
     // Every pixel of every cell has its swatch's colour: crisp, no blending.
     for (int cy = 0; cy < 10; ++cy)
         for (int cx = 0; cx < 10; ++cx) {

@@ -65,6 +65,10 @@ private:
     std::shared_ptr<const std::vector<std::uint8_t>> file_bytes_;  // set for files
 };
 
+// Little CMS's MD5 profile ID of serialised ICC bytes (what Profile::md5()
+// gives for the same profile). Throws std::runtime_error if they are not ICC.
+std::string icc_md5(std::span<const std::uint8_t> bytes);
+
 // Device values (0..1 a channel, profile.channels() each) to the Lab an sRGB
 // camera records: device -> sRGB (relative colorimetric, clipped to what the
 // camera can represent) -> XYZ -> Lab(D65). CMYK values are ink amounts

@@ -1,6 +1,7 @@
 #pragma once
 // A family is libapriltag's own data: its codes and its cell layout.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,15 +47,22 @@ public:
 
     apriltag_family* raw() const { return raw_; }
 
+    // A private copy of libapriltag's family struct for one detector:
+    // libapriltag keeps its decode table inside the struct and frees it when
+    // a detector is destroyed, so detectors must not share one.
+    using Instance = std::unique_ptr<apriltag_family, void (*)(apriltag_family*)>;
+    Instance instance() const { return {create_(), destroy_}; }
+
     Family(const Family&) = delete;
     Family& operator=(const Family&) = delete;
     ~Family();
 
 private:
-    Family(std::string name, apriltag_family* raw, void (*destroy)(apriltag_family*));
+    Family(std::string name, apriltag_family* (*create)(), void (*destroy)(apriltag_family*));
     std::string name_;
-    apriltag_family* raw_;
+    apriltag_family* (*create_)();
     void (*destroy_)(apriltag_family*);
+    apriltag_family* raw_;
 };
 
 }  // namespace chromatag

@@ -64,4 +64,8 @@ Palette choose_palette(const Profile& profile, const GamutOptions& options = {})
 // The paper's hard-coded sRGB colours, for comparison.
 Palette seed_palette();
 
+// Black and white by the a-bit alone: a plain AprilTag of code A, for
+// comparing the two systems on the same device (black is K alone on CMYK).
+Palette black_and_white_palette(const Profile& profile);
+
 }  // namespace chromatag

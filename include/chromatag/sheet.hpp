@@ -26,6 +26,7 @@ struct SheetOptions {
     double tag_size_mm = 30;  // edge where the black and white borders meet
     double margin_mm = 10;
     bool per_tag = false;  // one page per tag, sized to the tag (one file each)
+    bool april = false;    // black-and-white AprilTags of code A (with a black-and-white palette)
 };
 
 struct PlacedTag {
@@ -53,6 +54,7 @@ struct Sheet {
     double margin_mm = 0;
     double footer_mm = 0;  // band above the bottom margin: scale bar, palette patches, notes
     bool per_tag = false;
+    bool april = false;  // a black-and-white AprilTag sheet
     std::vector<Page> pages;
 };
 

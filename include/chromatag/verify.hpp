@@ -1,23 +1,86 @@
 #pragma once
-// Checking what was found against what a file says it carries.
+// Verification: what a generator output file says it carries (its
+// manifest), the file rendered as a viewer or print RIP would, and checks of
+// the tags found in it against the manifest.
+#include <array>
 #include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
+#include "chromatag/colour.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/tag.hpp"
 
 namespace chromatag {
 
-// What one page of an output file says it carries (its manifest).
+// An input that could not be read: missing, truncated, corrupt, not a
+// generator output. The message starts with the file.
+class ReadError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ManifestTag {
+    TagSpec spec;
+    double centre_x_mm = 0, centre_y_mm = 0, size_mm = 0;
+};
+
+struct Manifest {
+    std::string family;
+    std::string mode = "chroma";  // or "april": black-and-white AprilTags
+    double tag_size_mm = 0;
+    double paper_width_mm = 0, paper_height_mm = 0;
+    std::string profile_name, profile_md5, profile_space;
+    std::array<Lab, 4> palette{};  // Lab targets, by cell bits
+    std::vector<std::vector<ManifestTag>> pages;
+};
+
+// Parses a manifest as the writers emit it; throws ReadError prefixed `where`.
+Manifest parse_manifest(const std::string& json, const std::string& where);
+
+enum class FileKind { pdf, svg, png };
+const char* to_string(FileKind kind);
+
+// A generator output opened for checking: its manifest, and its pages
+// rendered to 8-bit BGR sRGB at `dpi` — PDF by Ghostscript with DeviceCMYK
+// read through the file's OutputIntent profile (relative colorimetric, as
+// the palette was predicted), SVG by librsvg, PNG through its embedded
+// profile and resampled to `dpi`.
+class OutputFile {
+public:
+    // Throws ReadError naming the file and the problem.
+    static std::unique_ptr<OutputFile> open(const std::filesystem::path& path, double dpi);
+    virtual ~OutputFile() = default;
+
+    const std::filesystem::path& path() const { return path_; }
+    FileKind kind() const { return kind_; }
+    const Manifest& manifest() const { return manifest_; }
+    double dpi() const { return dpi_; }
+    std::size_t pages() const { return manifest_.pages.size(); }
+    // MD5 of the profile the file embeds (PDF OutputIntent, PNG iCCP); empty for SVG.
+    const std::string& embedded_profile_md5() const { return embedded_md5_; }
+    // Page i rendered; throws ReadError.
+    virtual cv::Mat page(std::size_t i) const = 0;
+
+protected:
+    std::filesystem::path path_;
+    FileKind kind_ = FileKind::png;
+    Manifest manifest_;
+    double dpi_ = 0;
+    std::string embedded_md5_;
+};
+
+// Reads the manifest a PNG written by render_png carries. Throws ReadError.
 struct PageManifest {
     std::string family;
     double tag_size_mm = 0;
     std::vector<TagSpec> tags;
 };
-
-// Reads the manifest a PNG written by render_png carries. Throws
-// std::runtime_error naming the file when it has none or it is unreadable.
 PageManifest read_png_manifest(const std::filesystem::path& png);
 
 struct CheckResult {
@@ -25,11 +88,56 @@ struct CheckResult {
     std::vector<std::string> problems;  // one line each, empty when ok
 };
 
-// Every expected tag found exactly once with its id pair (b* 180 degrees
-// from a*, which the detector enforces), nothing else found, and no cell
-// misread: a file straight from the generator decodes with hamming
-// distance at most `max_hamming` (0 by default) on both channels.
+// Ids only: every expected tag found exactly once with its id pair (b* as
+// the family turns it, which the detector enforces), nothing else found,
+// and no cell misread (hamming at most `max_hamming` on both channels).
 CheckResult check_detections(const std::vector<TagSpec>& expected, const std::vector<Detection>& found,
                              int max_hamming = 0);
+
+struct VerifyOptions {
+    double dpi = 150;
+    int max_hamming = 0;               // a file straight from the generator has no misread cell
+    double centre_tolerance_mm = 0.2;
+    double size_tolerance_mm = 0.1;    // or one pixel, whichever is larger
+    double palette_tolerance = 8;      // Lab units between the measured cells and the manifest's targets
+    std::vector<std::string> simulate;  // preset names (simulate.hpp)
+    std::uint64_t seed = 1;
+    int threads = 0;                   // 0: one a core
+    std::filesystem::path annotate;    // write each page with its detections drawn here
+};
+
+struct SimulationResult {
+    std::string preset, capture;
+    bool decoded = false;
+};
+
+struct TagResult {
+    std::size_t page = 0;
+    ManifestTag expected;
+    int found = 0;                       // detections with these ids near its place
+    double centre_error_mm = -1;         // -1: not found
+    double size_error_mm = -1;
+    int hamming_a = -1, hamming_b = -1;
+    double margin_a = 0, margin_b = 0;
+    std::vector<SimulationResult> simulations;
+    std::vector<std::string> problems;
+    bool ok() const { return problems.empty(); }
+};
+
+struct FileResult {
+    std::filesystem::path path;
+    FileKind kind = FileKind::png;
+    std::string read_error;              // set when the file could not be read
+    std::vector<std::string> problems;   // file-level: profile, palette, page size, strangers
+    std::vector<TagResult> tags;
+    std::array<double, 4> palette_delta_e{-1, -1, -1, -1};
+    double seconds = 0;
+    bool readable() const { return read_error.empty(); }
+    bool ok() const;
+};
+
+// Opens, renders, detects and checks one file. Never throws for a bad file:
+// a read failure is reported in the result.
+FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
 
 }  // namespace chromatag

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
                "  chromatag-gen --profile swop --ink-limit 280%   colours a SWOP press can print, CMYK PDF\n"
                "  chromatag-gen --ids all --per-tag --format png  one PNG per tag of tag36h11\n"
                "  chromatag-gen --palette --profile swop         the four colours, their contrasts and a chart\n"
+               "  chromatag-gen --mode april --ids 12,40         the same as black-and-white AprilTags, to compare\n"
                "\nThe size is the edge where the black and white borders meet (the size pose\n"
                "estimation wants); the quiet zone is drawn outside it.");
     std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
@@ -106,6 +107,7 @@ int main(int argc, char** argv) {
     std::string orientation = "portrait", manifest_path;
     int threads = 0;
     bool per_tag = false;
+    std::string mode = "chroma";
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     bool force = false, json = false, palette_only = false, quiet = false;
@@ -121,6 +123,9 @@ int main(int argc, char** argv) {
     app.add_option("--profile", profile_name, "Output device: a preset in profiles/ (srgb, swop, ...) or an ICC file")
         ->capture_default_str();
     app.add_option("--ink-limit", ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
+    app.add_option("--mode", mode, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
+        ->check(CLI::IsMember({"chroma", "april"}))
+        ->capture_default_str();
     app.add_flag("--per-tag", per_tag, "One file per tag, named by family and ids, instead of sheets");
     app.add_option("--manifest", manifest_path, "Also write the manifest (what the files carry) to this JSON file");
     app.add_option("--threads", threads, "Rendering threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
@@ -158,8 +163,9 @@ int main(int argc, char** argv) {
         const Profile profile = Profile::load(profile_name);
         GamutOptions gamut;
         gamut.ink_limit = parse_percent(ink_text) / 100;
-        const Palette palette = choose_palette(profile, gamut);
-        if (palette.contrast().min() < kMinContrast) {
+        const bool april = mode == "april";
+        const Palette palette = april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
+        if (!april && palette.contrast().min() < kMinContrast) {
             char msg[256];
             std::snprintf(msg, sizeof msg,
                           "profile %s cannot print ChromaTags: its best palette reaches a* %.1f, b* %.1f "
@@ -183,10 +189,15 @@ int main(int argc, char** argv) {
             return cli::kOk;
         }
         const std::vector<TagSpec> specs = parse_tag_specs(ids, family);
+        if (april)
+            for (const TagSpec& s : specs)
+                if (s.a != s.b)
+                    throw std::invalid_argument("AprilTags carry one code: '" + to_string(s) + "' needs --mode chroma");
         SheetOptions so;
         so.paper = paper_by_name(paper_name);
         so.landscape = orientation == "landscape";
         so.per_tag = per_tag;
+        so.april = april;
         so.tag_size_mm = parse_length_mm(size_text);
         so.margin_mm = parse_length_mm(margin_text);
         const Sheet sheet = layout_sheet(family, specs, palette, so);

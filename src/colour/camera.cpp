@@ -375,13 +375,16 @@ std::vector<std::uint8_t> Profile::icc() const {
 }
 
 std::string Profile::md5() const {
-    // Over icc() (so a built-in profile's ID does not depend on the clock),
-    // opened afresh so the result does not depend on what was read before.
-    const std::vector<std::uint8_t> bytes = icc();
+    // Over icc() (so a built-in profile's ID does not depend on the clock).
+    return icc_md5(icc());
+}
+
+std::string icc_md5(std::span<const std::uint8_t> bytes) {
+    // Opened afresh so the result does not depend on what was read before.
     QuietContext quiet;
     UniqueProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes.data(), static_cast<cmsUInt32Number>(bytes.size())));
     if (!p || !cmsMD5computeID(static_cast<cmsHPROFILE>(p.get())))
-        throw std::runtime_error("cannot compute the MD5 of profile " + name_ + quiet.take());
+        throw std::runtime_error("cannot compute the MD5 of an ICC profile" + quiet.take());
     cmsUInt8Number id[16];
     cmsGetHeaderProfileID(static_cast<cmsHPROFILE>(p.get()), id);
     static constexpr char kHex[] = "0123456789abcdef";

@@ -210,6 +210,24 @@ Palette choose_palette(const Profile& profile, const GamutOptions& options) {
     return best;
 }
 
+Palette black_and_white_palette(const Profile& profile) {
+    const int n = profile.channels();
+    std::vector<double> white(static_cast<std::size_t>(n), profile.space() == DeviceSpace::cmyk ? 0.0 : 1.0);
+    std::vector<double> black(static_cast<std::size_t>(n), 0.0);
+    if (profile.space() == DeviceSpace::cmyk) black[3] = 1;
+    const CameraView camera(profile);
+    Palette p;
+    p.profile = profile;
+    for (int bits = 0; bits < 4; ++bits) {
+        Swatch& w = p.swatches[static_cast<std::size_t>(bits)];
+        w.device = (bits & kBitA) ? white : black;
+        w.lab = camera.lab_of(w.device);
+        const std::vector<double> rgb = camera.srgb(w.device);
+        w.srgb = {rgb[0], rgb[1], rgb[2]};
+    }
+    return p;
+}
+
 Palette seed_palette() {
     // (a-,b-), (a+,b-), (a-,b+), (a+,b+) in the paper's sRGB, indexed by bits.
     const double rgb[4][3] = {{25, 255, 255}, {200, 114, 239}, {82, 255, 0}, {255, 125, 42}};

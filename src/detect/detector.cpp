@@ -15,19 +15,21 @@
 namespace chromatag {
 
 struct Detector::Impl {
+    Family::Instance family;  // this detector's own copy (see Family::instance)
     apriltag_detector_t* td = nullptr;
+    explicit Impl(Family::Instance f) : family(std::move(f)) {}
     ~Impl() {
-        if (td) apriltag_detector_destroy(td);
+        if (td) apriltag_detector_destroy(td);  // before the family it points into
     }
 };
 
 Detector::Detector(const ChromaFamily& family, DetectorOptions options)
-    : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
+    : family_(family), options_(options), impl_(std::make_unique<Impl>(family.a().instance())) {
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
     if (options_.max_hamming < 0 || options_.max_hamming > 3)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
     impl_->td = apriltag_detector_create();
-    apriltag_detector_add_family_bits(impl_->td, family.a().raw(), options_.max_hamming);
+    apriltag_detector_add_family_bits(impl_->td, impl_->family.get(), options_.max_hamming);
     impl_->td->nthreads = options_.threads;
     impl_->td->quad_decimate = options_.quad_decimate;
     impl_->td->quad_sigma = options_.quad_sigma;

@@ -61,6 +61,7 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
     sheet.palette = palette;
     sheet.tag_size_mm = options.tag_size_mm;
     sheet.per_tag = options.per_tag;
+    sheet.april = options.april;
     sheet.margin_mm = options.margin_mm;
 
     const double cell = options.tag_size_mm / family.width_at_border();
@@ -79,7 +80,8 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
         t.size_mm = options.tag_size_mm;
         t.x_mm = x;
         t.y_mm = y;
-        t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm);
+        t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm) +
+                  (options.april ? "  AprilTag" : "");
         return t;
     };
 

@@ -14,6 +14,7 @@ std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t cou
     m["version"] = 1;
     m["tool"] = std::string("chromatag ") + kVersion;
     m["family"] = sheet.family;
+    m["mode"] = sheet.april ? "april" : "chroma";
     m["tag_size_mm"] = sheet.tag_size_mm;
     m["paper"] = {{"name", sheet.paper.name}, {"width_mm", sheet.paper.width_mm}, {"height_mm", sheet.paper.height_mm}};
     m["per_tag"] = sheet.per_tag;

@@ -89,7 +89,8 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
 std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report) {
     const double ppm = dpi / kMmPerInch;
     double worst = 0;
-    const render::IndexedImage img = render::rasterise(render::page_scene(sheet, page, ppm, &worst), ppm);
+    const Sheet snapped = render::snap_to_pixels(sheet, page, ppm, &worst);
+    const render::IndexedImage img = render::rasterise(render::page_scene(snapped, page), ppm);
     if (report) report->worst_size_change = worst;
 
     // RGB devices get their own values and profile; others an sRGB proof.
@@ -97,7 +98,7 @@ std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, doubl
     const std::vector<render::Rgb> colours = render::raster_colours(render::rgb_inks(sheet.palette, own));
     const Profile profile = own ? sheet.palette.profile : Profile::srgb();
     const std::vector<std::uint8_t> icc = profile.icc();
-    std::string manifest = manifest_json(sheet, page, 1);
+    std::string manifest = manifest_json(snapped, page, 1);
     std::vector<png_byte> row(static_cast<std::size_t>(img.width + 1) / 2);
     const std::string name = own ? profile.name() : "sRGB";
     const EncodeInput in{&img, &colours, dpi, name.c_str(), &icc, &manifest, row.data()};

@@ -72,7 +72,7 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
         s.texts.push_back({x + 5, top + 12, 5, text});
     }
 
-    const std::string note = "ChromaTag " + sheet.family + ", size " + fmt("%.4g", sheet.tag_size_mm) +
+    const std::string note = (sheet.april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + fmt("%.4g", sheet.tag_size_mm) +
                              " mm = edge where the black and white borders meet.  Profile " + sheet.palette.profile.name() +
                              ".  Page " + std::to_string(page + 1) + "/" + std::to_string(sheet.pages.size()) +
                              ".  chromatag " + kVersion;
@@ -81,25 +81,32 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
 
 }  // namespace
 
-Scene page_scene(const Sheet& sheet, std::size_t page, double px_per_mm, double* worst_size_change) {
+Scene page_scene(const Sheet& sheet, std::size_t page) {
     Scene s;
     s.width_mm = sheet.paper.width_mm;
     s.height_mm = sheet.paper.height_mm;
-    double worst = 0;
-    for (PlacedTag t : sheet.pages.at(page).tags) {
-        if (px_per_mm > 0) {
-            const double cell_px = std::max(1.0, std::round(t.cell_mm * px_per_mm));
-            worst = std::max(worst, std::abs(cell_px / px_per_mm - t.cell_mm) / t.cell_mm);
-            t.x_mm = std::round(t.x_mm * px_per_mm) / px_per_mm;
-            t.y_mm = std::round(t.y_mm * px_per_mm) / px_per_mm;
-            t.cell_mm = cell_px / px_per_mm;
-        }
+    for (const PlacedTag& t : sheet.pages.at(page).tags) {
         add_tag(s, t, sheet.label_pt);
         add_cut_marks(s, t, sheet.gap_mm);
     }
     if (sheet.footer_mm > 0) add_footer(s, sheet, page);
-    if (worst_size_change) *worst_size_change = worst;
     return s;
+}
+
+Sheet snap_to_pixels(const Sheet& sheet, std::size_t page, double ppm, double* worst_size_change) {
+    Sheet out = sheet;
+    double worst = 0;
+    for (PlacedTag& t : out.pages.at(page).tags) {
+        const double cell_px = std::max(1.0, std::round(t.cell_mm * ppm));
+        worst = std::max(worst, std::abs(cell_px / ppm - t.cell_mm) / t.cell_mm);
+        const double grid_px = cell_px * t.cells.width;
+        t.x_mm = std::round(t.centre_x_mm() * ppm - grid_px / 2) / ppm;
+        t.y_mm = std::round(t.centre_y_mm() * ppm - grid_px / 2) / ppm;
+        t.size_mm *= cell_px / ppm / t.cell_mm;
+        t.cell_mm = cell_px / ppm;
+    }
+    if (worst_size_change) *worst_size_change = worst;
+    return out;
 }
 
 }  // namespace chromatag::render

@@ -32,10 +32,15 @@ struct Scene {
     std::vector<TextRun> texts;
 };
 
-// The page's scene. With `px_per_mm` > 0 every tag is first moved to whole
-// pixels and every cell made a whole number of pixels wide (raster output);
-// `worst_size_change` then gets the largest relative change of a tag's size.
-Scene page_scene(const Sheet& sheet, std::size_t page, double px_per_mm = 0, double* worst_size_change = nullptr);
+// The page's scene.
+Scene page_scene(const Sheet& sheet, std::size_t page);
+
+// The sheet with that page's tags fitted to a pixel grid for raster output:
+// every cell a whole number of pixels wide, every grid on whole pixels as
+// near its centre as that allows. The raster's manifest states this
+// geometry, which is what the file holds. `worst_size_change` gets the
+// largest relative change of a tag's size.
+Sheet snap_to_pixels(const Sheet& sheet, std::size_t page, double px_per_mm, double* worst_size_change);
 
 // The font every writer uses, so text measures the same everywhere.
 inline constexpr const char* kFontFamily = "DejaVu Sans";

@@ -41,8 +41,8 @@ constexpr Entry kFamilies[] = {
 
 }  // namespace
 
-Family::Family(std::string name, apriltag_family* raw, void (*destroy)(apriltag_family*))
-    : name_(std::move(name)), raw_(raw), destroy_(destroy) {}
+Family::Family(std::string name, apriltag_family* (*create)(), void (*destroy)(apriltag_family*))
+    : name_(std::move(name)), create_(create), destroy_(destroy), raw_(create()) {}
 
 Family::~Family() { destroy_(raw_); }
 
@@ -53,7 +53,7 @@ const Family& Family::get(std::string_view name) {
     if (auto it = loaded.find(name); it != loaded.end()) return *it->second;
     for (const Entry& e : kFamilies) {
         if (name == e.name) {
-            auto family = std::unique_ptr<Family>(new Family(e.name, e.create(), e.destroy));
+            auto family = std::unique_ptr<Family>(new Family(e.name, e.create, e.destroy));
             return *loaded.emplace(e.name, std::move(family)).first->second;
         }
     }

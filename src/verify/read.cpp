@@ -1,18 +1,65 @@
+// Reading what an output file says it carries.
 #include <png.h>
 
 #include <cstdio>
 #include <cstring>
-#include <stdexcept>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "chromatag/verify.hpp"
+#include "verify/files.hpp"
 
 namespace chromatag {
-namespace {
+
+const char* to_string(FileKind kind) {
+    switch (kind) {
+    case FileKind::pdf: return "pdf";
+    case FileKind::svg: return "svg";
+    case FileKind::png: return "png";
+    }
+    return "?";
+}
+
+Manifest parse_manifest(const std::string& json, const std::string& where) {
+    Manifest m;
+    try {
+        const auto j = nlohmann::json::parse(json);
+        if (j.value("format", "") != "chromatag-manifest") throw ReadError(where + ": not a ChromaTag manifest");
+        m.family = j.at("family").get<std::string>();
+        m.mode = j.value("mode", "chroma");
+        m.tag_size_mm = j.at("tag_size_mm").get<double>();
+        m.paper_width_mm = j.at("paper").at("width_mm").get<double>();
+        m.paper_height_mm = j.at("paper").at("height_mm").get<double>();
+        const auto& p = j.at("profile");
+        m.profile_name = p.at("name").get<std::string>();
+        m.profile_md5 = p.at("md5").get<std::string>();
+        m.profile_space = p.at("space").get<std::string>();
+        for (const auto& s : j.at("palette").at("swatches")) {
+            const int bits = s.at("a_bit").get<int>() | (s.at("b_bit").get<int>() << 1);
+            const auto& lab = s.at("lab");
+            m.palette.at(static_cast<std::size_t>(bits)) = {lab.at(0).get<double>(), lab.at(1).get<double>(), lab.at(2).get<double>()};
+        }
+        for (const auto& page : j.at("pages")) {
+            std::vector<ManifestTag> tags;
+            for (const auto& t : page.at("tags"))
+                tags.push_back({{t.at("a").get<std::uint32_t>(), t.at("b").get<std::uint32_t>()},
+                                t.at("centre_mm").at(0).get<double>(), t.at("centre_mm").at(1).get<double>(),
+                                t.at("size_mm").get<double>()});
+            m.pages.push_back(std::move(tags));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw ReadError(where + ": malformed ChromaTag manifest (" + e.what() + ")");
+    }
+    if (m.pages.empty()) throw ReadError(where + ": its manifest lists no page");
+    return m;
+}
+
+namespace verify {
 
 // libpng reports errors by longjmp, so nothing with a destructor lives here.
-bool read_text_chunk(std::FILE* file, const char* key, char** text, std::size_t* length) {
+static bool read_png_text(std::FILE* file, const char* key, char** text, std::size_t* length) {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
@@ -38,35 +85,61 @@ bool read_text_chunk(std::FILE* file, const char* key, char** text, std::size_t*
     return true;
 }
 
-}  // namespace
-
-PageManifest read_png_manifest(const std::filesystem::path& path) {
+std::string png_manifest(const std::filesystem::path& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw std::runtime_error(path.string() + ": cannot open: " + std::strerror(errno));
+    if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
     unsigned char sig[8] = {};
     const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
     std::rewind(f);
     char* text = nullptr;
     std::size_t length = 0;
-    const bool read = is_png && read_text_chunk(f, "chromatag-manifest", &text, &length);
+    const bool read = is_png && read_png_text(f, "chromatag-manifest", &text, &length);
     std::fclose(f);
-    if (!is_png) throw std::runtime_error(path.string() + ": not a PNG file");
-    if (!read) throw std::runtime_error(path.string() + ": corrupt PNG header");
-    if (!text) throw std::runtime_error(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
-    const std::string json(text, length);
+    if (!is_png) throw ReadError(path.string() + ": not a PNG file");
+    if (!read) throw ReadError(path.string() + ": corrupt PNG header");
+    if (!text) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+    std::string json(text, length);
     std::free(text);
+    return json;
+}
 
-    PageManifest m;
-    try {
-        const auto j = nlohmann::json::parse(json);
-        m.family = j.at("family").get<std::string>();
-        m.tag_size_mm = j.at("tag_size_mm").get<double>();
-        for (const auto& page : j.at("pages"))
-            for (const auto& t : page.at("tags")) m.tags.push_back({t.at("a").get<std::uint32_t>(), t.at("b").get<std::uint32_t>()});
-    } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(path.string() + ": malformed ChromaTag manifest: " + e.what());
+std::string svg_manifest(const std::string& svg, const std::filesystem::path& path) {
+    static const std::string open = "<metadata id=\"chromatag-manifest\">";
+    const std::size_t start = svg.find(open);
+    const std::size_t end = start == std::string::npos ? start : svg.find("</metadata>", start);
+    if (end == std::string::npos) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+    std::string json;
+    for (std::size_t i = start + open.size(); i < end; ++i) {
+        if (svg[i] != '&') {
+            json += svg[i];
+            continue;
+        }
+        for (const auto& [entity, c] : {std::pair{"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}})
+            if (svg.compare(i, std::strlen(entity), entity) == 0) {
+                json += c;
+                i += std::strlen(entity) - 1;
+                break;
+            }
     }
-    return m;
+    return json;
+}
+
+std::string read_all(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+}  // namespace verify
+
+PageManifest read_png_manifest(const std::filesystem::path& path) {
+    const Manifest m = parse_manifest(verify::png_manifest(path), path.string());
+    PageManifest p{m.family, m.tag_size_mm, {}};
+    for (const auto& page : m.pages)
+        for (const ManifestTag& t : page) p.tags.push_back(t.spec);
+    return p;
 }
 
 }  // namespace chromatag

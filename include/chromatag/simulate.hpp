@@ -1,0 +1,54 @@
+#pragma once
+// Simulated print and capture: a tag as printed, seen by a camera under other light, at an angle and a distance, through its optics, sensor and codec. Every random draw comes from a seed.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace chromatag {
+
+enum class Illuminant { d65, a, f11 };   // daylight, tungsten, narrow-band fluorescent
+
+// "D65", "A", "F11".
+const char* to_string(Illuminant illuminant);
+
+struct Capture {
+    std::string name;                       // e.g. "A, no white balance"
+    Illuminant illuminant = Illuminant::d65;
+    bool white_balance = true;              // camera white-balances on the paper
+    double exposure_ev = 0;                 // applied in linear light, then clipped
+    double tilt_deg = 0;                    // tag plane turned about its horizontal axis
+    double edge_px = 120;                   // tag size-square edge in the frame (its frontal width)
+    double blur_sigma_px = 0;               // defocus, Gaussian, in frame pixels
+    double noise = 0;                       // sensor noise sigma at full scale (linear), plus shot noise
+    bool bayer = false;                     // RGGB mosaic, then OpenCV demosaic
+    int jpeg_quality = 0;                   // 0: none; else JPEG at that quality, 4:2:0 chroma
+};
+
+struct SimPreset { std::string name, description; std::vector<Capture> captures; };
+
+// The presets, in the order docs/simulation.md lists them.
+const std::vector<SimPreset>& simulation_presets();
+const SimPreset& simulation_preset(std::string_view name);  // throws std::invalid_argument naming it and listing the presets
+
+struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit BGR frame; where the tag's size-square corners landed
+
+// `print`: 8-bit BGR sRGB image of the printed tag as a D65 white-balanced camera sees it face on (cut from a rasterised output file, with some paper around it); `corners`: its size-square corners in `print` pixels, in the order top-left, top-right, bottom-right, bottom-left of the tag as printed. Same inputs and seed, same frame.
+//
+// Pixel coordinates are libapriltag's (and so the detector's): pixel (i, j)
+// covers [i, i+1) x [j, j+1), its centre at (i + 0.5, j + 0.5). The print's
+// outermost ring (about 1/32 of its side, at least 2 pixels) must be paper:
+// white balance measures the paper there. Throws std::invalid_argument for
+// an empty or non-8-bit-BGR print, degenerate corners or capture values out
+// of range (edge_px < 4, tilt outside [0, 80), negative blur or noise, JPEG
+// quality outside 0..100).
+SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture, std::uint64_t seed);
+
+// The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`
+// (1..100), 4:2:0 chroma subsampling. simulate_capture decodes exactly these bytes.
+std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality);
+
+}  // namespace chromatag

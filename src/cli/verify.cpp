@@ -1,0 +1,175 @@
+// chromatag-verify: proof that every tag in generator output files decodes,
+// at its size and place, from the files alone, optionally through a
+// simulated print and capture.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "chromatag/simulate.hpp"
+#include "chromatag/verify.hpp"
+#include "chromatag/version.hpp"
+#include "cli/common.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+const char* kProgram = "chromatag-verify";
+constexpr int kFailed = 1;  // a tag failed a check (cli::kInput: an input could not be read)
+
+nlohmann::ordered_json tag_json(const TagResult& t) {
+    nlohmann::ordered_json j;
+    j["page"] = t.page + 1;
+    j["a"] = t.expected.spec.a;
+    j["b"] = t.expected.spec.b;
+    j["ok"] = t.ok();
+    j["found"] = t.found;
+    j["centre_mm"] = {t.expected.centre_x_mm, t.expected.centre_y_mm};
+    j["size_mm"] = t.expected.size_mm;
+    if (t.found) {
+        j["centre_error_mm"] = t.centre_error_mm;
+        j["size_error_mm"] = t.size_error_mm;
+        j["hamming"] = {t.hamming_a, t.hamming_b};
+        j["margin"] = {t.margin_a, t.margin_b};
+    }
+    for (const SimulationResult& s : t.simulations)
+        j["simulations"].push_back({{"preset", s.preset}, {"capture", s.capture}, {"decoded", s.decoded}});
+    j["problems"] = t.problems;
+    return j;
+}
+
+nlohmann::ordered_json file_json(const FileResult& r) {
+    nlohmann::ordered_json j;
+    j["file"] = r.path.string();
+    j["readable"] = r.readable();
+    j["ok"] = r.ok();
+    if (!r.readable()) {
+        j["error"] = r.read_error;
+        return j;
+    }
+    j["kind"] = to_string(r.kind);
+    j["seconds"] = r.seconds;
+    j["palette_delta_e"] = r.palette_delta_e;
+    j["problems"] = r.problems;
+    j["tags"] = nlohmann::ordered_json::array();
+    for (const TagResult& t : r.tags) j["tags"].push_back(tag_json(t));
+    return j;
+}
+
+void print_file(const FileResult& r) {
+    if (!r.readable()) {
+        std::printf("UNREADABLE  %s\n            %s\n", r.path.c_str(), r.read_error.c_str());
+        return;
+    }
+    std::size_t good = 0;
+    double worst_centre = 0, worst_size = 0;
+    for (const TagResult& t : r.tags) {
+        good += t.ok();
+        if (t.found) worst_centre = std::max(worst_centre, t.centre_error_mm), worst_size = std::max(worst_size, std::abs(t.size_error_mm));
+    }
+    std::printf("%-10s  %s (%s): %zu/%zu tags pass, worst centre error %.3f mm, worst size error %.3f mm, %.1f s\n",
+                r.ok() ? "PASS" : "FAIL", r.path.c_str(), to_string(r.kind), good, r.tags.size(), worst_centre, worst_size,
+                r.seconds);
+    std::size_t shown = 0;
+    for (const std::string& p : r.problems)
+        if (shown++ < 20) std::printf("            %s\n", p.c_str());
+    for (const TagResult& t : r.tags)
+        for (const std::string& p : t.problems)
+            if (shown++ < 20) std::printf("            %s\n", p.c_str());
+    if (shown > 20) std::printf("            ... %zu more problems (see --json)\n", shown - 20);
+    // Simulation: how many tags each capture kept decodable.
+    std::map<std::string, std::pair<int, int>> sims;
+    std::vector<std::string> order;
+    for (const TagResult& t : r.tags)
+        for (const SimulationResult& s : t.simulations) {
+            const std::string key = s.preset + " / " + s.capture;
+            if (!sims.count(key)) order.push_back(key);
+            auto& [ok, all] = sims[key];
+            ok += s.decoded, ++all;
+        }
+    for (const std::string& k : order) std::printf("            simulated %-50s %d/%d decoded\n", k.c_str(), sims[k].first, sims[k].second);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Verify chromatag-gen output files: render each as a viewer or print RIP would, detect,\n"
+                 "and check every tag against the manifest the file carries.",
+                 kProgram};
+    app.footer("Examples:\n"
+               "  chromatag-verify chromatag-out/sheet.pdf chromatag-out/sheet.svg chromatag-out/sheet.png\n"
+               "  chromatag-verify --simulate default --json out/*.pdf > report.json\n"
+               "  chromatag-verify --annotate checked/ --dpi 200 sheet.pdf\n"
+               "\nChecks: every tag found exactly once with its id pair (b* turned from a*), nothing else,\n"
+               "no misread cell, edge within 0.1 mm (or a pixel) of its size, centre within 0.2 mm of its\n"
+               "place, the cells' colours within the tolerance of the manifest's palette, the embedded\n"
+               "profile the manifest's.\n"
+               "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
+               "3 an input could not be read (the others are still verified and reported).");
+    std::vector<std::string> files, simulate;
+    VerifyOptions o;
+    bool json = false, list_presets = false;
+    app.add_option("files", files, "PDF, SVG and PNG files written by chromatag-gen");
+    app.add_option("--dpi", o.dpi, "Resolution to render at (36-1200)")->capture_default_str();
+    app.add_option("--simulate", simulate, "Simulation presets, comma separated (see --presets)")->delimiter(',');
+    app.add_flag("--presets", list_presets, "List the simulation presets and exit");
+    app.add_option("--seed", o.seed, "Seed of every random draw in the simulation")->capture_default_str();
+    app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder");
+    app.add_option("--max-hamming", o.max_hamming, "Bits a file may need corrected")->check(CLI::Range(0, 3))->capture_default_str();
+    app.add_option("--threads", o.threads, "Threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
+    app.add_flag("--json", json, "JSON report on stdout");
+    app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        cli::error(kProgram, e.what());
+        std::cerr << "Run with --help for usage.\n";
+        return cli::kUsage;
+    }
+    if (list_presets) {
+        for (const SimPreset& p : simulation_presets()) {
+            std::printf("%-12s %s\n", p.name.c_str(), p.description.c_str());
+            for (const Capture& c : p.captures) std::printf("             - %s\n", c.name.c_str());
+        }
+        return cli::kOk;
+    }
+    if (files.empty()) {
+        cli::error(kProgram, "no file to verify (give PDF, SVG or PNG files written by chromatag-gen)");
+        return cli::kUsage;
+    }
+    // A bad preset is a bad command line, not a bad file.
+    try {
+        for (const std::string& p : simulate) simulation_preset(p);
+    } catch (const std::invalid_argument& e) {
+        cli::error(kProgram, e.what());
+        return cli::kUsage;
+    }
+    o.simulate = simulate;
+    if (!(o.dpi >= 36 && o.dpi <= 1200)) {
+        cli::error(kProgram, "--dpi " + std::to_string(o.dpi) + " out of range (36-1200)");
+        return cli::kUsage;
+    }
+
+    bool unreadable = false, failed = false;
+    nlohmann::ordered_json report = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        if (!json && isatty(STDERR_FILENO) && files.size() > 1)
+            std::fprintf(stderr, "[%zu/%zu] %s\033[K\r", i + 1, files.size(), files[i].c_str());
+        const FileResult r = verify_file(files[i], o);
+        unreadable |= !r.readable();
+        failed |= r.readable() && !r.ok();
+        if (json) report.push_back(file_json(r));
+        else print_file(r);
+        if (!r.readable()) cli::error(kProgram, r.read_error);
+    }
+    if (json) std::cout << report.dump(2) << "\n";
+    return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;
+}

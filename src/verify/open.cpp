@@ -1,0 +1,298 @@
+// Output files rendered as a viewer or a print RIP would render them.
+#define POINTERHOLDER_TRANSITION 4
+#include <cairo.h>
+#include <lcms2.h>
+#include <librsvg/rsvg.h>
+#include <png.h>
+#include <qpdf/Buffer.hh>
+#include <qpdf/QPDF.hh>
+#include <qpdf/QPDFExc.hh>
+#include <qpdf/QPDFPageDocumentHelper.hh>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/units.hpp"
+#include "chromatag/verify.hpp"
+#include "verify/files.hpp"
+
+extern char** environ;
+
+namespace chromatag {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+cv::Size page_pixels(const Manifest& m, double dpi) {
+    const double ppm = dpi / kMmPerInch;
+    return {static_cast<int>(std::lround(m.paper_width_mm * ppm)), static_cast<int>(std::lround(m.paper_height_mm * ppm))};
+}
+
+// ---- PNG: decoded with libpng, through its embedded profile to sRGB ----
+
+struct DecodedPng {
+    int width = 0, height = 0;
+    std::vector<unsigned char> rgb;
+    std::vector<unsigned char> icc;
+};
+
+// libpng reports errors by longjmp, so nothing with a destructor lives here.
+bool decode_png(std::FILE* file, DecodedPng* out, unsigned char** rows_buf) {
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    png_bytepp rows = nullptr;
+    if (!info || setjmp(png_jmpbuf(png))) {
+        std::free(rows);
+        png_destroy_read_struct(&png, &info, nullptr);
+        return false;
+    }
+    png_init_io(png, file);
+    png_read_info(png, info);
+    png_set_expand(png);
+    png_set_strip_16(png);
+    png_set_strip_alpha(png);
+    png_set_gray_to_rgb(png);
+    png_read_update_info(png, info);
+    const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    if (png_get_rowbytes(png, info) != static_cast<std::size_t>(w) * 3) png_error(png, "unexpected pixel layout");
+    png_charp name = nullptr;
+    int comp = 0;
+    png_bytep profile = nullptr;
+    png_uint_32 len = 0;
+    out->width = static_cast<int>(w);
+    out->height = static_cast<int>(h);
+    *rows_buf = static_cast<unsigned char*>(std::malloc(static_cast<std::size_t>(w) * h * 3));
+    rows = static_cast<png_bytepp>(std::malloc(sizeof(png_bytep) * h));
+    if (!*rows_buf || !rows) png_error(png, "out of memory");
+    for (png_uint_32 y = 0; y < h; ++y) rows[y] = *rows_buf + static_cast<std::size_t>(y) * w * 3;
+    png_read_image(png, rows);
+    png_read_end(png, nullptr);
+    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) {
+        out->icc.resize(len);
+        std::memcpy(out->icc.data(), profile, len);
+    }
+    std::free(rows);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
+}
+
+class PngFile : public OutputFile {
+public:
+    PngFile(const std::filesystem::path& path, double dpi) {
+        path_ = path;
+        kind_ = FileKind::png;
+        dpi_ = dpi;
+        manifest_ = parse_manifest(verify::png_manifest(path), path.string());
+        if (manifest_.pages.size() != 1) throw ReadError(path.string() + ": a PNG manifest must describe one page");
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
+        DecodedPng png;
+        unsigned char* pixels = nullptr;
+        const bool ok = decode_png(f, &png, &pixels);
+        std::fclose(f);
+        if (!ok) {
+            std::free(pixels);
+            throw ReadError(path.string() + ": truncated or corrupt PNG");
+        }
+        cv::Mat rgb(png.height, png.width, CV_8UC3, pixels);
+        cv::Mat bgr;
+        if (!png.icc.empty()) {
+            embedded_md5_ = icc_md5(png.icc);
+            // Through the embedded profile to sRGB, unless it is sRGB already.
+            if (embedded_md5_ != Profile::srgb().md5()) {
+                cmsHPROFILE src = cmsOpenProfileFromMem(png.icc.data(), static_cast<cmsUInt32Number>(png.icc.size()));
+                cmsHPROFILE dst = cmsCreate_sRGBProfile();
+                cmsHTRANSFORM t = src ? cmsCreateTransform(src, TYPE_RGB_8, dst, TYPE_RGB_8, INTENT_RELATIVE_COLORIMETRIC, 0) : nullptr;
+                if (t) cmsDoTransform(t, rgb.data, rgb.data, static_cast<cmsUInt32Number>(rgb.total()));
+                if (t) cmsDeleteTransform(t);
+                if (src) cmsCloseProfile(src);
+                cmsCloseProfile(dst);
+                if (!t) {
+                    std::free(pixels);
+                    throw ReadError(path.string() + ": its embedded ICC profile cannot be used");
+                }
+            }
+        }
+        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        std::free(pixels);
+        const cv::Size want = page_pixels(manifest_, dpi);
+        native_dpi_ = png.width / manifest_.paper_width_mm * kMmPerInch;
+        if (bgr.size() == want) image_ = bgr;
+        else cv::resize(bgr, image_, want, 0, 0, cv::INTER_AREA);
+    }
+    cv::Mat page(std::size_t) const override { return image_; }
+    double native_dpi_ = 0;
+
+private:
+    cv::Mat image_;
+};
+
+// ---- SVG: librsvg onto a Cairo image surface ----
+
+class SvgFile : public OutputFile {
+public:
+    SvgFile(const std::filesystem::path& path, double dpi) {
+        path_ = path;
+        kind_ = FileKind::svg;
+        dpi_ = dpi;
+        svg_ = verify::read_all(path);
+        manifest_ = parse_manifest(verify::svg_manifest(svg_, path), path.string());
+        if (manifest_.pages.size() != 1) throw ReadError(path.string() + ": an SVG manifest must describe one page");
+        GError* error = nullptr;
+        RsvgHandle* h = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), &error);
+        if (!h) {
+            const std::string why = error ? error->message : "unknown error";
+            if (error) g_error_free(error);
+            throw ReadError(path.string() + ": not a readable SVG (" + why + ")");
+        }
+        const cv::Size size = page_pixels(manifest_, dpi);
+        cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, size.height);
+        cairo_t* cr = cairo_create(surface);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        const RsvgRectangle viewport{0, 0, static_cast<double>(size.width), static_cast<double>(size.height)};
+        const bool ok = rsvg_handle_render_document(h, cr, &viewport, &error);
+        cairo_destroy(cr);
+        g_object_unref(h);
+        if (!ok) {
+            cairo_surface_destroy(surface);
+            const std::string why = error ? error->message : "unknown error";
+            if (error) g_error_free(error);
+            throw ReadError(path.string() + ": librsvg cannot render it (" + why + ")");
+        }
+        cairo_surface_flush(surface);
+        cv::Mat bgra(size.height, size.width, CV_8UC4, cairo_image_surface_get_data(surface),
+                     static_cast<std::size_t>(cairo_image_surface_get_stride(surface)));
+        cv::cvtColor(bgra, image_, cv::COLOR_BGRA2BGR);
+        cairo_surface_destroy(surface);
+    }
+    cv::Mat page(std::size_t) const override { return image_; }
+
+private:
+    std::string svg_;
+    cv::Mat image_;
+};
+
+// ---- PDF: qpdf for the manifest and the output intent, Ghostscript to render ----
+
+std::string run_ghostscript(const std::vector<std::string>& args, const std::filesystem::path& log) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    pid_t pid = 0;
+    const int rc = posix_spawnp(&pid, "gs", &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) return std::string("cannot run Ghostscript (gs): ") + std::strerror(rc);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+    std::ifstream in(log);
+    std::string first;
+    std::getline(in, first);
+    return "Ghostscript failed" + (first.empty() ? std::string() : ": " + first);
+}
+
+class PdfFile : public OutputFile {
+public:
+    PdfFile(const std::filesystem::path& path, double dpi) {
+        path_ = path;
+        kind_ = FileKind::pdf;
+        dpi_ = dpi;
+        std::string json;
+        std::size_t pdf_pages = 0;
+        try {
+            QPDF pdf;
+            pdf.setSuppressWarnings(true);
+            pdf.processFile(path.c_str());
+            pdf_pages = QPDFPageDocumentHelper(pdf).getAllPages().size();
+            // A file qpdf had to repair (truncated, damaged xref) is not what was written.
+            if (pdf.anyWarnings()) throw ReadError(path.string() + ": damaged or truncated PDF");
+            QPDFObjectHandle info = pdf.getTrailer().getKey("/Info");
+            if (!info.isDictionary() || !info.getKey("/ChromaTagManifest").isString())
+                throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+            json = info.getKey("/ChromaTagManifest").getUTF8Value();
+            QPDFObjectHandle intents = pdf.getRoot().getKey("/OutputIntents");
+            if (intents.isArray() && intents.getArrayNItems() > 0) {
+                QPDFObjectHandle icc = intents.getArrayItem(0).getKey("/DestOutputProfile");
+                if (icc.isStream()) {
+                    const auto data = icc.getStreamData();
+                    embedded_md5_ = icc_md5({data->getBuffer(), data->getSize()});
+                }
+            }
+        } catch (const QPDFExc& e) {
+            throw ReadError(path.string() + ": not a readable PDF (" + e.getMessageDetail() + ")");
+        } catch (const std::runtime_error& e) {
+            if (dynamic_cast<const ReadError*>(&e)) throw;
+            throw ReadError(path.string() + ": not a readable PDF (" + e.what() + ")");
+        }
+        manifest_ = parse_manifest(json, path.string());
+        if (pdf_pages != manifest_.pages.size())
+            throw ReadError(path.string() + ": has " + std::to_string(pdf_pages) + " pages, its manifest " +
+                            std::to_string(manifest_.pages.size()));
+
+        std::string t = (std::filesystem::temp_directory_path() / "chromatag-verify-XXXXXX").string();
+        if (!::mkdtemp(t.data())) throw ReadError(path.string() + ": cannot make a temporary folder");
+        dir_ = t;
+        const cv::Size size = page_pixels(manifest_, dpi);
+        // DeviceCMYK through the file's output intent, relative colorimetric
+        // without black point compensation: the transform the palette was
+        // predicted with. Page size fixed to the manifest's, in points.
+        const std::string problem = run_ghostscript(
+            {"gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=png16m", "-dUsePDFX3Profile", "-dRenderIntent=1",
+             "-dBlackPtComp=0", "-dTextAlphaBits=4", "-dGraphicsAlphaBits=4",
+             "-r" + std::to_string(dpi), "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
+             "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
+             "-sOutputFile=" + (dir_ / "p%d.png").string(), path.string()},
+            dir_ / "gs.log");
+        if (!problem.empty()) throw ReadError(path.string() + ": " + problem);
+        (void)size;
+    }
+    ~PdfFile() override {
+        std::error_code ec;
+        if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
+    }
+    cv::Mat page(std::size_t i) const override {
+        const auto file = dir_ / ("p" + std::to_string(i + 1) + ".png");
+        cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
+        if (img.empty()) throw ReadError(path_.string() + ": Ghostscript rendered no page " + std::to_string(i + 1));
+        const cv::Size want = page_pixels(manifest_, dpi_);
+        if (img.size() != want) cv::resize(img, img, want, 0, 0, cv::INTER_AREA);
+        return img;
+    }
+
+private:
+    std::filesystem::path dir_;
+};
+
+}  // namespace
+
+std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
+    if (!(dpi >= 36 && dpi <= 1200)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (36-1200)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(path.string() + ": no such file");
+    const std::string ext = lower_extension(path);
+    if (ext == ".png") return std::make_unique<PngFile>(path, dpi);
+    if (ext == ".svg") return std::make_unique<SvgFile>(path, dpi);
+    if (ext == ".pdf") return std::make_unique<PdfFile>(path, dpi);
+    throw ReadError(path.string() + ": not a PDF, SVG or PNG file (by its name)");
+}
+
+}  // namespace chromatag

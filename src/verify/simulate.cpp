@@ -1,0 +1,503 @@
+// Simulated print and capture (docs/simulation.md). The frame is computed in
+// linear light, float, BGR order as OpenCV keeps it; colour matrices are
+// written in RGB and swapped to BGR where they are applied.
+#include "chromatag/simulate.hpp"
+
+#include <lcms2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace chromatag {
+
+const char* to_string(Illuminant illuminant) {
+    switch (illuminant) {
+    case Illuminant::d65: return "D65";
+    case Illuminant::a: return "A";
+    case Illuminant::f11: return "F11";
+    }
+    return "?";
+}
+
+namespace {
+
+// The camera stands this many tag edges from the tag centre: across a frame
+// 3 edges wide that is a 53-degree field of view, a phone's kind of
+// perspective.
+constexpr double kCameraDistance = 3.0;
+
+// IEC 61966-2-1: linear sRGB to XYZ, D65.
+const cv::Matx33d kSrgbToXyz(0.4124564, 0.3575761, 0.1804375,
+                             0.2126729, 0.7151522, 0.0721750,
+                             0.0193339, 0.1191920, 0.9503041);
+
+cv::Vec3d xyz_of_white(double x, double y) { return {x / y, 1.0, (1 - x - y) / y}; }
+
+cv::Vec3d white_xyz(Illuminant il) {
+    switch (il) {
+    case Illuminant::d65: return kSrgbToXyz * cv::Vec3d(1, 1, 1);  // exactly the sRGB white: D65 to D65 is the identity
+    case Illuminant::a: return xyz_of_white(0.44757, 0.40745);
+    case Illuminant::f11: return xyz_of_white(0.38052, 0.37713);
+    }
+    return kSrgbToXyz * cv::Vec3d(1, 1, 1);
+}
+
+// Little CMS's Bradford transform from D65 to the illuminant's white, as a
+// matrix (the adaptation is linear, so its action on the unit vectors is it).
+cv::Matx33d bradford_from_d65(Illuminant il) {
+    const cv::Vec3d s = white_xyz(Illuminant::d65), d = white_xyz(il);
+    const cmsCIEXYZ src{s[0], s[1], s[2]}, dst{d[0], d[1], d[2]};
+    cv::Matx33d m;
+    for (int c = 0; c < 3; ++c) {
+        cmsCIEXYZ in{c == 0 ? 1.0 : 0.0, c == 1 ? 1.0 : 0.0, c == 2 ? 1.0 : 0.0}, out{};
+        if (!cmsAdaptToIlluminant(&out, &src, &dst, &in)) throw std::runtime_error("Little CMS could not adapt to the illuminant");
+        m(0, c) = out.X, m(1, c) = out.Y, m(2, c) = out.Z;
+    }
+    return m;
+}
+
+// Linear sRGB of a surface under D65 to the linear RGB a camera that assumes
+// D65 records under `il`. Scaled so that the paper white's strongest channel
+// just reaches full scale: the light is as bright as the camera's exposure
+// wants, so that without white balance the paper is tinted, not clipped.
+cv::Matx33d illuminant_matrix(Illuminant il) {
+    const cv::Matx33d m = kSrgbToXyz.inv() * bradford_from_d65(il) * kSrgbToXyz;
+    const cv::Vec3d white = m * cv::Vec3d(1, 1, 1);
+    return m * (1.0 / std::max({white[0], white[1], white[2]}));
+}
+
+// An RGB matrix for pixels stored B, G, R.
+cv::Matx33f to_bgr_order(const cv::Matx33d& rgb) {
+    cv::Matx33f out;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) out(2 - r, 2 - c) = static_cast<float>(rgb(r, c));
+    return out;
+}
+
+double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+double srgb_encode(double v) { return v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1 / 2.4) - 0.055; }
+
+cv::Mat decode_to_linear(const cv::Mat& bgr8) {
+    static const cv::Mat lut = [] {
+        cv::Mat t(1, 256, CV_32F);
+        for (int i = 0; i < 256; ++i) t.at<float>(i) = static_cast<float>(srgb_decode(i / 255.0));
+        return t;
+    }();
+    cv::Mat out;
+    cv::LUT(bgr8, lut, out);
+    return out;
+}
+
+// Linear [0, 1] to 8-bit sRGB through a 16-bit table: a linear step of
+// 1/65535 is a twentieth of an 8-bit step even where the curve is steepest.
+cv::Mat encode_to_srgb8(const cv::Mat& linear) {
+    static const std::vector<std::uint8_t> lut = [] {
+        std::vector<std::uint8_t> t(65536);
+        for (std::size_t i = 0; i < t.size(); ++i)
+            t[i] = cv::saturate_cast<std::uint8_t>(std::lround(255 * srgb_encode(static_cast<double>(i) / 65535)));
+        return t;
+    }();
+    cv::Mat out(linear.size(), CV_8UC3);
+    for (int y = 0; y < linear.rows; ++y) {
+        const float* in = linear.ptr<float>(y);
+        std::uint8_t* o = out.ptr<std::uint8_t>(y);
+        for (int i = 0; i < linear.cols * 3; ++i) {
+            const float v = std::clamp(in[i], 0.0f, 1.0f);
+            o[i] = lut[static_cast<std::size_t>(v * 65535.0f + 0.5f)];
+        }
+    }
+    return out;
+}
+
+void clip01(cv::Mat& m) {
+    cv::max(m, 0.0, m);
+    cv::min(m, 1.0, m);
+}
+
+// The paper, measured where the print is paper by contract: its outer ring.
+// The per-channel median ignores a label or cut mark reaching the edge.
+cv::Vec3d paper_colour(const cv::Mat& linear_bgr, const cv::Matx33f& to_camera) {
+    const int w = linear_bgr.cols, h = linear_bgr.rows;
+    const int ring = std::max(2, std::min(w, h) / 32);
+    std::vector<cv::Vec3f> px;
+    for (int y = 0; y < h; ++y) {
+        const bool edge_row = y < ring || y >= h - ring;
+        const cv::Vec3f* row = linear_bgr.ptr<cv::Vec3f>(y);
+        for (int x = 0; x < w; ++x)
+            if (edge_row || x < ring || x >= w - ring) px.push_back(to_camera * row[x]);
+    }
+    cv::Vec3d out;
+    for (int c = 0; c < 3; ++c) {
+        std::vector<float> v(px.size());
+        for (std::size_t i = 0; i < px.size(); ++i) v[i] = px[i][c];
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        out[c] = v[v.size() / 2];
+    }
+    return out;  // B, G, R
+}
+
+cv::Point2d apply(const cv::Matx33d& h, cv::Point2d p) {
+    const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1);
+    return {q[0] / q[2], q[1] / q[2]};
+}
+
+// How many frame pixels one print pixel step in x and in y moves, at p.
+std::pair<double, double> local_scale(const cv::Matx33d& h, cv::Point2d p) {
+    const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1);
+    const double u = q[0] / q[2], v = q[1] / q[2], w = q[2];
+    const double dux = (h(0, 0) - u * h(2, 0)) / w, dvx = (h(1, 0) - v * h(2, 0)) / w;
+    const double duy = (h(0, 1) - u * h(2, 1)) / w, dvy = (h(1, 1) - v * h(2, 1)) / w;
+    return {std::hypot(dux, dvx), std::hypot(duy, dvy)};
+}
+
+// A mid-grey scene behind the print, neutral under D65: a smooth gradient in
+// a random direction with a gentle undulation, so that libapriltag's
+// thresholding sees a scene, not a flat field.
+cv::Mat background(int n, cv::RNG& rng) {
+    const double angle = rng.uniform(0.0, 2 * CV_PI);
+    const double phase = rng.uniform(0.0, 2 * CV_PI);
+    const double level = rng.uniform(0.14, 0.22);
+    const double ca = std::cos(angle), sa = std::sin(angle);
+    // sin(a + b) = sin a cos b + cos a sin b: one sine a row and a column.
+    std::vector<double> su(n), cu(n), sv(n), cv_(n);
+    for (int i = 0; i < n; ++i) {
+        const double u = (i - n / 2.0) / n;
+        su[i] = std::sin(2 * CV_PI * 1.3 * u + phase), cu[i] = std::cos(2 * CV_PI * 1.3 * u + phase);
+        sv[i] = std::sin(-2 * CV_PI * 0.9 * u), cv_[i] = std::cos(-2 * CV_PI * 0.9 * u);
+    }
+    cv::Mat out(n, n, CV_32FC3);
+    for (int y = 0; y < n; ++y) {
+        cv::Vec3f* row = out.ptr<cv::Vec3f>(y);
+        const double v = (y - n / 2.0) / n;
+        for (int x = 0; x < n; ++x) {
+            const double u = (x - n / 2.0) / n;
+            const double wave = su[x] * cv_[y] + cu[x] * sv[y];
+            row[x] = cv::Vec3f::all(static_cast<float>(level * (1 + 0.6 * (u * ca + v * sa) + 0.08 * wave)));
+        }
+    }
+    return out;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+void check_capture(const Capture& c) {
+    const auto bad = [&](const std::string& what) {
+        throw std::invalid_argument("capture '" + c.name + "': " + what);
+    };
+    if (!(c.edge_px >= 4 && c.edge_px <= 4000)) bad("edge_px must be 4..4000");
+    if (!(std::abs(c.tilt_deg) < 80)) bad("tilt_deg must be within (-80, 80)");
+    if (!(c.blur_sigma_px >= 0 && c.blur_sigma_px <= 50)) bad("blur_sigma_px must be 0..50");
+    if (!(c.noise >= 0 && c.noise <= 1)) bad("noise must be 0..1");
+    if (!std::isfinite(c.exposure_ev) || std::abs(c.exposure_ev) > 10) bad("exposure_ev must be within +-10");
+    if (c.jpeg_quality < 0 || c.jpeg_quality > 100) bad("jpeg_quality must be 0..100");
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality) {
+    if (quality < 1 || quality > 100) throw std::invalid_argument("JPEG quality must be 1..100");
+    // OpenCV 4.6 cannot choose the sampling; its libjpeg defaults to 4:2:0
+    // (tests/test_simulate.cpp reads it back from the SOF0 marker).
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
+        throw std::runtime_error("OpenCV could not encode a JPEG");
+    return bytes;
+}
+
+SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture,
+                          std::uint64_t seed) {
+    if (print.empty() || print.type() != CV_8UC3) throw std::invalid_argument("the print must be a non-empty 8-bit BGR image");
+    check_capture(capture);
+    cv::RNG rng(splitmix64(seed));
+
+    // Geometry first, as numbers only: every later stage needs the scale.
+    // OpenCV puts pixel centres on integers, libapriltag on half-integers.
+    std::array<cv::Point2d, 4> at;  // the corners, OpenCV's way
+    std::array<cv::Point2f, 4> src, plane;
+    for (std::size_t i = 0; i < 4; ++i) {
+        at[i] = corners[i] - cv::Point2d(0.5, 0.5);
+        if (!std::isfinite(at[i].x) || !std::isfinite(at[i].y)) throw std::invalid_argument("the tag corners must be finite");
+        src[i] = cv::Point2f(static_cast<float>(at[i].x), static_cast<float>(at[i].y));
+    }
+    plane = {cv::Point2f(-0.5f, -0.5f), {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
+    // Top-left, top-right, bottom-right, bottom-left turn clockwise on screen.
+    for (std::size_t i = 0; i < 4; ++i) {
+        const cv::Point2d u = at[(i + 1) % 4] - at[i], v = at[(i + 2) % 4] - at[(i + 1) % 4];
+        if (u.cross(v) < 1)
+            throw std::invalid_argument("the tag corners must be a convex quadrilateral: top-left, top-right, bottom-right, bottom-left");
+    }
+    const cv::Matx33d print_to_plane(cv::getPerspectiveTransform(src.data(), plane.data()));
+    // Pinhole camera kCameraDistance edges away, looking at the tag centre;
+    // the plane turned about its horizontal axis, top edge away from the camera.
+    const int n = std::max(64, 2 * static_cast<int>(std::ceil(1.5 * capture.edge_px)));
+    const double c0 = (n - 1) / 2.0, e = capture.edge_px, d = kCameraDistance;
+    const double t = capture.tilt_deg * CV_PI / 180, st = std::sin(t), ct = std::cos(t);
+    const cv::Matx33d plane_to_frame(e, -c0 * st / d, c0,
+                                     0, e * ct - c0 * st / d, c0,
+                                     0, -st / d, 1);
+    const cv::Matx33d print_to_frame = plane_to_frame * print_to_plane;
+
+    // Decode sRGB: light adds in linear values, so everything below does too.
+    const cv::Mat linear = decode_to_linear(print);
+
+    // Illuminant: the surface's colour under the other light, by Bradford,
+    // recorded by a camera that still assumes D65 (no spectra: see the doc).
+    const cv::Matx33d illum = illuminant_matrix(capture.illuminant);
+    // White balance: diagonal gains in camera RGB, as a camera applies them,
+    // so the paper is neutral again but saturated colours keep an error.
+    cv::Matx33d gains = cv::Matx33d::eye();
+    if (capture.white_balance) {
+        const cv::Vec3d paper = paper_colour(linear, to_bgr_order(illum));  // B, G, R
+        const double top = std::max({paper[0], paper[1], paper[2]});
+        for (int c = 0; c < 3; ++c) gains(2 - c, 2 - c) = top / std::max(paper[c], 1e-6);
+    }
+    // Exposure: more or less light on the sensor, which saturates.
+    const cv::Matx33f colour = to_bgr_order(std::pow(2.0, capture.exposure_ev) * gains * illum);
+
+    // Resample: area-average the print down to the scale at the tag centre
+    // first (a sensor pixel integrates its footprint; bilinear warping alone
+    // would alias small tags), then let the perspective warp do the rest.
+    const cv::Point2d centre = apply(print_to_plane.inv(), {0, 0});
+    const auto [sx_need, sy_need] = local_scale(print_to_frame, centre);
+    cv::Mat small = linear;
+    cv::Matx33d print_to_small = cv::Matx33d::eye();
+    const int sw = std::max(1, static_cast<int>(std::lround(print.cols * std::min(1.0, sx_need))));
+    const int sh = std::max(1, static_cast<int>(std::lround(print.rows * std::min(1.0, sy_need))));
+    if (sw < print.cols || sh < print.rows) {
+        cv::resize(linear, small, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
+        const double fx = static_cast<double>(sw) / print.cols, fy = static_cast<double>(sh) / print.rows;
+        print_to_small = cv::Matx33d(fx, 0, 0.5 * fx - 0.5, 0, fy, 0.5 * fy - 0.5, 0, 0, 1);
+    }
+    // The colour step is linear, so applying it after averaging is the same;
+    // and a sensor pixel clips what it has gathered, not each print pixel.
+    cv::transform(small, small, colour);
+    clip01(small);
+    const cv::Matx33d small_to_frame = print_to_frame * print_to_small.inv();
+
+    // Paper behind the camera's own plane (a big print at a steep tilt) is
+    // not seen; without this the homography would fold it back in.
+    cv::Mat cover(small.size(), CV_32F, cv::Scalar(1));
+    if (capture.tilt_deg != 0) {
+        const cv::Point2d cs = apply(print_to_small, centre);
+        // The homogeneous w is proportional to depth: keep what lies at
+        // least 5% of the centre's depth in front of the camera.
+        const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
+        const double a = small_to_frame(2, 0) / wc, b = small_to_frame(2, 1) / wc, k = small_to_frame(2, 2) / wc;
+        for (int y = 0; y < small.rows; ++y)
+            for (int x = 0; x < small.cols; ++x)
+                if (a * x + b * y + k < 0.05) cover.at<float>(y, x) = 0, small.at<cv::Vec3f>(y, x) = cv::Vec3f();
+    }
+
+    // The scene: the print over a grey background under the same light,
+    // white balance and exposure (the colour step is per pixel, so applying
+    // it to each part separately is the same as to the whole).
+    cv::Mat scene = background(n, rng);
+    cv::transform(scene, scene, colour);
+    clip01(scene);
+    cv::Mat warped, coverage;
+    cv::warpPerspective(small, warped, cv::Mat(small_to_frame), cv::Size(n, n), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    cv::warpPerspective(cover, coverage, cv::Mat(small_to_frame), cv::Size(n, n), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    // Both warps fade to zero at the print's edge: `warped` is premultiplied.
+    cv::Mat uncovered;
+    cv::subtract(cv::Scalar(1), coverage, uncovered);
+    cv::Mat uncovered3;
+    cv::merge(std::vector<cv::Mat>{uncovered, uncovered, uncovered}, uncovered3);
+    cv::Mat frame = warped + scene.mul(uncovered3);
+
+    // Optics: defocus spreads light, so it blurs linear values.
+    if (capture.blur_sigma_px > 0) cv::GaussianBlur(frame, frame, cv::Size(), capture.blur_sigma_px);
+
+    // Sensor: read noise plus shot noise, whose variance grows with the signal.
+    if (capture.noise > 0) {
+        cv::Mat z(frame.size(), CV_32FC3);
+        rng.fill(z, cv::RNG::NORMAL, 0.0, 1.0);
+        const float k = static_cast<float>(capture.noise);
+        for (int y = 0; y < n; ++y) {
+            float* f = frame.ptr<float>(y);
+            const float* g = z.ptr<float>(y);
+            for (int i = 0; i < n * 3; ++i) f[i] += k * std::sqrt(1 + std::max(f[i], 0.0f)) * g[i];
+        }
+    }
+
+    // Encode: the camera writes 8-bit sRGB.
+    cv::Mat out = encode_to_srgb8(frame);
+
+    // Bayer: one colour per pixel, the other two interpolated back, which
+    // smears colour at edges, the very thing b* decoding reads.
+    if (capture.bayer) {
+        cv::Mat raw(out.size(), CV_8UC1);
+        for (int y = 0; y < n; ++y) {
+            const cv::Vec3b* in = out.ptr<cv::Vec3b>(y);
+            std::uint8_t* r = raw.ptr<std::uint8_t>(y);
+            for (int x = 0; x < n; ++x) {
+                const int channel = (y % 2 == 0) ? (x % 2 == 0 ? 2 : 1) : (x % 2 == 0 ? 1 : 0);  // R G / G B
+                r[x] = in[x][channel];
+            }
+        }
+        cv::cvtColor(raw, out, cv::COLOR_BayerRGGB2BGR_EA);
+    }
+
+    // JPEG: the codec halves chroma resolution and quantises it hardest.
+    if (capture.jpeg_quality > 0) {
+        out = cv::imdecode(encode_jpeg(out, capture.jpeg_quality), cv::IMREAD_COLOR);
+        if (out.empty()) throw std::runtime_error("OpenCV could not decode its own JPEG");
+    }
+
+    SimFrame result;
+    result.bgr = out;
+    for (std::size_t i = 0; i < 4; ++i) {
+        const cv::Point2d p = apply(print_to_frame, at[i]);
+        result.corners[i] = {p.x + 0.5, p.y + 0.5};
+    }
+    return result;
+}
+
+namespace {
+
+Capture named(std::string name, Capture c) {
+    c.name = std::move(name);
+    return c;
+}
+
+std::string ev_name(double ev) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%+g EV", ev);
+    return buf;
+}
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+Capture phone_capture() {
+    Capture c;
+    c.illuminant = Illuminant::f11;
+    c.exposure_ev = 0.3;
+    c.tilt_deg = 35;
+    c.edge_px = 80;
+    c.blur_sigma_px = 0.7;
+    c.noise = 0.01;
+    c.bayer = true;
+    c.jpeg_quality = 80;
+    c.name = "phone: F11, +0.3 EV, 35 degrees, 80 px, blur 0.7, noise 0.01, Bayer, JPEG 80";
+    return c;
+}
+
+std::vector<SimPreset> make_presets() {
+    std::vector<SimPreset> out;
+    const Capture base;  // D65, white balanced, 0 EV, frontal, 120 px, nothing else
+
+    out.push_back({"clean", "D65, white balanced, frontal, 120 px, no blur, noise or codec: the print as it is", {named("D65, frontal, 120 px", base)}});
+
+    SimPreset il{"illuminants",
+                 "D65, A (tungsten) and F11 (fluorescent), each with and without white balance on the paper; frontal, 120 px",
+                 {}};
+    for (Illuminant i : {Illuminant::d65, Illuminant::a, Illuminant::f11})
+        for (bool wb : {true, false}) {
+            Capture c = base;
+            c.illuminant = i;
+            c.white_balance = wb;
+            il.captures.push_back(named(std::string(to_string(i)) + (wb ? ", with white balance" : ", no white balance"), c));
+        }
+    out.push_back(il);
+
+    SimPreset ex{"exposure", "D65, frontal, 120 px, exposure -1.5 to +1.5 EV in linear light, clipped", {}};
+    for (double ev : {-1.5, -1.0, -0.5, 0.5, 1.0, 1.5}) {
+        Capture c = base;
+        c.exposure_ev = ev;
+        ex.captures.push_back(named(ev_name(ev), c));
+    }
+    out.push_back(ex);
+
+    SimPreset ti{"tilt", "D65, 120 px frontal width, the tag turned 30, 45 and 60 degrees about its horizontal axis", {}};
+    for (double deg : {30.0, 45.0, 60.0}) {
+        Capture c = base;
+        c.tilt_deg = deg;
+        ti.captures.push_back(named(num(deg) + " degrees", c));
+    }
+    out.push_back(ti);
+
+    SimPreset di{"distance", "D65, frontal, tag edge 200 px down to 10 px", {}};
+    for (double px : {200.0, 140.0, 100.0, 70.0, 50.0, 35.0, 25.0, 18.0, 13.0, 10.0}) {
+        Capture c = base;
+        c.edge_px = px;
+        di.captures.push_back(named(num(px) + " px", c));
+    }
+    out.push_back(di);
+
+    SimPreset bl{"blur", "D65, frontal, 100 px, Gaussian defocus sigma 0.5 to 2.5 px", {}};
+    for (double s : {0.5, 1.0, 1.5, 2.5}) {
+        Capture c = base;
+        c.edge_px = 100;
+        c.blur_sigma_px = s;
+        bl.captures.push_back(named("blur " + num(s) + " px at 100 px", c));
+    }
+    out.push_back(bl);
+
+    SimPreset no{"noise", "D65, frontal, 120 px, sensor noise sigma 0.01 to 0.04 of full scale plus shot noise", {}};
+    for (double s : {0.01, 0.02, 0.04}) {
+        Capture c = base;
+        c.noise = s;
+        no.captures.push_back(named("noise " + num(s), c));
+    }
+    out.push_back(no);
+
+    SimPreset ba{"bayer", "D65, frontal, RGGB mosaic and OpenCV's edge-aware demosaic at 100 and 40 px", {}};
+    for (double px : {100.0, 40.0}) {
+        Capture c = base;
+        c.edge_px = px;
+        c.bayer = true;
+        ba.captures.push_back(named("Bayer at " + num(px) + " px", c));
+    }
+    out.push_back(ba);
+
+    SimPreset jp{"jpeg", "D65, frontal, 100 px, JPEG 4:2:0 at quality 90, 70 and 50", {}};
+    for (int q : {90, 70, 50}) {
+        Capture c = base;
+        c.edge_px = 100;
+        c.jpeg_quality = q;
+        jp.captures.push_back(named("JPEG " + std::to_string(q) + " at 100 px", c));
+    }
+    out.push_back(jp);
+
+    out.push_back({"phone", "a phone under office light: F11 white balanced, +0.3 EV, 35 degrees, 80 px, blur 0.7, noise 0.01, Bayer, JPEG 80",
+                   {phone_capture()}});
+
+    Capture tungsten = base;
+    tungsten.illuminant = Illuminant::a;
+    tungsten.edge_px = 90;
+    tungsten.jpeg_quality = 85;
+    out.push_back({"default",
+                   "what CI runs on every tag of a family: the phone capture, and A white balanced at 90 px with JPEG 85",
+                   {phone_capture(), named("A, with white balance, 90 px, JPEG 85", tungsten)}});
+    return out;
+}
+
+}  // namespace
+
+const std::vector<SimPreset>& simulation_presets() {
+    static const std::vector<SimPreset> presets = make_presets();
+    return presets;
+}
+
+const SimPreset& simulation_preset(std::string_view name) {
+    for (const SimPreset& p : simulation_presets())
+        if (p.name == name) return p;
+    std::string known;
+    for (const SimPreset& p : simulation_presets()) known += (known.empty() ? "" : ", ") + p.name;
+    throw std::invalid_argument("unknown simulation preset '" + std::string(name) + "' (presets: " + known + ")");
+}
+
+}  // namespace chromatag

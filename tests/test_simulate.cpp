@@ -1,0 +1,348 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <optional>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "chromatag/simulate.hpp"
+#include "tag_image.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+const ChromaFamily& family() { return ChromaFamily::get("tag36h11"); }
+
+const Palette& palette() {
+    static const Palette p = choose_palette(Profile::srgb());
+    return p;
+}
+
+// Tag 12:40 drawn at `px` a cell with `margin` pixels of paper around it;
+// its size square in the print (libapriltag's pixel coordinates: pixel i
+// spans [i, i+1)).
+struct Print {
+    cv::Mat img;
+    std::array<cv::Point2d, 4> corners;
+    int px = 0, margin = 0;
+};
+
+Print make_print(int px = 26, int margin = 40) {
+    Print p;
+    p.px = px, p.margin = margin;
+    p.img = draw_grid(compose(family(), {12, 40}), palette(), px, margin);
+    const double lo = margin + px * family().border_offset(), hi = lo + px * family().width_at_border();
+    p.corners = {cv::Point2d(lo, lo), {hi, lo}, {hi, hi}, {lo, hi}};
+    return p;
+}
+
+const Print& print() {
+    static const Print p = make_print();
+    return p;
+}
+
+Capture capture(double edge_px = 120) {
+    Capture c;
+    c.name = "test";
+    c.edge_px = edge_px;
+    return c;
+}
+
+Detector& detector() {
+    static Detector d(family());
+    return d;
+}
+
+std::optional<Detection> find_tag(const cv::Mat& frame) {
+    for (const Detection& d : detector().detect(frame))
+        if (d.a.id == 12 && d.b && d.b->id == 40) return d;
+    return std::nullopt;
+}
+
+// libapriltag's corners run bottom-left, bottom-right, top-right, top-left
+// for an upright code A; ours top-left, top-right, bottom-right, bottom-left.
+double corner_error(const Detection& d, const SimFrame& f) {
+    double worst = 0;
+    for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, cv::norm(d.corners[3 - i] - f.corners[i]));
+    return worst;
+}
+
+// Where a print pixel landed in the frame, by the homography the corners give.
+cv::Point2d to_frame(const Print& p, const SimFrame& f, cv::Point2d print_xy) {
+    std::array<cv::Point2f, 4> a, b;
+    for (std::size_t i = 0; i < 4; ++i)
+        a[i] = cv::Point2f(static_cast<float>(p.corners[i].x), static_cast<float>(p.corners[i].y)),
+        b[i] = cv::Point2f(static_cast<float>(f.corners[i].x), static_cast<float>(f.corners[i].y));
+    const cv::Matx33d h(cv::getPerspectiveTransform(a.data(), b.data()));
+    const cv::Vec3d q = h * cv::Vec3d(print_xy.x, print_xy.y, 1);
+    return {q[0] / q[2], q[1] / q[2]};
+}
+
+// OpenCV's Lab (D65, float) of the mean of a 5x5 patch around `at`
+// (libapriltag coordinates).
+cv::Vec3f lab_at(const cv::Mat& bgr, cv::Point2d at) {
+    const cv::Rect r(static_cast<int>(at.x) - 2, static_cast<int>(at.y) - 2, 5, 5);
+    const cv::Scalar m = cv::mean(bgr(r));
+    cv::Mat px(1, 1, CV_32FC3, cv::Scalar(m[0] / 255, m[1] / 255, m[2] / 255)), lab;
+    cv::cvtColor(px, lab, cv::COLOR_BGR2Lab);
+    return lab.at<cv::Vec3f>(0, 0);
+}
+
+// The middle of the paper left of the tag, in print pixels.
+cv::Point2d paper_point(const Print& p) { return {p.margin / 2.0, p.img.rows / 2.0}; }
+
+int saturated_values(const cv::Mat& bgr) {
+    cv::Mat sat = bgr.reshape(1) == 255;
+    return cv::countNonZero(sat);
+}
+
+double high_frequency_energy(const cv::Mat& bgr) {
+    cv::Mat grey, lap;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    cv::Laplacian(grey, lap, CV_64F);
+    return cv::mean(lap.mul(lap))[0];
+}
+
+}  // namespace
+
+TEST(Simulate, SameSeedSameBytesOtherSeedOtherNoise) {
+    const Capture c = simulation_preset("phone").captures.at(0);  // noise, Bayer and JPEG
+    const SimFrame a = simulate_capture(print().img, print().corners, c, 7);
+    const SimFrame b = simulate_capture(print().img, print().corners, c, 7);
+    const SimFrame other = simulate_capture(print().img, print().corners, c, 8);
+    ASSERT_EQ(a.bgr.size(), b.bgr.size());
+    EXPECT_EQ(cv::norm(a.bgr, b.bgr, cv::NORM_INF), 0);
+    EXPECT_EQ(a.corners, b.corners);
+    // The geometry is the seed's business only through the noise: corners stay.
+    EXPECT_EQ(a.corners, other.corners);
+    // The noise differs on the tag itself, not only in the background.
+    std::vector<cv::Point> quad;
+    for (const auto& p : a.corners) quad.emplace_back(static_cast<int>(p.x), static_cast<int>(p.y));
+    cv::Mat inside(a.bgr.size(), CV_8U, cv::Scalar(0)), diff;
+    cv::fillConvexPoly(inside, quad, cv::Scalar(255));
+    cv::absdiff(a.bgr, other.bgr, diff);
+    cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+    const int changed = cv::countNonZero((diff > 0) & inside);
+    EXPECT_GT(changed, cv::countNonZero(inside) / 4) << "another seed should draw other noise over the tag";
+}
+
+TEST(Simulate, CleanCaptureDecodesWithExactCorners) {
+    const Capture c = simulation_preset("clean").captures.at(0);
+    const SimFrame f = simulate_capture(print().img, print().corners, c, 1);
+    EXPECT_EQ(f.bgr.type(), CV_8UC3);
+    EXPECT_EQ(f.bgr.cols, 360);  // 3 tag edges
+    EXPECT_EQ(f.bgr.rows, 360);
+    // Frontal, centred, 120 px.
+    EXPECT_NEAR(f.corners[0].x, 120, 1e-6);
+    EXPECT_NEAR(f.corners[0].y, 120, 1e-6);
+    EXPECT_NEAR(f.corners[2].x, 240, 1e-6);
+    EXPECT_NEAR(f.corners[2].y, 240, 1e-6);
+    const auto d = find_tag(f.bgr);
+    ASSERT_TRUE(d) << "clean capture lost tag 12:40";
+    EXPECT_EQ(d->a.hamming, 0);
+    EXPECT_EQ(d->b->hamming, 0);
+    EXPECT_LT(corner_error(*d, f), 1.5);
+}
+
+TEST(Simulate, CornersAreWhereTheDetectorFindsThem) {
+    for (double tilt : {0.0, 45.0}) {
+        Capture c = capture(100);
+        c.tilt_deg = tilt;
+        const SimFrame f = simulate_capture(print().img, print().corners, c, 3);
+        const auto d = find_tag(f.bgr);
+        ASSERT_TRUE(d) << tilt;
+        EXPECT_LT(corner_error(*d, f), 1.5) << tilt << " degrees";
+        const double top = cv::norm(f.corners[1] - f.corners[0]), bottom = cv::norm(f.corners[2] - f.corners[3]);
+        const double height = (f.corners[3].y + f.corners[2].y - f.corners[0].y - f.corners[1].y) / 2;
+        if (tilt == 0) {
+            EXPECT_NEAR(top, 100, 1e-6);
+            EXPECT_NEAR(height, 100, 1e-6);
+        } else {
+            // Top edge turned away: farther, so shorter; the square foreshortened.
+            EXPECT_LT(top, 97);
+            EXPECT_GT(bottom, 103);
+            EXPECT_NEAR(height, 100 * std::cos(45 * CV_PI / 180), 4);
+        }
+    }
+}
+
+TEST(Simulate, OverexposureClips) {
+    const Print& p = print();
+    // The middle of the left border: cyan (0, 203, 255), green unsaturated.
+    const cv::Point2d border(p.margin + 1.5 * p.px, p.img.rows / 2.0);
+    Capture c = capture(100);
+    const SimFrame zero = simulate_capture(p.img, p.corners, c, 1);
+    c.exposure_ev = 1.5;
+    const SimFrame over = simulate_capture(p.img, p.corners, c, 1);
+    c.exposure_ev = -1.5;
+    const SimFrame under = simulate_capture(p.img, p.corners, c, 1);
+    std::printf("saturated channel values at 100 px: -1.5 EV %d, 0 EV %d, +1.5 EV %d\n", saturated_values(under.bgr),
+                saturated_values(zero.bgr), saturated_values(over.bgr));
+    // The paper and the palette's full channels saturate at 0 EV already;
+    // +1.5 EV adds the channels that were not full.
+    EXPECT_GT(saturated_values(over.bgr), saturated_values(zero.bgr) * 11 / 10);
+    EXPECT_EQ(saturated_values(under.bgr), 0);
+    const cv::Point2d at = to_frame(p, over, border);
+    const auto green = [&](const SimFrame& f) { return f.bgr.at<cv::Vec3b>(static_cast<int>(at.y), static_cast<int>(at.x))[1]; };
+    EXPECT_NEAR(green(zero), 203, 3);
+    EXPECT_EQ(green(over), 255);
+}
+
+TEST(Simulate, TungstenTintsThePaperUnlessWhiteBalanced) {
+    const Print& p = print();
+    for (Illuminant il : {Illuminant::d65, Illuminant::a, Illuminant::f11})
+        for (bool wb : {false, true}) {
+            Capture c = capture(100);
+            c.illuminant = il;
+            c.white_balance = wb;
+            const SimFrame f = simulate_capture(p.img, p.corners, c, 1);
+            const cv::Vec3f lab = lab_at(f.bgr, to_frame(p, f, paper_point(p)));
+            std::printf("paper under %s, %s white balance: L* %.1f a* %.1f b* %.1f\n", to_string(il), wb ? "with" : "no",
+                        lab[0], lab[1], lab[2]);
+            if (wb || il == Illuminant::d65) {
+                EXPECT_LT(std::abs(lab[1]), 3) << to_string(il);
+                EXPECT_LT(std::abs(lab[2]), 3) << to_string(il);
+            } else if (il == Illuminant::a) {
+                EXPECT_GT(lab[2], 15) << "paper under tungsten, no white balance, should be orange";
+                EXPECT_GT(lab[1], 0);
+            } else {
+                EXPECT_GT(lab[2], 5) << "F11 (4000 K) is warmer than D65";
+            }
+        }
+}
+
+TEST(Simulate, BayerChangesTheFrameButTheTagSurvives) {
+    Capture c = capture(100);
+    const SimFrame plain = simulate_capture(print().img, print().corners, c, 1);
+    c.bayer = true;
+    const SimFrame mosaic = simulate_capture(print().img, print().corners, c, 1);
+    cv::Mat diff;
+    cv::absdiff(plain.bgr, mosaic.bgr, diff);
+    EXPECT_GT(cv::countNonZero(diff.reshape(1) > 8), 100) << "demosaicing should smear colour at cell edges";
+    // RGGB read back as RGGB: flat colours keep their colour (a mismatched
+    // pattern would swap red and blue). The quiet zone is red.
+    const Print& p = print();
+    const cv::Point2d quiet = to_frame(p, mosaic, {p.margin + p.px / 2.0, p.img.rows / 2.0});
+    const cv::Vec3f a = lab_at(plain.bgr, quiet), b = lab_at(mosaic.bgr, quiet);
+    EXPECT_NEAR(a[1], b[1], 3);
+    EXPECT_NEAR(a[2], b[2], 3);
+    const auto d = find_tag(mosaic.bgr);
+    ASSERT_TRUE(d) << "Bayer at 100 px lost the tag";
+    EXPECT_LT(corner_error(*d, mosaic), 1.5);
+}
+
+TEST(Simulate, JpegIsFourTwoZero) {
+    Capture c = capture(100);
+    const SimFrame raw = simulate_capture(print().img, print().corners, c, 1);
+    const std::vector<std::uint8_t> bytes = encode_jpeg(raw.bgr, 80);
+    // Walk the markers to the frame header; baseline (SOF0) expected.
+    std::size_t i = 2;
+    ASSERT_TRUE(bytes.size() > 4 && bytes[0] == 0xFF && bytes[1] == 0xD8);
+    while (i + 4 < bytes.size() && bytes[i] == 0xFF && bytes[i + 1] != 0xC0) {
+        ASSERT_FALSE(bytes[i + 1] >= 0xC1 && bytes[i + 1] <= 0xCF && bytes[i + 1] != 0xC4 && bytes[i + 1] != 0xC8 &&
+                     bytes[i + 1] != 0xCC)
+            << "not baseline: SOF" << (bytes[i + 1] - 0xC0);
+        i += 2 + (bytes[i + 2] << 8 | bytes[i + 3]);
+    }
+    ASSERT_TRUE(i + 19 <= bytes.size() && bytes[i] == 0xFF && bytes[i + 1] == 0xC0) << "no SOF0";
+    const std::uint8_t* sof = &bytes[i + 4];
+    EXPECT_EQ(sof[0], 8);  // precision
+    EXPECT_EQ(sof[1] << 8 | sof[2], raw.bgr.rows);
+    EXPECT_EQ(sof[3] << 8 | sof[4], raw.bgr.cols);
+    ASSERT_EQ(sof[5], 3);
+    EXPECT_EQ(sof[6 + 1], 0x22) << "Y 2x2";
+    EXPECT_EQ(sof[9 + 1], 0x11) << "Cb 1x1";
+    EXPECT_EQ(sof[12 + 1], 0x11) << "Cr 1x1";
+    // And the capture decodes exactly these bytes.
+    c.jpeg_quality = 80;
+    const SimFrame jpeg = simulate_capture(print().img, print().corners, c, 1);
+    EXPECT_EQ(cv::norm(jpeg.bgr, cv::imdecode(bytes, cv::IMREAD_COLOR), cv::NORM_INF), 0);
+    EXPECT_GT(cv::norm(jpeg.bgr, raw.bgr, cv::NORM_INF), 0);
+}
+
+TEST(Simulate, BlurRemovesHighFrequencies) {
+    Capture c = capture(100);
+    const double sharp = high_frequency_energy(simulate_capture(print().img, print().corners, c, 1).bgr);
+    c.blur_sigma_px = 2.5;
+    const double blurred = high_frequency_energy(simulate_capture(print().img, print().corners, c, 1).bgr);
+    std::printf("Laplacian energy at 100 px: sharp %.1f, blur 2.5 px %.1f\n", sharp, blurred);
+    EXPECT_LT(blurred, 0.2 * sharp);
+}
+
+TEST(Simulate, PresetsByName) {
+    try {
+        simulation_preset("sunset");
+        FAIL() << "an unknown preset must throw";
+    } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("sunset"), std::string::npos) << what;
+        EXPECT_NE(what.find("clean"), std::string::npos) << what;
+        EXPECT_NE(what.find("default"), std::string::npos) << what;
+    }
+    std::set<std::string> presets;
+    for (const SimPreset& p : simulation_presets()) {
+        EXPECT_TRUE(presets.insert(p.name).second) << "two presets named " << p.name;
+        EXPECT_FALSE(p.description.empty()) << p.name;
+        ASSERT_FALSE(p.captures.empty()) << p.name;
+        std::set<std::string> names;
+        for (const Capture& c : p.captures) {
+            EXPECT_FALSE(c.name.empty()) << p.name;
+            EXPECT_TRUE(names.insert(c.name).second) << p.name << " has two captures named " << c.name;
+        }
+        EXPECT_EQ(&simulation_preset(p.name), &p);
+    }
+    for (const char* name : {"clean", "illuminants", "exposure", "tilt", "distance", "blur", "noise", "bayer", "jpeg", "phone", "default"})
+        EXPECT_TRUE(presets.count(name)) << name;
+    EXPECT_EQ(simulation_preset("illuminants").captures.size(), 6u);
+    EXPECT_EQ(simulation_preset("exposure").captures.size(), 6u);
+    EXPECT_EQ(simulation_preset("distance").captures.size(), 10u);
+    const auto& ci = simulation_preset("default").captures;
+    EXPECT_GE(ci.size(), 2u);
+    EXPECT_LE(ci.size(), 3u);
+    for (const Capture& c : ci) EXPECT_LE(c.edge_px, 100) << "CI runs these on every tag of a family: small frames";
+}
+
+TEST(Simulate, RejectsWhatItCannotSimulate) {
+    const Print& p = print();
+    EXPECT_THROW(simulate_capture(cv::Mat(), p.corners, capture(), 1), std::invalid_argument);
+    cv::Mat grey;
+    cv::cvtColor(p.img, grey, cv::COLOR_BGR2GRAY);
+    EXPECT_THROW(simulate_capture(grey, p.corners, capture(), 1), std::invalid_argument);
+    auto flipped = p.corners;
+    std::swap(flipped[0], flipped[1]);
+    EXPECT_THROW(simulate_capture(p.img, flipped, capture(), 1), std::invalid_argument);
+    Capture c = capture();
+    c.tilt_deg = 85;
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    c = capture(2);
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    c = capture();
+    c.jpeg_quality = 101;
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+}
+
+// Measures, does not judge: how many captures of each preset tag 12:40
+// survives (decoded with both ids), printed for a glance at robustness.
+TEST(Simulate, SurvivalPerPreset) {
+    std::printf("ChromaTag tag36h11 12:40, sRGB palette, seed 1: captures decoded per preset\n");
+    int clean = 0;
+    for (const SimPreset& preset : simulation_presets()) {
+        int ok = 0;
+        std::string lost;
+        for (std::size_t i = 0; i < preset.captures.size(); ++i) {
+            const SimFrame f = simulate_capture(print().img, print().corners, preset.captures[i], 1 + i);
+            const auto d = find_tag(f.bgr);
+            if (d && corner_error(*d, f) < 1.5)
+                ++ok;
+            else
+                lost += (lost.empty() ? "  lost: " : ", ") + preset.captures[i].name;
+        }
+        if (preset.name == "clean") clean = ok;
+        std::printf("  %-12s %2d/%-2zu%s\n", preset.name.c_str(), ok, preset.captures.size(), lost.c_str());
+    }
+    EXPECT_EQ(clean, 1);
+}
