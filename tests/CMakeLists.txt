@@ -13,6 +13,7 @@ add_executable(chromatag-tests
   test_print.cpp
   test_chroma_family.cpp
   test_simulate.cpp
+  test_channels.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

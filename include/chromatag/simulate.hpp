@@ -42,9 +42,11 @@ struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit 
 // covers [i, i+1) x [j, j+1), its centre at (i + 0.5, j + 0.5). The print's
 // outermost ring (about 1/32 of its side, at least 2 pixels) must be paper:
 // white balance measures the paper there. Throws std::invalid_argument for
-// an empty or non-8-bit-BGR print, degenerate corners or capture values out
-// of range (edge_px < 4, tilt outside [0, 80), negative blur or noise, JPEG
-// quality outside 0..100).
+// an empty or non-8-bit-BGR print, corners that are not a convex
+// quadrilateral in that order, or capture values out of range (edge_px
+// outside 4..4000, |tilt_deg| >= 80, blur outside 0..50, noise outside 0..1,
+// |exposure_ev| > 10, JPEG quality outside 0..100). docs/simulation.md
+// describes the model and the presets.
 SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture, std::uint64_t seed);
 
 // The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`

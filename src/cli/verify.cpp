@@ -4,7 +4,11 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
+#include <thread>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -158,18 +162,44 @@ int main(int argc, char** argv) {
         return cli::kUsage;
     }
 
+    // Several files: one a core, each on one thread; one file: its pages
+    // on every core. Reports come out in the order the files were given.
+    std::vector<FileResult> results(files.size());
+    std::vector<bool> done(files.size(), false);
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::atomic<std::size_t> next{0};
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t workers = std::min<std::size_t>(o.threads > 0 ? static_cast<std::size_t>(o.threads) : cores, files.size());
+    VerifyOptions per_file = o;
+    if (workers > 1) per_file.threads = 1;
+    std::vector<std::thread> pool;
+    for (std::size_t w = 0; w < workers; ++w)
+        pool.emplace_back([&] {
+            for (std::size_t i; (i = next++) < files.size();) {
+                FileResult r = verify_file(files[i], per_file);
+                std::lock_guard lock(mutex);
+                results[i] = std::move(r);
+                done[i] = true;
+                ready.notify_all();
+            }
+        });
     bool unreadable = false, failed = false;
     nlohmann::ordered_json report = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < files.size(); ++i) {
+        std::unique_lock lock(mutex);
+        ready.wait(lock, [&] { return done[i]; });
+        const FileResult& r = results[i];
+        lock.unlock();
         if (!json && isatty(STDERR_FILENO) && files.size() > 1)
             std::fprintf(stderr, "[%zu/%zu] %s\033[K\r", i + 1, files.size(), files[i].c_str());
-        const FileResult r = verify_file(files[i], o);
         unreadable |= !r.readable();
         failed |= r.readable() && !r.ok();
         if (json) report.push_back(file_json(r));
         else print_file(r);
         if (!r.readable()) cli::error(kProgram, r.read_error);
     }
+    for (std::thread& t : pool) t.join();
     if (json) std::cout << report.dump(2) << "\n";
     return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;
 }

@@ -13,9 +13,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -43,12 +45,16 @@ cv::Size page_pixels(const Manifest& m, double dpi) {
 
 struct DecodedPng {
     int width = 0, height = 0;
-    std::vector<unsigned char> rgb;
+    bool indexed = false;             // palette indices, else RGB
+    bool nibbles = false;             // indexed, two pixels a byte (what the generator writes)
+    std::vector<unsigned char> data;  // indices or RGB, row-major
+    std::vector<cv::Vec3b> palette;   // RGB of each index
     std::vector<unsigned char> icc;
 };
 
-// libpng reports errors by longjmp, so nothing with a destructor lives here.
-bool decode_png(std::FILE* file, DecodedPng* out, unsigned char** rows_buf) {
+// libpng reports errors by longjmp, so nothing with a destructor is made
+// here after setjmp; buffers are sized before it.
+bool decode_png(std::FILE* file, DecodedPng* out) {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
@@ -60,32 +66,104 @@ bool decode_png(std::FILE* file, DecodedPng* out, unsigned char** rows_buf) {
     }
     png_init_io(png, file);
     png_read_info(png, info);
-    png_set_expand(png);
-    png_set_strip_16(png);
-    png_set_strip_alpha(png);
-    png_set_gray_to_rgb(png);
+    // Palette images stay indices (a quarter of the bytes); the rest RGB.
+    out->indexed = png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE;
+    out->nibbles = out->indexed && png_get_bit_depth(png, info) == 4;
+    if (out->indexed) {
+        if (!out->nibbles) png_set_packing(png);
+        png_colorp plte = nullptr;
+        int n = 0;
+        png_get_PLTE(png, info, &plte, &n);
+        out->palette.assign(256, cv::Vec3b(0, 0, 0));
+        for (int i = 0; i < n; ++i) out->palette[static_cast<std::size_t>(i)] = {plte[i].red, plte[i].green, plte[i].blue};
+    } else {
+        png_set_expand(png);
+        png_set_strip_16(png);
+        png_set_strip_alpha(png);
+        png_set_gray_to_rgb(png);
+    }
     png_read_update_info(png, info);
     const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-    if (png_get_rowbytes(png, info) != static_cast<std::size_t>(w) * 3) png_error(png, "unexpected pixel layout");
+    const std::size_t row_bytes = out->nibbles ? (w + 1) / 2 : static_cast<std::size_t>(w) * (out->indexed ? 1 : 3);
+    if (png_get_rowbytes(png, info) != row_bytes) png_error(png, "unexpected pixel layout");
+    out->width = static_cast<int>(w);
+    out->height = static_cast<int>(h);
+    out->data.resize(row_bytes * h);
+    rows = static_cast<png_bytepp>(std::malloc(sizeof(png_bytep) * h));
+    if (!rows) png_error(png, "out of memory");
+    png_set_check_for_invalid_index(png, 0);  // indices are checked against the palette below
+    for (png_uint_32 y = 0; y < h; ++y) rows[y] = out->data.data() + static_cast<std::size_t>(y) * row_bytes;
+    png_read_image(png, rows);
+    png_read_end(png, nullptr);
     png_charp name = nullptr;
     int comp = 0;
     png_bytep profile = nullptr;
     png_uint_32 len = 0;
-    out->width = static_cast<int>(w);
-    out->height = static_cast<int>(h);
-    *rows_buf = static_cast<unsigned char*>(std::malloc(static_cast<std::size_t>(w) * h * 3));
-    rows = static_cast<png_bytepp>(std::malloc(sizeof(png_bytep) * h));
-    if (!*rows_buf || !rows) png_error(png, "out of memory");
-    for (png_uint_32 y = 0; y < h; ++y) rows[y] = *rows_buf + static_cast<std::size_t>(y) * w * 3;
-    png_read_image(png, rows);
-    png_read_end(png, nullptr);
-    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) {
-        out->icc.resize(len);
-        std::memcpy(out->icc.data(), profile, len);
-    }
+    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) out->icc.assign(profile, profile + len);
     std::free(rows);
     png_destroy_read_struct(&png, &info, nullptr);
     return true;
+}
+
+// An indexed page straight to RGB at the target size: box-averaging k x k
+// indices through the palette when the scale is a whole factor k (the usual
+// 600 to 150 dpi), else the full image and an area resize.
+// Palette index of pixel x in a row.
+inline int index_at(const DecodedPng& png, const unsigned char* row, int x) {
+    return png.nibbles ? (x & 1 ? row[x >> 1] & 0x0f : row[x >> 1] >> 4) : row[x];
+}
+
+cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
+    const std::size_t row_bytes = png.nibbles ? static_cast<std::size_t>(png.width + 1) / 2 : static_cast<std::size_t>(png.width);
+    // A whole factor, give or take the rounding of the page to pixels.
+    const int k = static_cast<int>(std::lround(static_cast<double>(png.width) / want.width));
+    if (k >= 1 && std::abs(png.width - want.width * k) < k && std::abs(png.height - want.height * k) < k) {
+        cv::Mat out(want, CV_8UC3);
+        const int area = k * k;
+        std::vector<cv::Vec3i> acc(static_cast<std::size_t>(want.width));
+        // Two pixels a byte and an even factor: sum whole bytes at once.
+        std::array<cv::Vec3i, 256> pair{};
+        for (int byte = 0; byte < 256; ++byte) {
+            const cv::Vec3b &hi = png.palette[static_cast<std::size_t>(byte >> 4)], &lo = png.palette[static_cast<std::size_t>(byte & 15)];
+            pair[static_cast<std::size_t>(byte)] = cv::Vec3i(hi[0] + lo[0], hi[1] + lo[1], hi[2] + lo[2]);
+        }
+        const bool by_bytes = png.nibbles && k % 2 == 0 && static_cast<std::size_t>(want.width * k / 2) <= row_bytes;
+        for (int oy = 0; oy < want.height; ++oy) {
+            std::fill(acc.begin(), acc.end(), cv::Vec3i(0, 0, 0));
+            for (int dy = 0; by_bytes && dy < k; ++dy) {
+                const int sy = std::min(oy * k + dy, png.height - 1);
+                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+                for (int ox = 0; ox < want.width; ++ox)
+                    for (int j = 0; j < k / 2; ++j) acc[static_cast<std::size_t>(ox)] += pair[row[ox * k / 2 + j]];
+            }
+            for (int dy = 0; !by_bytes && dy < k; ++dy) {
+                const int sy = std::min(oy * k + dy, png.height - 1);
+                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+                for (int ox = 0; ox < want.width; ++ox)
+                    for (int dx = 0; dx < k; ++dx) {
+                        const cv::Vec3b& c = png.palette[static_cast<std::size_t>(index_at(png, row, std::min(ox * k + dx, png.width - 1)))];
+                        acc[static_cast<std::size_t>(ox)] += cv::Vec3i(c[0], c[1], c[2]);
+                    }
+            }
+            auto* dst = out.ptr<cv::Vec3b>(oy);
+            for (int ox = 0; ox < want.width; ++ox) {
+                const cv::Vec3i& a = acc[static_cast<std::size_t>(ox)];
+                dst[ox] = {static_cast<uchar>((a[0] + area / 2) / area), static_cast<uchar>((a[1] + area / 2) / area),
+                           static_cast<uchar>((a[2] + area / 2) / area)};
+            }
+        }
+        return out;
+    }
+    cv::Mat full(png.height, png.width, CV_8UC3);
+    for (int y = 0; y < png.height; ++y) {
+        const unsigned char* row = png.data.data() + static_cast<std::size_t>(y) * row_bytes;
+        auto* dst = full.ptr<cv::Vec3b>(y);
+        for (int x = 0; x < png.width; ++x) dst[x] = png.palette[static_cast<std::size_t>(index_at(png, row, x))];
+    }
+    if (full.size() == want) return full;
+    cv::Mat out;
+    cv::resize(full, out, want, 0, 0, cv::INTER_AREA);
+    return out;
 }
 
 class PngFile : public OutputFile {
@@ -99,43 +177,38 @@ public:
         std::FILE* f = std::fopen(path.c_str(), "rb");
         if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
         DecodedPng png;
-        unsigned char* pixels = nullptr;
-        const bool ok = decode_png(f, &png, &pixels);
+        const bool ok = decode_png(f, &png);
         std::fclose(f);
-        if (!ok) {
-            std::free(pixels);
-            throw ReadError(path.string() + ": truncated or corrupt PNG");
+        if (!ok) throw ReadError(path.string() + ": truncated or corrupt PNG");
+        const cv::Size want = page_pixels(manifest_, dpi);
+        cv::Mat rgb;
+        if (png.indexed) {
+            rgb = indexed_to_rgb(png, want);
+        } else {
+            cv::Mat full(png.height, png.width, CV_8UC3, png.data.data());
+            if (full.size() == want) rgb = full.clone();
+            else cv::resize(full, rgb, want, 0, 0, cv::INTER_AREA);
         }
-        cv::Mat rgb(png.height, png.width, CV_8UC3, pixels);
-        cv::Mat bgr;
         if (!png.icc.empty()) {
             embedded_md5_ = icc_md5(png.icc);
             // Through the embedded profile to sRGB, unless it is sRGB already.
-            if (embedded_md5_ != Profile::srgb().md5()) {
-                cmsHPROFILE src = cmsOpenProfileFromMem(png.icc.data(), static_cast<cmsUInt32Number>(png.icc.size()));
-                cmsHPROFILE dst = cmsCreate_sRGBProfile();
-                cmsHTRANSFORM t = src ? cmsCreateTransform(src, TYPE_RGB_8, dst, TYPE_RGB_8, INTENT_RELATIVE_COLORIMETRIC, 0) : nullptr;
-                if (t) cmsDoTransform(t, rgb.data, rgb.data, static_cast<cmsUInt32Number>(rgb.total()));
-                if (t) cmsDeleteTransform(t);
-                if (src) cmsCloseProfile(src);
-                cmsCloseProfile(dst);
-                if (!t) {
-                    std::free(pixels);
-                    throw ReadError(path.string() + ": its embedded ICC profile cannot be used");
-                }
-            }
+            if (embedded_md5_ != Profile::srgb().md5()) to_srgb(png.icc, rgb, path);
         }
-        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-        std::free(pixels);
-        const cv::Size want = page_pixels(manifest_, dpi);
-        native_dpi_ = png.width / manifest_.paper_width_mm * kMmPerInch;
-        if (bgr.size() == want) image_ = bgr;
-        else cv::resize(bgr, image_, want, 0, 0, cv::INTER_AREA);
+        cv::cvtColor(rgb, image_, cv::COLOR_RGB2BGR);
     }
     cv::Mat page(std::size_t) const override { return image_; }
-    double native_dpi_ = 0;
 
 private:
+    static void to_srgb(const std::vector<unsigned char>& icc, cv::Mat& rgb, const std::filesystem::path& path) {
+        cmsHPROFILE src = cmsOpenProfileFromMem(icc.data(), static_cast<cmsUInt32Number>(icc.size()));
+        cmsHPROFILE dst = cmsCreate_sRGBProfile();
+        cmsHTRANSFORM t = src ? cmsCreateTransform(src, TYPE_RGB_8, dst, TYPE_RGB_8, INTENT_RELATIVE_COLORIMETRIC, 0) : nullptr;
+        if (t) cmsDoTransform(t, rgb.data, rgb.data, static_cast<cmsUInt32Number>(rgb.total()));
+        if (t) cmsDeleteTransform(t);
+        if (src) cmsCloseProfile(src);
+        cmsCloseProfile(dst);
+        if (!t) throw ReadError(path.string() + ": its embedded ICC profile cannot be used");
+    }
     cv::Mat image_;
 };
 
@@ -187,7 +260,9 @@ private:
 
 // ---- PDF: qpdf for the manifest and the output intent, Ghostscript to render ----
 
-std::string run_ghostscript(const std::vector<std::string>& args, const std::filesystem::path& log) {
+// Starts Ghostscript with its output in `log`; returns the pid, or -1 with
+// `problem` set.
+pid_t start_ghostscript(const std::vector<std::string>& args, const std::filesystem::path& log, std::string& problem) {
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -196,10 +271,17 @@ std::string run_ghostscript(const std::vector<std::string>& args, const std::fil
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = 0;
+    pid_t pid = -1;
     const int rc = posix_spawnp(&pid, "gs", &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) return std::string("cannot run Ghostscript (gs): ") + std::strerror(rc);
+    if (rc != 0) {
+        problem = std::string("cannot run Ghostscript (gs): ") + std::strerror(rc);
+        return -1;
+    }
+    return pid;
+}
+
+std::string wait_ghostscript(pid_t pid, const std::filesystem::path& log) {
     int status = 0;
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
@@ -251,26 +333,42 @@ public:
         std::string t = (std::filesystem::temp_directory_path() / "chromatag-verify-XXXXXX").string();
         if (!::mkdtemp(t.data())) throw ReadError(path.string() + ": cannot make a temporary folder");
         dir_ = t;
-        const cv::Size size = page_pixels(manifest_, dpi);
         // DeviceCMYK through the file's output intent, relative colorimetric
         // without black point compensation: the transform the palette was
-        // predicted with. Page size fixed to the manifest's, in points.
-        const std::string problem = run_ghostscript(
-            {"gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=png16m", "-dUsePDFX3Profile", "-dRenderIntent=1",
-             "-dBlackPtComp=0", "-dTextAlphaBits=4", "-dGraphicsAlphaBits=4",
-             "-r" + std::to_string(dpi), "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
-             "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
-             "-sOutputFile=" + (dir_ / "p%d.png").string(), path.string()},
-            dir_ / "gs.log");
+        // predicted with. Page size fixed to the manifest's, in points. Long
+        // files are split between two Ghostscripts, one a core.
+        const std::size_t n = manifest_.pages.size();
+        const std::size_t parts = std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency()) > 1 ? 2 : 1);
+        std::vector<pid_t> pids;
+        std::string problem;
+        for (std::size_t part = 0; part < parts; ++part) {
+            const std::size_t first = part * n / parts, last = (part + 1) * n / parts;  // [first, last)
+            first_page_.push_back(first);
+            pids.push_back(start_ghostscript(
+                {"gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=png16m", "-dUsePDFX3Profile",
+                 "-dRenderIntent=1", "-dBlackPtComp=0", "-dTextAlphaBits=4", "-dGraphicsAlphaBits=4",
+                 "-r" + std::to_string(dpi),
+                 "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
+                 "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
+                 "-dFirstPage=" + std::to_string(first + 1), "-dLastPage=" + std::to_string(last),
+                 "-sOutputFile=" + (dir_ / ("part" + std::to_string(part) + "-%d.png")).string(), path.string()},
+                dir_ / ("gs" + std::to_string(part) + ".log"), problem));
+        }
+        for (std::size_t part = 0; part < pids.size(); ++part) {
+            if (pids[part] < 0) continue;
+            const std::string p = wait_ghostscript(pids[part], dir_ / ("gs" + std::to_string(part) + ".log"));
+            if (problem.empty()) problem = p;
+        }
         if (!problem.empty()) throw ReadError(path.string() + ": " + problem);
-        (void)size;
     }
     ~PdfFile() override {
         std::error_code ec;
         if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
     }
     cv::Mat page(std::size_t i) const override {
-        const auto file = dir_ / ("p" + std::to_string(i + 1) + ".png");
+        std::size_t part = first_page_.size() - 1;
+        while (first_page_[part] > i) --part;
+        const auto file = dir_ / ("part" + std::to_string(part) + "-" + std::to_string(i - first_page_[part] + 1) + ".png");
         cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
         if (img.empty()) throw ReadError(path_.string() + ": Ghostscript rendered no page " + std::to_string(i + 1));
         const cv::Size want = page_pixels(manifest_, dpi_);
@@ -280,6 +378,7 @@ public:
 
 private:
     std::filesystem::path dir_;
+    std::vector<std::size_t> first_page_;  // first page of each Ghostscript's part
 };
 
 }  // namespace

@@ -304,15 +304,44 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
     cv::Mat scene = background(n, rng);
     cv::transform(scene, scene, colour);
     clip01(scene);
-    cv::Mat warped, coverage;
-    cv::warpPerspective(small, warped, cv::Mat(small_to_frame), cv::Size(n, n), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    cv::warpPerspective(cover, coverage, cv::Mat(small_to_frame), cv::Size(n, n), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    // Both warps fade to zero at the print's edge: `warped` is premultiplied.
-    cv::Mat uncovered;
-    cv::subtract(cv::Scalar(1), coverage, uncovered);
-    cv::Mat uncovered3;
-    cv::merge(std::vector<cv::Mat>{uncovered, uncovered, uncovered}, uncovered3);
-    cv::Mat frame = warped + scene.mul(uncovered3);
+    // One warp carries colour and coverage, and only over the print's
+    // footprint (warping float images is the costliest step here).
+    cv::Mat layers;
+    cv::merge(std::vector<cv::Mat>{small, cover}, layers);
+    cv::Rect roi(0, 0, n, n);
+    {
+        // The print's corners (with the bilinear fringe), if all are well in
+        // front of the camera; else the whole frame.
+        const cv::Point2d cs = apply(print_to_small, centre);
+        const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
+        std::vector<cv::Point2f> ends;
+        bool in_front = true;
+        for (const cv::Point2d q : {cv::Point2d(-1, -1), {small.cols + 0.0, -1}, {small.cols + 0.0, small.rows + 0.0}, {-1, small.rows + 0.0}}) {
+            const cv::Vec3d h = small_to_frame * cv::Vec3d(q.x, q.y, 1);
+            in_front &= h[2] / wc > 0.05;
+            ends.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
+        }
+        if (in_front) {
+            cv::Rect box = cv::boundingRect(ends);
+            box.x -= 2, box.y -= 2, box.width += 4, box.height += 4;
+            roi &= box;
+        }
+    }
+    cv::Mat frame = scene;
+    if (!roi.empty()) {
+        const cv::Matx33d shift(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
+        cv::Mat warped;
+        cv::warpPerspective(layers, warped, cv::Mat(shift * small_to_frame), roi.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+        // Both fade to zero at the print's edge: the colour is premultiplied.
+        for (int y = 0; y < roi.height; ++y) {
+            const cv::Vec4f* w = warped.ptr<cv::Vec4f>(y);
+            cv::Vec3f* f = frame.ptr<cv::Vec3f>(roi.y + y) + roi.x;
+            for (int x = 0; x < roi.width; ++x) {
+                const float rest = 1 - w[x][3];
+                f[x] = cv::Vec3f(w[x][0] + f[x][0] * rest, w[x][1] + f[x][1] * rest, w[x][2] + f[x][2] * rest);
+            }
+        }
+    }
 
     // Optics: defocus spreads light, so it blurs linear values.
     if (capture.blur_sigma_px > 0) cv::GaussianBlur(frame, frame, cv::Size(), capture.blur_sigma_px);

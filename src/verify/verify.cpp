@@ -259,10 +259,11 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
     // The cells as rendered against the palette the manifest states.
     for (std::size_t bits = 0; bits < 4 && m.mode != "april"; ++bits) {
         if (colours.n[bits] == 0) continue;
+        // The mean colour as the camera's Lab, as the targets were computed.
         const cv::Vec3d bgr = colours.sum[bits] / static_cast<double>(colours.n[bits]) / 255.0;
-        cv::Mat px(1, 1, CV_32FC3, cv::Scalar(bgr[0], bgr[1], bgr[2])), lab;
-        cv::cvtColor(px, lab, cv::COLOR_BGR2Lab);
-        const cv::Vec3f L = lab.at<cv::Vec3f>(0, 0);
+        const double rgb[3] = {bgr[2], bgr[1], bgr[0]};
+        const Lab lab = CameraView(Profile::srgb()).lab_of(rgb);
+        const cv::Vec3d L(lab.L, lab.a, lab.b);
         const Lab& t = m.palette[bits];
         result.palette_delta_e[bits] = std::sqrt((L[0] - t.L) * (L[0] - t.L) + (L[1] - t.a) * (L[1] - t.a) + (L[2] - t.b) * (L[2] - t.b));
         if (result.palette_delta_e[bits] > o.palette_tolerance)
