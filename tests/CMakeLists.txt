@@ -14,10 +14,11 @@ add_executable(chromatag-tests
   test_chroma_family.cpp
   test_simulate.cpp
   test_channels.cpp
+  test_verify.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
-target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG PkgConfig::QPDF PkgConfig::LCMS2 nlohmann_json::nlohmann_json)
+target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG PkgConfig::QPDF PkgConfig::LCMS2 PkgConfig::ZLIB nlohmann_json::nlohmann_json)
 include(GoogleTest)
 gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

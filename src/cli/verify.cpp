@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
     bool json = false, list_presets = false;
     app.add_option("files", files, "PDF, SVG and PNG files written by chromatag-gen");
     app.add_option("--dpi", o.dpi, "Resolution to render at (36-1200)")->capture_default_str();
-    app.add_option("--simulate", simulate, "Simulation presets, comma separated (see --presets)")->delimiter(',');
+    std::string simulate_text;
+    app.add_option("--simulate", simulate_text, "Simulation presets, comma separated (see --presets)");
     app.add_flag("--presets", list_presets, "List the simulation presets and exit");
     app.add_option("--seed", o.seed, "Seed of every random draw in the simulation")->capture_default_str();
     app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder");
@@ -148,6 +149,12 @@ int main(int argc, char** argv) {
     if (files.empty()) {
         cli::error(kProgram, "no file to verify (give PDF, SVG or PNG files written by chromatag-gen)");
         return cli::kUsage;
+    }
+    // One value, split here: a list option would swallow the file names.
+    for (std::size_t start = 0; !simulate_text.empty() && start <= simulate_text.size();) {
+        const std::size_t comma = std::min(simulate_text.find(',', start), simulate_text.size());
+        simulate.push_back(simulate_text.substr(start, comma - start));
+        start = comma + 1;
     }
     // A bad preset is a bad command line, not a bad file.
     try {

@@ -1,9 +1,15 @@
 #pragma once
 // What the verifier's file readers share.
+#include <png.h>
+
 #include <filesystem>
 #include <string>
 
 namespace chromatag::verify {
+
+// libpng prints its errors unless told otherwise; ours report them instead.
+[[noreturn]] inline void quiet_png_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+inline void quiet_png_warning(png_structp, png_const_charp) {}
 
 std::string png_manifest(const std::filesystem::path& path);
 std::string svg_manifest(const std::string& svg, const std::filesystem::path& path);

@@ -55,7 +55,7 @@ struct DecodedPng {
 // libpng reports errors by longjmp, so nothing with a destructor is made
 // here after setjmp; buffers are sized before it.
 bool decode_png(std::FILE* file, DecodedPng* out) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, verify::quiet_png_error, verify::quiet_png_warning);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
     png_bytepp rows = nullptr;

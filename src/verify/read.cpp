@@ -60,7 +60,7 @@ namespace verify {
 
 // libpng reports errors by longjmp, so nothing with a destructor lives here.
 static bool read_png_text(std::FILE* file, const char* key, char** text, std::size_t* length) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, verify::quiet_png_error, verify::quiet_png_warning);
     if (!png) return false;
     png_infop info = png_create_info_struct(png);
     if (!info || setjmp(png_jmpbuf(png))) {

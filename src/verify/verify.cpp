@@ -56,8 +56,11 @@ void sample_cells(const cv::Mat& page, const ChromaFamily& family, const Manifes
 }
 
 // The tag with paper around it, and its size-square corners, for simulation.
-cv::Mat crop_for_capture(const cv::Mat& page, const ManifestTag& t, double ppm, std::array<cv::Point2d, 4>& corners) {
-    const double half = t.size_mm * ppm / 2, reach = half * 1.6;
+cv::Mat crop_for_capture(const cv::Mat& page, const ChromaFamily& family, const ManifestTag& t, double ppm,
+                         std::array<cv::Point2d, 4>& corners) {
+    // The whole grid and a ring of paper (the camera white-balances on it).
+    const double half = t.size_mm * ppm / 2;
+    const double reach = half * (static_cast<double>(family.total_width()) / family.width_at_border() + 0.35);
     const double cx = t.centre_x_mm * ppm, cy = t.centre_y_mm * ppm;  // continuous, as libapriltag
     const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(cx - reach), static_cast<int>(cy - reach)),
                                 cv::Point(static_cast<int>(cx + reach) + 1, static_cast<int>(cy + reach) + 1)) &
@@ -141,7 +144,7 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
             for (const std::string& preset_name : o.simulate) {
                 const SimPreset& preset = simulation_preset(preset_name);
                 std::array<cv::Point2d, 4> corners;
-                const cv::Mat crop = crop_for_capture(page, e, ppm, corners);
+                const cv::Mat crop = crop_for_capture(page, family, e, ppm, corners);
                 for (std::size_t c = 0; c < preset.captures.size(); ++c) {
                     const Capture& capture = preset.captures[c];
                     const std::uint64_t seed = o.seed ^ (static_cast<std::uint64_t>(e.spec.a) << 32) ^

@@ -1,0 +1,283 @@
+// The verifier on good files, and on every kind of broken file: a verifier
+// that passes a broken sheet is worse than none.
+#include <gtest/gtest.h>
+
+#include <png.h>
+#include <zlib.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/render.hpp"
+#include "chromatag/verify.hpp"
+#include "pdf_reader.hpp"
+#include "temp_dir.hpp"
+#include "verify/files.hpp"
+
+#include <qpdf/QPDFWriter.hh>
+
+using namespace chromatag;
+
+namespace {
+
+const Palette& palette(const char* profile = "srgb") {
+    static std::map<std::string, Palette> cache;
+    auto it = cache.find(profile);
+    if (it == cache.end()) it = cache.emplace(profile, choose_palette(Profile::load(profile))).first;
+    return it->second;
+}
+
+Sheet sheet_of(const char* ids, const char* profile = "srgb") {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    return layout_sheet(f, parse_tag_specs(ids, f), palette(profile), {});
+}
+
+void save(const std::filesystem::path& p, const std::vector<std::uint8_t>& b) {
+    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+void save(const std::filesystem::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+std::string load(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// An RGB PNG of `bgr` carrying `manifest` and `icc`: a file as a third
+// party might rewrite one.
+void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std::string& manifest,
+               const std::vector<std::uint8_t>& icc) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, f);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_iCCP(png, info, "icc", PNG_COMPRESSION_TYPE_BASE, icc.data(), static_cast<png_uint_32>(icc.size()));
+    png_text text{};
+    text.compression = PNG_ITXT_COMPRESSION_zTXt;
+    text.key = const_cast<char*>("chromatag-manifest");
+    std::string m = manifest;
+    text.text = m.data();
+    text.itxt_length = m.size();
+    png_set_text(png, info, &text, 1);
+    png_set_compression_level(png, 1);
+    png_write_info(png, info);
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    for (int y = 0; y < rgb.rows; ++y) png_write_row(png, rgb.ptr(y));
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+}
+
+// The same SVG with another manifest in its metadata.
+std::string with_manifest(const std::string& svg, const std::string& manifest) {
+    const std::string open = "<metadata id=\"chromatag-manifest\">";
+    const auto a = svg.find(open) + open.size(), b = svg.find("</metadata>");
+    std::string escaped;
+    for (char c : manifest) escaped += c == '&' ? "&amp;" : c == '<' ? "&lt;" : c == '>' ? "&gt;" : std::string(1, c);
+    return svg.substr(0, a) + escaped + svg.substr(b);
+}
+
+// A PDF edited with qpdf: `edit` gets the document, the result is written back.
+void edit_pdf(const std::filesystem::path& path, const std::function<void(QPDF&)>& edit) {
+    QPDF pdf;
+    pdf.processFile(path.c_str());
+    edit(pdf);
+    const auto tmp = path.string() + ".new";
+    QPDFWriter w(pdf, tmp.c_str());
+    w.write();
+    std::filesystem::rename(tmp, path);
+}
+
+VerifyOptions options() {
+    VerifyOptions o;
+    o.dpi = 150;
+    return o;
+}
+
+std::string problems(const FileResult& r) {
+    std::string s = r.read_error + "\n";
+    for (const auto& p : r.problems) s += p + "\n";
+    for (const auto& t : r.tags)
+        for (const auto& p : t.problems) s += p + "\n";
+    return s;
+}
+
+// Files of each kind for `sheet`; returns their paths.
+std::vector<std::filesystem::path> write_all(const Sheet& sheet, const TempDir& dir, const std::string& name) {
+    OutputOptions o;
+    o.dir = dir.path();
+    o.basename = name;
+    o.dpi = 300;
+    o.force = true;
+    return write_sheet(sheet, o);
+}
+
+}  // namespace
+
+TEST(Verify, GoodFilesPassEveryCheck) {
+    TempDir dir;
+    for (const char* profile : {"srgb", "swop"}) {
+        for (const auto& path : write_all(sheet_of("12,40,5:9,100-104", profile), dir, profile)) {
+            const FileResult r = verify_file(path, options());
+            EXPECT_TRUE(r.ok()) << path << "\n" << problems(r);
+            EXPECT_EQ(r.tags.size(), 8u);
+            for (const TagResult& t : r.tags) {
+                EXPECT_LT(t.centre_error_mm, 0.1) << path;
+                EXPECT_LT(std::abs(t.size_error_mm), 0.17) << path;
+                EXPECT_EQ(t.hamming_a, 0);
+                EXPECT_EQ(t.hamming_b, 0);
+            }
+            for (double de : r.palette_delta_e) EXPECT_LT(de, 4) << path;
+        }
+    }
+}
+
+TEST(Verify, AprilSheetsToo) {
+    TempDir dir;
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    SheetOptions so;
+    so.april = true;
+    const Sheet s = layout_sheet(f, parse_tag_specs("12,40", f), black_and_white_palette(Profile::srgb()), so);
+    for (const auto& path : write_all(s, dir, "april")) {
+        const FileResult r = verify_file(path, options());
+        EXPECT_TRUE(r.ok()) << path << "\n" << problems(r);
+    }
+}
+
+TEST(Mutation, OneFlippedCellFailsInEveryFormat) {
+    TempDir dir;
+    Sheet s = sheet_of("12,40");
+    s.pages[0].tags[1].cells.at(4, 4) ^= kBitB;
+    for (const auto& path : write_all(s, dir, "flip")) {
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.ok()) << path;
+        EXPECT_NE(problems(r).find("bits corrected"), std::string::npos) << problems(r);
+    }
+}
+
+TEST(Mutation, SwappedTagsFail) {
+    TempDir dir;
+    Sheet s = sheet_of("12,40");
+    std::swap(s.pages[0].tags[0].spec, s.pages[0].tags[1].spec);  // the manifest swaps them, the cells do not
+    for (const auto& path : write_all(s, dir, "swap")) EXPECT_FALSE(verify_file(path, options()).ok()) << path;
+}
+
+TEST(Mutation, MissingAndDuplicatedTagsFail) {
+    TempDir dir;
+    Sheet missing = sheet_of("12,40");
+    for (auto& c : missing.pages[0].tags[1].cells.cells) c = kBitA | kBitB;  // a blank square where 40 is stated
+    for (const auto& path : write_all(missing, dir, "missing")) {
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.ok()) << path;
+        EXPECT_NE(problems(r).find("tag 40: not found"), std::string::npos) << problems(r);
+    }
+    // A third tag, a copy of 12, printed where the manifest says nothing is.
+    const Sheet stated = sheet_of("12,40");
+    Sheet printed = sheet_of("12,40,12");
+    const std::string manifest = manifest_json(stated, 0, 1);
+    const auto svg = render_svg(printed, 0);
+    save(dir / "dup.svg", with_manifest(std::string(svg.begin(), svg.end()), manifest));
+    const FileResult r = verify_file(dir / "dup.svg", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("unexpected tag 12:12"), std::string::npos) << problems(r);
+}
+
+TEST(Mutation, WrongPaletteFails) {
+    TempDir dir;
+    // Printed in the paper's seed colours, the manifest stating the chosen palette.
+    Sheet printed = sheet_of("12,40");
+    printed.palette = seed_palette();
+    const std::string manifest = manifest_json(sheet_of("12,40"), 0, 1);
+    const auto svg = render_svg(printed, 0);
+    save(dir / "p.svg", with_manifest(std::string(svg.begin(), svg.end()), manifest));
+    const FileResult r = verify_file(dir / "p.svg", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("manifest's palette"), std::string::npos) << problems(r);
+    // And a PDF whose stated palette is another's.
+    save(dir / "p.pdf", render_pdf(printed));
+    edit_pdf(dir / "p.pdf", [&](QPDF& pdf) {
+        pdf.getTrailer().getKey("/Info").replaceKey("/ChromaTagManifest",
+                                                   QPDFObjectHandle::newUnicodeString(manifest_json(sheet_of("12,40"))));
+    });
+    EXPECT_FALSE(verify_file(dir / "p.pdf", options()).ok());
+}
+
+TEST(Mutation, PageScaledTo97PercentFails) {
+    TempDir dir;
+    const Sheet s = sheet_of("12,40");
+    // PDF: the page content scaled, as a "fit to page" print would be.
+    save(dir / "s.pdf", render_pdf(s));
+    edit_pdf(dir / "s.pdf", [](QPDF& pdf) {
+        for (QPDFPageObjectHelper& page : QPDFPageDocumentHelper(pdf).getAllPages())
+            page.addPageContents(pdf.newStream("0.97 0 0 0.97 0 0 cm\n"), true);
+    });
+    FileResult r = verify_file(dir / "s.pdf", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("edge"), std::string::npos) << problems(r);
+    // PNG: the page image scaled and padded back to its size.
+    save(dir / "s.png", render_png(s, 0, 150));
+    cv::Mat img = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR), small;
+    cv::resize(img, small, {}, 0.97, 0.97, cv::INTER_AREA);
+    cv::Mat page(img.size(), img.type(), cv::Scalar(255, 255, 255));
+    small.copyTo(page(cv::Rect(0, 0, small.cols, small.rows)));
+    const std::string stated = verify::png_manifest(dir / "s.png");  // the snapped geometry it holds
+    write_png(dir / "s2.png", page, stated, Profile::srgb().icc());
+    r = verify_file(dir / "s2.png", options());
+    EXPECT_FALSE(r.ok());
+    // The same rewrite unscaled passes: the failure is the scaling's.
+    write_png(dir / "s3.png", img, stated, Profile::srgb().icc());
+    r = verify_file(dir / "s3.png", options());
+    EXPECT_TRUE(r.ok()) << problems(r);
+}
+
+TEST(Mutation, ProfileDifferentFromTheManifestFails) {
+    TempDir dir;
+    const Sheet s = sheet_of("12,40", "swop");
+    save(dir / "s.pdf", render_pdf(s));
+    edit_pdf(dir / "s.pdf", [](QPDF& pdf) {
+        const auto other = Profile::load("adobergb").icc();
+        QPDFObjectHandle intent = pdf.getRoot().getKey("/OutputIntents").getArrayItem(0);
+        QPDFObjectHandle icc = pdf.newStream(std::string(other.begin(), other.end()));
+        icc.getDict().replaceKey("/N", QPDFObjectHandle::newInteger(3));
+        intent.replaceKey("/DestOutputProfile", icc);
+    });
+    FileResult r = verify_file(dir / "s.pdf", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("embeds profile"), std::string::npos) << problems(r);
+    // A PNG of an sRGB sheet that claims to carry Adobe RGB values.
+    const Sheet rgb = sheet_of("12,40");
+    save(dir / "s.png", render_png(rgb, 0, 150));
+    write_png(dir / "s2.png", cv::imread((dir / "s.png").string()), verify::png_manifest(dir / "s.png"),
+              Profile::load("adobergb").icc());
+    r = verify_file(dir / "s2.png", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("embeds profile"), std::string::npos) << problems(r);
+}
+
+TEST(Mutation, TruncatedFilesCannotBeRead) {
+    TempDir dir;
+    for (const auto& path : write_all(sheet_of("12,40"), dir, "t")) {
+        const std::string bytes = load(path);
+        save(path, bytes.substr(0, bytes.size() / 2));
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.readable()) << path;
+        EXPECT_NE(r.read_error.find(path.string()), std::string::npos) << r.read_error;
+    }
+}
+
+TEST(Verify, FilesThatAreNotOutputsAreNamed) {
+    TempDir dir;
+    cv::imwrite((dir / "photo.png").string(), cv::Mat(50, 50, CV_8UC3, cv::Scalar(1, 2, 3)));
+    FileResult r = verify_file(dir / "photo.png", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_NE(r.read_error.find("no ChromaTag manifest"), std::string::npos) << r.read_error;
+    save(dir / "x.svg", std::string("<svg xmlns='http://www.w3.org/2000/svg'/>"));
+    EXPECT_FALSE(verify_file(dir / "x.svg", options()).readable());
+    EXPECT_FALSE(verify_file(dir / "none.pdf", options()).readable());
+    VerifyOptions bad = options();
+    bad.dpi = 5000;
+    save(dir / "s.svg", render_svg(sheet_of("12"), 0));
+    EXPECT_FALSE(verify_file(dir / "s.svg", bad).readable());
+}
