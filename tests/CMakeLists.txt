@@ -24,7 +24,7 @@ gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The command-line programs end to end, bad input included.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
-         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect>)
+         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>)
 
 # The whole family, every format, every tag verified from the files.
 add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh

@@ -7,8 +7,8 @@
 # Exits 0 only if every check passed (1 if any failed, 2 on bad usage of this script).
 set -u
 
-if [ "$#" -ne 2 ]; then
-    echo "usage: bash $0 <path-to-chromatag-gen> <path-to-chromatag-detect>" >&2
+if [ "$#" -ne 3 ]; then
+    echo "usage: bash $0 <path-to-chromatag-gen> <path-to-chromatag-detect> <path-to-chromatag-verify>" >&2
     exit 2
 fi
 
@@ -16,7 +16,8 @@ fi
 abspath() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s/%s\n' "$PWD" "$1" ;; esac; }
 GEN=$(abspath "$1")
 DET=$(abspath "$2")
-for prog in "$GEN" "$DET"; do
+VER=$(abspath "$3")
+for prog in "$GEN" "$DET" "$VER"; do
     if [ ! -x "$prog" ]; then
         echo "cli_test.sh: not an executable file: $prog" >&2
         exit 2
@@ -258,6 +259,47 @@ check "detect on a good and a bad file names the bad one on stderr" stderr_has_f
 
 run "$DET" --mode april "$SHEET"
 check "detect --mode april on the ChromaTag sheet exits 0" rc_is 0
+
+# --- chromatag-verify ------------------------------------------------------------
+run "$VER" --version
+check "verify --version exits 0" rc_is 0
+run "$VER" --help
+check "verify --help has examples" stdout_has "Examples"
+run "$VER" "$OUT1/sheet.pdf" "$OUT1/sheet.svg" "$OUT1/sheet.png"
+check "verify on the default sheet exits 0" rc_is 0
+check "verify reports every file as PASS" eval '[ "$(grep -c "^PASS" "$TMP/stdout")" -eq 3 ]'
+run "$VER" --json --simulate clean "$OUT1/sheet.pdf"
+check "verify --json --simulate clean exits 0" rc_is 0
+check "verify --json lists both tags, found, with the simulation" python3 -c '
+import json, sys
+r = json.load(sys.stdin)[0]
+ok = r["ok"] and sorted((t["a"], t["b"]) for t in r["tags"]) == [(12, 12), (40, 40)]
+sys.exit(0 if ok and all(s["decoded"] for t in r["tags"] for s in t["simulations"]) else 1)
+' <"$TMP/stdout"
+# Broken inputs (the mutation suite in test_verify.cpp covers broken sheets).
+head -c 3000 "$OUT1/sheet.pdf" >"$TMP/truncated.pdf"
+run "$VER" "$TMP/truncated.pdf" "$OUT1/sheet.svg"
+check "verify: an unreadable input exits 3" rc_is 3
+check "verify: names the truncated file" stderr_has_fixed "$TMP/truncated.pdf"
+check "verify: still verifies and reports the other file" stdout_has "^PASS .*sheet.svg"
+run "$VER" "$NOTIMG"
+check "verify: a file without a manifest exits 3" rc_is 3
+check "verify: says it has no manifest" stderr_has "not a PNG|no ChromaTag manifest"
+run "$VER" --simulate nosuch "$OUT1/sheet.svg"
+check "verify: an unknown preset exits 2" rc_is 2
+check "verify: names the preset" stderr_has "nosuch"
+run "$VER" --dpi 5000 "$OUT1/sheet.svg"
+check "verify: a DPI out of range exits 2" rc_is 2
+check "verify: names the DPI" stderr_has "5000"
+run "$VER" --mode april 2>/dev/null
+check "verify: an unknown option exits 2" rc_is 2
+# Verify an AprilTag sheet the same way.
+APR="$TMP/april"
+run "$GEN" --dpi "$DPI" --out "$APR" --mode april
+check "gen --mode april exits 0" rc_is 0
+run "$VER" "$APR/sheet.pdf" "$APR/sheet.svg" "$APR/sheet.png"
+check "verify on the AprilTag sheet exits 0" rc_is 0
+bad_case "--mode april --ids 1:2" 2 "1:2"                    --mode april --ids 1:2
 
 # --- summary ---------------------------------------------------------------------
 echo "$PASSED passed, $FAILED failed"
