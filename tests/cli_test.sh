@@ -286,10 +286,10 @@ run "$VER" "$NOTIMG"
 check "verify: a file without a manifest exits 3" rc_is 3
 check "verify: says it has no manifest" stderr_has "not a PNG|no ChromaTag manifest"
 run "$VER" --simulate nosuch "$OUT1/sheet.svg"
-check "verify: an unknown preset exits 2" rc_is 2
+check "verify: an unknown preset exits 3 (could not be used)" rc_is 3
 check "verify: names the preset" stderr_has "nosuch"
 run "$VER" --dpi 5000 "$OUT1/sheet.svg"
-check "verify: a DPI out of range exits 2" rc_is 2
+check "verify: a DPI out of range exits 3 (could not be used)" rc_is 3
 check "verify: names the DPI" stderr_has "5000"
 run "$VER" --mode april 2>/dev/null
 check "verify: an unknown option exits 2" rc_is 2

@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
                "place, the cells' colours within the tolerance of the manifest's palette, the embedded\n"
                "profile the manifest's.\n"
                "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
-               "3 an input could not be read (the others are still verified and reported).");
+               "3 an input could not be read (a file: the others are still verified and reported;\n"
+               "or an unknown preset or a DPI out of range).");
     std::vector<std::string> files, simulate;
     VerifyOptions o;
     bool json = false, list_presets = false;
@@ -156,17 +157,18 @@ int main(int argc, char** argv) {
         simulate.push_back(simulate_text.substr(start, comma - start));
         start = comma + 1;
     }
-    // A bad preset is a bad command line, not a bad file.
+    // An input the run cannot use, like a file it cannot read: the
+    // documented "could not be read" code, so a CI step treats both alike.
     try {
         for (const std::string& p : simulate) simulation_preset(p);
     } catch (const std::invalid_argument& e) {
-        cli::error(kProgram, e.what());
-        return cli::kUsage;
+        cli::error(kProgram, std::string("--simulate: ") + e.what());
+        return cli::kInput;
     }
     o.simulate = simulate;
     if (!(o.dpi >= 36 && o.dpi <= 1200)) {
         cli::error(kProgram, "--dpi " + std::to_string(o.dpi) + " out of range (36-1200)");
-        return cli::kUsage;
+        return cli::kInput;
     }
 
     // Several files: one a core, each on one thread; one file: its pages
