@@ -1,5 +1,7 @@
 #pragma once
 // What the command-line programs share: exit codes and error reporting.
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace chromatag::cli {
@@ -12,6 +14,10 @@ enum Exit : int {
     kOutput = 4,      // an output could not be written
     kInternal = 70,
 };
+
+// Parses the command line. Returns -1 to go on, else the code to exit with
+// (help and version printed: 0; a bad command line reported: kUsage).
+int parse(CLI::App& app, int argc, char** argv, const std::string& program);
 
 // "chromatag-gen: error: <message>" on stderr.
 void error(const std::string& program, const std::string& message);

@@ -144,17 +144,7 @@ int main(int argc, char** argv) {
     app.add_flag("-q,--quiet", quiet, "No progress on stderr");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        cli::error(kProgram, e.what());
-        std::cerr << "Run with --help for usage.\n";
-        return cli::kUsage;
-    }
+    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
 
     try {
         std::signal(SIGINT, on_signal);

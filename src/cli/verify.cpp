@@ -129,17 +129,7 @@ int main(int argc, char** argv) {
     app.add_option("--threads", o.threads, "Threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
     app.add_flag("--json", json, "JSON report on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        cli::error(kProgram, e.what());
-        std::cerr << "Run with --help for usage.\n";
-        return cli::kUsage;
-    }
+    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     if (list_presets) {
         for (const SimPreset& p : simulation_presets()) {
             std::printf("%-12s %s\n", p.name.c_str(), p.description.c_str());

@@ -1,13 +1,11 @@
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 #include "chromatag/io.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
+#include "io/workers.hpp"
 
 namespace chromatag {
 namespace {
@@ -76,37 +74,22 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
 
     // Workers take jobs in turn; each holds one rendered file at a time.
     std::mutex mutex;
-    std::atomic<std::size_t> next{0};
     std::size_t done = 0;
     double worst_snap = 0;
-    std::exception_ptr failure;
     const auto stage = [&](const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
         std::lock_guard lock(mutex);
         files.add(path, bytes);
         if (hooks.progress) hooks.progress(++done, total, path);
     };
-    const auto work = [&] {
-        for (std::size_t i; (i = next++) < jobs.size();) {
-            try {
-                double snap = 0;
-                const std::vector<std::uint8_t> bytes = jobs[i].render(&snap);
-                stage(jobs[i].path, bytes);
-                std::lock_guard lock(mutex);
-                worst_snap = std::max(worst_snap, snap);
-            } catch (...) {
-                std::lock_guard lock(mutex);
-                if (!failure) failure = std::current_exception();
-                next = jobs.size();  // stop the others
-            }
-        }
-    };
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t n = std::min<std::size_t>(options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores, jobs.size());
-    std::vector<std::thread> workers;
-    for (std::size_t t = 1; t < n; ++t) workers.emplace_back(work);
-    work();
-    for (std::thread& t : workers) t.join();
-    if (failure) std::rethrow_exception(failure);
+    io::on_workers(jobs.size(), options.threads, [&] {
+        return [&](std::size_t i) {
+            double snap = 0;
+            const std::vector<std::uint8_t> bytes = jobs[i].render(&snap);
+            stage(jobs[i].path, bytes);
+            std::lock_guard lock(mutex);
+            worst_snap = std::max(worst_snap, snap);
+        };
+    });
 
     if (!options.manifest.empty()) stage(options.manifest, [&] {
         const std::string m = manifest_json(sheet);

@@ -1,12 +1,8 @@
 // One file: open, render, detect, check against its manifest.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +10,7 @@
 #include "chromatag/simulate.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
+#include "io/workers.hpp"
 
 namespace chromatag {
 namespace {
@@ -221,36 +218,17 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
 
     // Pages on every core, one detector each.
     std::vector<PageOutcome> pages(file->pages());
-    std::atomic<std::size_t> next{0};
-    std::mutex mutex;
-    std::exception_ptr failure;
     DetectorOptions dopt;
     dopt.mode = m.mode == "april" ? DetectMode::april : DetectMode::chroma;
-    const auto work = [&] {
-        Detector detector(*family, dopt);
-        for (std::size_t i; (i = next++) < pages.size();) {
-            try {
-                pages[i] = check_page(*file, i, *family, detector, o);
-            } catch (...) {
-                std::lock_guard lock(mutex);
-                if (!failure) failure = std::current_exception();
-                next = pages.size();
-            }
-        }
-    };
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t n = std::min<std::size_t>(o.threads > 0 ? static_cast<std::size_t>(o.threads) : cores, pages.size());
-    std::vector<std::thread> workers;
-    for (std::size_t t = 1; t < n; ++t) workers.emplace_back(work);
-    work();
-    for (std::thread& t : workers) t.join();
-    if (failure) {
-        try {
-            std::rethrow_exception(failure);
-        } catch (const std::exception& e) {
-            result.read_error = e.what();
-            return result;
-        }
+    try {
+        io::on_workers(pages.size(), o.threads, [&] {
+            return [&, detector = std::make_shared<Detector>(*family, dopt)](std::size_t i) {
+                pages[i] = check_page(*file, i, *family, *detector, o);
+            };
+        });
+    } catch (const std::exception& e) {
+        result.read_error = e.what();
+        return result;
     }
 
     CellColours colours;
