@@ -15,6 +15,7 @@ add_executable(chromatag-tests
   test_simulate.cpp
   test_channels.cpp
   test_verify.cpp
+  test_pose.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

@@ -19,6 +19,19 @@ enum class DetectMode {
     april,   // plain black-and-white AprilTags on the grey image, for comparison
 };
 
+// A pinhole camera, in pixels.
+struct CameraIntrinsics {
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+};
+
+// libapriltag's pose of a tag in the camera frame: the tag's x right, y down
+// (as its code is drawn), z into the tag; t its centre, in metres.
+struct Pose {
+    cv::Matx33d R;
+    cv::Vec3d t;
+    double error = 0;  // libapriltag's object-space error of the fit
+};
+
 // The knobs, named as libapriltag names them.
 struct DetectorOptions {
     DetectMode mode = DetectMode::chroma;
@@ -28,6 +41,10 @@ struct DetectorOptions {
     bool refine_edges = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel
+    // Both set: every detection gets its pose (estimate_tag_pose). The size
+    // is the edge where the black and white borders meet, in metres.
+    std::optional<CameraIntrinsics> camera;
+    double tag_size_m = 0;
 };
 
 // One channel's decode.
@@ -43,6 +60,7 @@ struct Detection {
     std::optional<CodeRead> b;  // absent in april mode
     std::array<cv::Point2d, 4> corners;  // libapriltag's order, for code A
     cv::Point2d centre;
+    std::optional<Pose> pose;            // when the options give a camera and a size
 };
 
 // What the detector saw besides its detections, for diagnostics.

@@ -1,8 +1,10 @@
 #include "chromatag/detect.hpp"
 
 #include <apriltag/apriltag.h>
+#include <apriltag/apriltag_pose.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
@@ -28,6 +30,12 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
     if (options_.max_hamming < 0 || options_.max_hamming > 3)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
+    if (options_.camera) {
+        const CameraIntrinsics& k = *options_.camera;
+        if (!(k.fx > 0) || !(k.fy > 0) || !(k.cx > 0) || !(k.cy > 0))
+            throw std::invalid_argument("camera intrinsics fx, fy, cx and cy must all be positive");
+        if (!(options_.tag_size_m > 0)) throw std::invalid_argument("a pose needs the tag size (positive)");
+    }
     impl_->td = apriltag_detector_create();
     apriltag_detector_add_family_bits(impl_->td, impl_->family.get(), options_.max_hamming);
     impl_->td->nthreads = options_.threads;
@@ -40,6 +48,24 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
 Detector::~Detector() = default;
 
 namespace {
+
+// libapriltag allocates each matrix in one block (a flexible array), and
+// does not export matd_destroy.
+void free_matrix(matd_t* m) { std::free(m); }
+
+Pose pose_of(apriltag_detection_t* det, const CameraIntrinsics& k, double size_m) {
+    apriltag_detection_info_t info{det, size_m, k.fx, k.fy, k.cx, k.cy};
+    apriltag_pose_t pose{};
+    Pose out;
+    out.error = estimate_tag_pose(&info, &pose);
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) out.R(r, c) = MATD_EL(pose.R, r, c);
+        out.t[r] = MATD_EL(pose.t, r, 0);
+    }
+    free_matrix(pose.R);
+    free_matrix(pose.t);
+    return out;
+}
 
 cv::Matx33d homography(const apriltag_detection_t* det) {
     cv::Matx33d H;
@@ -105,6 +131,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
             }
             d.b = b->read;
         }
+        if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
         out.push_back(d);
     }
     apriltag_detections_destroy(found);
