@@ -14,7 +14,7 @@ option(CHROMATAG_TESTS "Build the test suite" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(apriltag REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -60,6 +60,7 @@ add_library(chromatag
   src/detect/channels.cpp
   src/detect/decode.cpp
   src/detect/detector.cpp
+  src/detect/frames.cpp
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp

@@ -16,6 +16,7 @@ add_executable(chromatag-tests
   test_channels.cpp
   test_verify.cpp
   test_pose.cpp
+  test_frames.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

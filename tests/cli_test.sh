@@ -257,6 +257,24 @@ check "detect on a good and a bad file still reports 12:12 and 40:40" \
     eval 'stdout_has "(^|[[:space:]])12:12([[:space:]]|$)" && stdout_has "(^|[[:space:]])40:40([[:space:]]|$)"'
 check "detect on a good and a bad file names the bad one on stderr" stderr_has_fixed "$NOTIMG"
 
+run "$DET" --size 3cm --fx 2000 --fy 2000 --cx 1240 --cy 1754 --json "$SHEET"
+check "detect --size with intrinsics reports a pose for each tag" python3 -c '
+import json, sys
+d = json.load(sys.stdin)[0]["detections"]
+sys.exit(0 if len(d) == 2 and all(len(x["pose"]["t_m"]) == 3 and x["pose"]["t_m"][2] > 0 for x in d) else 1)
+' <"$TMP/stdout"
+run "$DET" --size 3cm "$SHEET"
+check "detect --size without intrinsics exits 2" rc_is 2
+check "detect --size without intrinsics says what is missing" stderr_has "fx"
+run "$DET" --size 3cm --fx 1000 --fy -5 --cx 1 --cy 1 "$SHEET"
+check "detect with a negative focal length exits 2" rc_is 2
+run "$DET" "$TMP"
+check "detect on a folder without images exits 3" rc_is 3
+mkdir -p "$TMP/frames" && cp "$SHEET" "$TMP/frames/f1.png" && cp "$SHEET" "$TMP/frames/f2.png"
+run "$DET" "$TMP/frames"
+check "detect on a folder reports every frame and the frame rate" \
+    eval '[ "$(grep -c "40:40" "$TMP/stdout")" -eq 2 ] && stdout_has "2 frames, [0-9.]+ frames/s"'
+
 run "$DET" --mode april "$SHEET"
 check "detect --mode april on the ChromaTag sheet exits 0" rc_is 0
 

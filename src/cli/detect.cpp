@@ -7,7 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <chrono>
+#include <opencv2/calib3d.hpp>
+
 #include "chromatag/detect.hpp"
+#include "chromatag/frames.hpp"
+#include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
 
@@ -28,6 +33,11 @@ nlohmann::ordered_json detection_json(const Detection& d) {
     j["b"] = d.b ? read_json(*d.b) : nlohmann::ordered_json(nullptr);
     for (const auto& c : d.corners) j["corners"].push_back({c.x, c.y});
     j["centre"] = {d.centre.x, d.centre.y};
+    if (d.pose) {
+        nlohmann::ordered_json R = nlohmann::ordered_json::array();
+        for (int r = 0; r < 3; ++r) R.push_back({d.pose->R(r, 0), d.pose->R(r, 1), d.pose->R(r, 2)});
+        j["pose"] = {{"R", R}, {"t_m", {d.pose->t[0], d.pose->t[1], d.pose->t[2]}}, {"error", d.pose->error}};
+    }
     return j;
 }
 
@@ -38,6 +48,16 @@ void print_detection(const Detection& d) {
     std::printf("\n            corners");
     for (const auto& c : d.corners) std::printf(" (%.2f, %.2f)", c.x, c.y);
     std::printf("\n");
+    if (d.pose) {
+        const cv::Vec3d& t = d.pose->t;
+        // Rotation as an axis and angle, the readable form of R.
+        cv::Vec3d axis;
+        cv::Rodrigues(cv::Mat(d.pose->R), axis);
+        const double angle = cv::norm(axis);
+        std::printf("            pose t (%.4f, %.4f, %.4f) m, %.3f m away, rotated %.2f deg about (%.3f, %.3f, %.3f)\n",
+                    t[0], t[1], t[2], cv::norm(t), angle * 180 / CV_PI, angle > 0 ? axis[0] / angle : 0,
+                    angle > 0 ? axis[1] / angle : 0, angle > 0 ? axis[2] / angle : 1);
+    }
 }
 
 }  // namespace
@@ -50,6 +70,8 @@ int main(int argc, char** argv) {
                "  chromatag-detect photo.jpg\n"
                "  chromatag-detect --json chromatag-out/sheet.png\n"
                "  chromatag-detect --mode april --family tag36h11 bw.png   plain AprilTags, same output\n"
+               "  chromatag-detect --size 3cm --fx 920 --fy 920 --cx 640 --cy 360 frame.png   with each tag's pose\n"
+               "  chromatag-detect capture.avi frames/                   per frame, and the frame rate achieved\n"
                "\nPrints per tag the id pair (A:B), per channel the hamming distance and decision\n"
                "margin, and the four corners in pixels (libapriltag's order).\n"
                "Exit codes: 0 done, 2 bad usage, 3 an image could not be read.");
@@ -57,7 +79,14 @@ int main(int argc, char** argv) {
     std::string family_name = "tag36h11", mode = "chroma";
     DetectorOptions options;
     bool json = false;
-    app.add_option("images", images, "Image files")->required();
+    app.add_option("inputs", images, "Images, folders of images (in name order) or video files")->required();
+    std::string size_text;
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    app.add_option("--size", size_text, "Tag size with unit (e.g. 3cm): report each tag's pose (needs --fx --fy --cx --cy)");
+    app.add_option("--fx", fx, "Focal length in x, pixels");
+    app.add_option("--fy", fy, "Focal length in y, pixels");
+    app.add_option("--cx", cx, "Principal point x, pixels");
+    app.add_option("--cy", cy, "Principal point y, pixels");
     app.add_option("--family", family_name, "AprilTag family")->capture_default_str();
     app.add_option("--mode", mode, "chroma: ChromaTags; april: black-and-white AprilTags")
         ->check(CLI::IsMember({"chroma", "april"}))
@@ -76,6 +105,14 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<Detector> detector;
     try {
+        const bool any_intrinsic = fx != 0 || fy != 0 || cx != 0 || cy != 0;
+        if (!size_text.empty() || any_intrinsic) {
+            if (size_text.empty()) throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
+            if (!(fx > 0 && fy > 0 && cx > 0 && cy > 0))
+                throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
+            options.camera = CameraIntrinsics{fx, fy, cx, cy};
+            options.tag_size_m = parse_length_mm(size_text) / 1000;
+        }
         detector = std::make_unique<Detector>(ChromaFamily::get(family_name), options);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
@@ -85,33 +122,60 @@ int main(int argc, char** argv) {
     int exit_code = cli::kOk;
     nlohmann::ordered_json report = nlohmann::ordered_json::array();
     for (const std::string& path : images) {
-        cv::Mat frame;
-        std::string problem;
-        if (!std::filesystem::is_regular_file(path)) problem = "no such file";
-        else {
-            frame = cv::imread(path, options.mode == DetectMode::april ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-            if (frame.empty()) problem = "not a readable image";
-        }
-        if (!problem.empty()) {
-            cli::error(kProgram, path + ": " + problem);
+        std::unique_ptr<FrameSource> source;
+        try {
+            source = FrameSource::open(path, options.mode == DetectMode::april);
+        } catch (const std::exception& e) {
+            cli::error(kProgram, e.what());
             exit_code = cli::kInput;
             continue;
         }
-        DetectStats stats;
-        const std::vector<Detection> found = detector->detect(frame, &stats);
+        nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+        std::size_t count = 0;
+        double seconds = 0;
+        for (;;) {
+            cv::Mat frame;
+            std::string name;
+            try {
+                if (!source->next(frame, name)) break;
+            } catch (const std::exception& e) {
+                cli::error(kProgram, e.what());  // one bad frame; the others go on
+                exit_code = cli::kInput;
+                continue;
+            }
+            DetectStats stats;
+            std::vector<Detection> found;
+            const auto t0 = std::chrono::steady_clock::now();
+            try {
+                found = detector->detect(frame, &stats);
+            } catch (const std::exception& e) {
+                cli::error(kProgram, name + ": " + e.what());
+                exit_code = cli::kInput;
+                continue;
+            }
+            seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            ++count;
+            if (json) {
+                nlohmann::ordered_json j;
+                j["frame"] = name;
+                j["width"] = frame.cols;
+                j["height"] = frame.rows;
+                j["detections"] = nlohmann::ordered_json::array();
+                for (const Detection& d : found) j["detections"].push_back(detection_json(d));
+                j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b},
+                              {"rejected_rotation", stats.rejected_rotation}};
+                frames.push_back(j);
+            } else {
+                std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
+                for (const Detection& d : found) print_detection(d);
+            }
+        }
+        const double fps = seconds > 0 ? static_cast<double>(count) / seconds : 0;
         if (json) {
-            nlohmann::ordered_json j;
-            j["file"] = path;
-            j["width"] = frame.cols;
-            j["height"] = frame.rows;
-            j["detections"] = nlohmann::ordered_json::array();
-            for (const Detection& d : found) j["detections"].push_back(detection_json(d));
-            j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b},
-                          {"rejected_rotation", stats.rejected_rotation}};
-            report.push_back(j);
-        } else {
-            std::printf("%s: %zu tag%s\n", path.c_str(), found.size(), found.size() == 1 ? "" : "s");
-            for (const Detection& d : found) print_detection(d);
+            if (source->is_sequence()) report.push_back({{"input", path}, {"frames", frames}, {"frames_per_second", fps}});
+            else if (!frames.empty()) report.push_back(frames.front());
+        } else if (source->is_sequence()) {
+            std::printf("%s: %zu frames, %.1f frames/s (detection time only)\n", path.c_str(), count, fps);
         }
     }
     if (json) std::cout << report.dump(2) << "\n";
