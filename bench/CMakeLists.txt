@@ -19,3 +19,9 @@ endif()
 target_compile_definitions(chromatag-bench-gen PRIVATE
   CHROMATAG_GEN_PATH="$<TARGET_FILE:chromatag-gen>")
 add_dependencies(chromatag-bench-gen chromatag-gen)
+
+# chromatag-bench-detect: the detector against libapriltag on real scenes.
+add_executable(chromatag-bench-detect detect_bench.cpp)
+target_link_libraries(chromatag-bench-detect PRIVATE chromatag)
+target_include_directories(chromatag-bench-detect PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(chromatag-bench-detect PRIVATE ${CHROMATAG_WARNINGS})

@@ -3,37 +3,34 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 namespace chromatag::detect {
 namespace {
 
-// sRGB (IEC 61966-2-1) to CIELab under D65, the formulas and constants
-// OpenCV's BGR2Lab uses, reduced to one chroma channel: the detector needs
-// a* of the whole frame and b* of a few quads, never L*, and a full Lab
-// conversion of the frame cost more than the quad detection itself.
+// sRGB (IEC 61966-2-1) to CIELab under D65, with OpenCV's constants, reduced
+// to one chroma channel in fixed point: the detector needs a* of the whole
+// frame and b* of a few quads, never L*, and a full Lab conversion cost more
+// than the quad detection itself. Within a level of the exact value
+// (tests/test_channels.cpp).
 struct Tables {
-    std::array<float, 256> linear{};  // 8-bit sRGB to linear light
-    static constexpr int kSteps = 4096;
-    std::array<float, kSteps + 2> f{};  // Lab's f(t) on [0, 1], linearly interpolated
+    std::array<std::int32_t, 256> linear{};  // 8-bit sRGB to linear light, 0..65535
+    std::vector<std::int32_t> f;             // Lab's f(t) for t = i/65535, times 256 (Q8)
 
-    Tables() {
+    Tables() : f(65536) {
         for (int i = 0; i < 256; ++i) {
             const double v = i / 255.0;
-            linear[static_cast<std::size_t>(i)] =
-                static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+            const double lin = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+            linear[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::lround(lin * 65535));
         }
-        for (int i = 0; i <= kSteps + 1; ++i) {
-            const double t = static_cast<double>(i) / kSteps;
-            f[static_cast<std::size_t>(i)] = static_cast<float>(t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0);
+        for (int i = 0; i < 65536; ++i) {
+            const double t = i / 65535.0;
+            const double ft = t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0;
+            f[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(std::lround(ft * 256 * 1024));
         }
-    }
-    float fn(float t) const {
-        const float x = std::clamp(t, 0.0f, 1.0f) * kSteps;
-        const int i = static_cast<int>(x);
-        const float w = x - static_cast<float>(i);
-        return f[static_cast<std::size_t>(i)] * (1 - w) + f[static_cast<std::size_t>(i) + 1] * w;
     }
 };
 
@@ -42,42 +39,43 @@ const Tables& tables() {
     return t;
 }
 
-// XYZ rows of the sRGB matrix, already divided by the D65 white.
-constexpr float kX[3] = {0.412453f / 0.950456f, 0.357580f / 0.950456f, 0.180423f / 0.950456f};
-constexpr float kY[3] = {0.212671f, 0.715160f, 0.072169f};
-constexpr float kZ[3] = {0.019334f / 1.088754f, 0.119193f / 1.088754f, 0.950227f / 1.088754f};
+// Rows of the sRGB to XYZ matrix over the D65 white, in Q16.
+constexpr std::int64_t q(double v) { return static_cast<std::int64_t>(v * 65536 + 0.5); }
+constexpr std::int64_t kX[3] = {q(0.412453 / 0.950456), q(0.357580 / 0.950456), q(0.180423 / 0.950456)};
+constexpr std::int64_t kY[3] = {q(0.212671), q(0.715160), q(0.072169)};
+constexpr std::int64_t kZ[3] = {q(0.019334 / 1.088754), q(0.119193 / 1.088754), q(0.950227 / 1.088754)};
 
-template <typename Chroma>
-cv::Mat channel(const cv::Mat& bgr, Chroma chroma) {
+inline std::size_t unit(std::int64_t v) { return static_cast<std::size_t>(std::clamp<std::int64_t>(v >> 16, 0, 65535)); }
+
+// One chroma channel: `scale` * (f(P) - f(Q)) + 128 for rows P, Q of the matrix.
+cv::Mat channel(const cv::Mat& bgr, const std::int64_t (&p)[3], const std::int64_t (&qrow)[3], int scale, int threads) {
     const Tables& t = tables();
     cv::Mat out(bgr.size(), CV_8UC1);
-    cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+    const auto rows_of = [&](const cv::Range& rows) {
+        const std::int32_t* f = t.f.data();
         for (int y = rows.start; y < rows.end; ++y) {
             const auto* src = bgr.ptr<cv::Vec3b>(y);
             auto* dst = out.ptr<std::uint8_t>(y);
             for (int x = 0; x < bgr.cols; ++x) {
-                const float b = t.linear[src[x][0]], g = t.linear[src[x][1]], r = t.linear[src[x][2]];
-                const float v = chroma(t, r, g, b);
-                dst[x] = static_cast<std::uint8_t>(std::clamp(std::lround(v + 128.0f), 0L, 255L));
+                const std::int64_t b = t.linear[src[x][0]], g = t.linear[src[x][1]], r = t.linear[src[x][2]];
+                const std::int64_t fp = f[unit(p[0] * r + p[1] * g + p[2] * b)];
+                const std::int64_t fq = f[unit(qrow[0] * r + qrow[1] * g + qrow[2] * b)];
+                // f is Q18 (x 256 x 1024); the difference times `scale`, back to units, rounded.
+                const std::int64_t v = ((fp - fq) * scale + (1 << 17)) >> 18;
+                dst[x] = static_cast<std::uint8_t>(std::clamp<std::int64_t>(v + 128, 0, 255));
             }
         }
-    });
+    };
+    if (threads > 1) cv::parallel_for_(cv::Range(0, bgr.rows), rows_of, threads);
+    else rows_of(cv::Range(0, bgr.rows));
     return out;
 }
 
 }  // namespace
 
-cv::Mat a_channel(const cv::Mat& bgr) {
-    return channel(bgr, [](const Tables& t, float r, float g, float b) {
-        return 500.0f * (t.fn(kX[0] * r + kX[1] * g + kX[2] * b) - t.fn(kY[0] * r + kY[1] * g + kY[2] * b));
-    });
-}
+cv::Mat a_channel(const cv::Mat& bgr, int threads) { return channel(bgr, kX, kY, 500, threads); }
 
-cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi) {
-    return channel(bgr(roi), [](const Tables& t, float r, float g, float b) {
-        return 200.0f * (t.fn(kY[0] * r + kY[1] * g + kY[2] * b) - t.fn(kZ[0] * r + kZ[1] * g + kZ[2] * b));
-    });
-}
+cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi) { return channel(bgr(roi), kY, kZ, 200, 1); }
 
 cv::Mat grey(const cv::Mat& frame) {
     if (frame.channels() == 1) return frame;

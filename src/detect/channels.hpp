@@ -5,7 +5,8 @@
 
 namespace chromatag::detect {
 
-cv::Mat a_channel(const cv::Mat& bgr);
+// On `threads` threads (the detector's own count, so comparisons are fair).
+cv::Mat a_channel(const cv::Mat& bgr, int threads = 1);
 // b* of the pixels inside `roi` only.
 cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi);
 cv::Mat grey(const cv::Mat& frame);

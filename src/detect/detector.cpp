@@ -98,7 +98,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     const bool chroma = options_.mode == DetectMode::chroma;
     if (chroma && bgr.channels() != 3) throw std::invalid_argument("ChromaTag detection needs a colour frame");
 
-    cv::Mat channel = chroma ? detect::a_channel(bgr) : detect::grey(bgr);
+    cv::Mat channel = chroma ? detect::a_channel(bgr, options_.threads) : detect::grey(bgr);
     if (!channel.isContinuous()) channel = channel.clone();
     image_u8_t im{channel.cols, channel.rows, static_cast<std::int32_t>(channel.step[0]), channel.data};
     zarray_t* found = apriltag_detector_detect(impl_->td, &im);

@@ -1,0 +1,219 @@
+// chromatag-bench-detect: the ChromaTag detector against libapriltag on the
+// same scenes. Into each of the real photographs Debian's opencv-doc ships,
+// at 1280x720 and 1920x1080, it pastes ChromaTags, and into a twin of the
+// photograph the black-and-white AprilTags of the same ids, at the same
+// places, sizes and perspective. It times both detectors frame by frame,
+// counts what each found and what it found that is not there, and prints the
+// ratio of their times.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/tag.hpp"
+#include "detect/channels.hpp"
+
+using namespace chromatag;
+using chromatag::detect::a_channel;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kCellPx = 24;  // print resolution of the pasted tags
+
+cv::Mat draw_print(const CellGrid& g, const Palette& p) {
+    const int margin = kCellPx;  // a cell of paper around the quiet zone
+    cv::Mat img((g.width + 2) * kCellPx, (g.width + 2) * kCellPx, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int y = 0; y < g.width; ++y)
+        for (int x = 0; x < g.width; ++x) {
+            const auto& c = p.swatches[g.at(x, y)].srgb;
+            img(cv::Rect(margin + x * kCellPx, margin + y * kCellPx, kCellPx, kCellPx))
+                .setTo(cv::Scalar(std::round(c[2] * 255), std::round(c[1] * 255), std::round(c[0] * 255)));
+        }
+    return img;
+}
+
+struct Placement {
+    TagSpec spec;
+    cv::Matx33d H;  // print pixels (continuous) to frame pixels
+};
+
+// Pastes `print` through H with 4x4 supersampled coverage.
+void paste(cv::Mat& frame, const cv::Mat& print, const cv::Matx33d& H) {
+    constexpr int S = 4;
+    const cv::Matx33d up(S, 0, 0, 0, S, 0, 0, 0, 1), to_cv(1, 0, -0.5, 0, 1, -0.5, 0, 0, 1), from_cv(1, 0, 0.5, 0, 1, 0.5, 0, 0, 1);
+    // Only the frame region the tag covers.
+    std::vector<cv::Point2f> corners;
+    for (auto [x, y] : {std::pair{0, 0}, {print.cols, 0}, {print.cols, print.rows}, {0, print.rows}}) {
+        const cv::Vec3d p = H * cv::Vec3d(x, y, 1);
+        corners.emplace_back(static_cast<float>(p[0] / p[2]), static_cast<float>(p[1] / p[2]));
+    }
+    const cv::Rect box = (cv::boundingRect(corners) + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, frame.cols, frame.rows);
+    const cv::Matx33d shift(1, 0, -box.x, 0, 1, -box.y, 0, 0, 1);
+    const cv::Mat M(to_cv * up * shift * H * from_cv);
+    cv::Mat big, mask_big, small, mask;
+    cv::warpPerspective(print, big, M, box.size() * S, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+    cv::warpPerspective(cv::Mat(print.size(), CV_8UC1, cv::Scalar(255)), mask_big, M, box.size() * S, cv::INTER_LINEAR);
+    cv::resize(big, small, box.size(), 0, 0, cv::INTER_AREA);
+    cv::resize(mask_big, mask, box.size(), 0, 0, cv::INTER_AREA);
+    cv::Mat roi = frame(box);
+    for (int y = 0; y < roi.rows; ++y)
+        for (int x = 0; x < roi.cols; ++x) {
+            const float a = mask.at<uchar>(y, x) / 255.0f;
+            if (a <= 0) continue;
+            cv::Vec3b& d = roi.at<cv::Vec3b>(y, x);
+            const cv::Vec3b s = small.at<cv::Vec3b>(y, x);
+            for (int c = 0; c < 3; ++c) d[c] = static_cast<uchar>(std::lround(d[c] * (1 - a) + s[c] * a));
+        }
+}
+
+// A tag `edge` px wide (its size square) centred at `centre`, turned and tilted.
+cv::Matx33d placement(cv::Point2d centre, double edge, double roll, double tilt_x, double tilt_y, int width_at_border) {
+    const double f = 1000, dist = f * 0.1 / edge;  // a 0.1 m tag at that distance
+    const double a = tilt_x, b = tilt_y, c = roll;
+    const cv::Matx33d Rx(1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a));
+    const cv::Matx33d Ry(std::cos(b), 0, std::sin(b), 0, 1, 0, -std::sin(b), 0, std::cos(b));
+    const cv::Matx33d Rz(std::cos(c), -std::sin(c), 0, std::sin(c), std::cos(c), 0, 0, 0, 1);
+    const cv::Matx33d R = Rz * Ry * Rx;
+    const cv::Matx33d K(f, 0, centre.x, 0, f, centre.y, 0, 0, 1);
+    const double k = 0.1 / (width_at_border * kCellPx);
+    const double half = (width_at_border + 2 + 2.0) * kCellPx / 2;  // centre of the print (grid + paper)
+    const cv::Matx33d A(k, 0, -k * half, 0, k, -k * half, 0, 0, 1);
+    const cv::Matx33d Rt(R(0, 0), R(0, 1), 0, R(1, 0), R(1, 1), 0, R(2, 0), R(2, 1), dist);
+    return K * Rt * A;
+}
+
+cv::Mat cover(const cv::Mat& photo, cv::Size size) {
+    const double s = std::max(static_cast<double>(size.width) / photo.cols, static_cast<double>(size.height) / photo.rows);
+    cv::Mat scaled;
+    cv::resize(photo, scaled, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
+    const cv::Rect crop((scaled.cols - size.width) / 2, (scaled.rows - size.height) / 2, size.width, size.height);
+    return scaled(crop).clone();
+}
+
+struct Tally {
+    double seconds = 0;
+    int frames = 0, expected = 0, found = 0, false_detections = 0;
+};
+
+template <typename Detect>
+void run(Tally& t, const cv::Mat& frame, const std::vector<Placement>& tags, bool april, int repeats, Detect detect) {
+    std::vector<Detection> out = detect(frame);  // warm, and the result
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) out = detect(frame);
+    t.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
+    ++t.frames;
+    t.expected += static_cast<int>(tags.size());
+    std::vector<bool> used(tags.size(), false);
+    for (const Detection& d : out) {
+        bool ok = false;
+        for (std::size_t i = 0; i < tags.size() && !ok; ++i)
+            if (!used[i] && d.a.id == static_cast<int>(tags[i].spec.a) && (april || (d.b && d.b->id == static_cast<int>(tags[i].spec.b))))
+                used[i] = ok = true;
+        ok ? ++t.found : ++t.false_detections;
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string data = "/usr/share/doc/opencv-doc/examples/data";
+    int repeats = 3, tags_per_frame = 3;
+    float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--data" && i + 1 < argc) data = argv[++i];
+        else if (a == "--repeat" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--tags" && i + 1 < argc) tags_per_frame = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--chroma-decimate" && i + 1 < argc) chroma_decimate = static_cast<float>(std::atof(argv[++i]));
+        else {
+            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D]\n");
+            return 2;
+        }
+    }
+    std::vector<fs::path> photos;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(data, ec))
+        if (e.path().extension() == ".jpg") photos.push_back(e.path());
+    std::sort(photos.begin(), photos.end());
+    if (photos.empty()) {
+        std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
+        return 1;
+    }
+    const ChromaFamily& family = ChromaFamily::get("tag36h11");
+    const Palette colour = choose_palette(Profile::srgb());
+    const Palette bw = black_and_white_palette(Profile::srgb());
+    DetectorOptions co;
+    co.quad_decimate = chroma_decimate;
+    Detector chroma(family, co);
+    DetectorOptions ao;
+    ao.mode = DetectMode::april;
+    Detector april(family, ao);  // libapriltag's defaults, one thread
+
+    std::printf("chromatag-bench-detect: %zu photographs from %s, %d tags pasted in each, %d timed runs a frame\n",
+                photos.size(), data.c_str(), tags_per_frame, repeats);
+    std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f. AprilTag: libapriltag on the grey twin, its defaults\n"
+                "(grey conversion timed apart). One thread each.\n\n", chroma_decimate);
+    std::printf("%-10s %-10s %9s %7s %11s %7s\n", "frame", "system", "ms/frame", "recall", "false dets", "ratio");
+    for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
+        cv::RNG rng(2026);
+        Tally tc, ta, tg, ts;
+        for (const fs::path& path : photos) {
+            const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
+            if (photo.empty()) continue;
+            cv::Mat scene = cover(photo, size), twin = scene.clone();
+            std::vector<Placement> tags;
+            const double scale = size.height / 720.0;
+            for (int n = 0, tries = 0; n < tags_per_frame && tries < 200; ++tries) {
+                const double edge = rng.uniform(60.0, 180.0) * scale;
+                const cv::Point2d c(rng.uniform(edge, size.width - edge), rng.uniform(edge, size.height - edge));
+                bool clear = true;
+                for (const Placement& p : tags) {
+                    const cv::Vec3d q = p.H * cv::Vec3d((family.total_width() + 4) * kCellPx / 2.0, (family.total_width() + 4) * kCellPx / 2.0, 1);
+                    clear = clear && cv::norm(cv::Point2d(q[0] / q[2], q[1] / q[2]) - c) > 2.2 * edge + 40 * scale;
+                }
+                if (!clear) continue;
+                const TagSpec spec{static_cast<std::uint32_t>(rng.uniform(0, 587)), static_cast<std::uint32_t>(rng.uniform(0, 587))};
+                const cv::Matx33d H = placement(c, edge, rng.uniform(-3.14, 3.14), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6),
+                                                family.width_at_border());
+                paste(scene, draw_print(compose(family, spec), colour), H);
+                paste(twin, draw_print(compose(family, {spec.a, spec.a}), bw), H);
+                tags.push_back({spec, H});
+                ++n;
+            }
+            run(tc, scene, tags, false, repeats, [&](const cv::Mat& f) { return chroma.detect(f); });
+            const auto s0 = std::chrono::steady_clock::now();
+            for (int r = 0; r < repeats; ++r) (void)a_channel(scene);
+            ts.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count() / repeats;
+            ++ts.frames;
+            cv::Mat grey;
+            const auto g0 = std::chrono::steady_clock::now();
+            for (int r = 0; r < repeats; ++r) cv::cvtColor(twin, grey, cv::COLOR_BGR2GRAY);
+            tg.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count() / repeats;
+            ++tg.frames;
+            run(ta, grey, tags, true, repeats, [&](const cv::Mat& f) { return april.detect(f); });
+        }
+        const auto line = [&](const char* name, const Tally& t, double ratio) {
+            std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d", size.width, size.height, name, 1000 * t.seconds / t.frames,
+                        100.0 * t.found / t.expected, t.false_detections);
+            if (ratio > 0) std::printf(" %7.2f", ratio);
+            std::printf("\n");
+        };
+        line("ChromaTag", tc, tc.seconds / ta.seconds);
+        line("AprilTag", ta, 0);
+        std::printf("%4dx%-5d %-10s %9.2f   a* channel, the part of ChromaTag's time before libapriltag\n", size.width,
+                    size.height, "a* only", 1000 * ts.seconds / std::max(1, ts.frames));
+        std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n", size.width, size.height, "grey",
+                    1000 * tg.seconds / tg.frames);
+    }
+    std::printf("\nratio: ChromaTag time / AprilTag time per frame (target at most 0.33, with 100%% recall and no false detection)\n");
+    return 0;
+}
