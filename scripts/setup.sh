@@ -20,7 +20,7 @@ packages=(
   libapriltag-dev libopencv-dev libopencv-contrib-dev liblcms2-dev libcairo2-dev
   libpng-dev zlib1g-dev libqpdf-dev librsvg2-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   fonts-dejavu-core libgs-common icc-profiles-free
-  ghostscript poppler-utils qpdf librsvg2-bin chromium python3
+  ghostscript poppler-utils qpdf librsvg2-bin chromium opencv-doc python3
 )
 
 missing=()
