@@ -177,6 +177,10 @@ bad_case "--ink-limit 500%"   2 "500%"                       --profile swop --in
 bad_case "--ink-limit lots"   2 "lots"                       --profile swop --ink-limit lots
 bad_case "--name a/b"         2 "a/b"                        --name a/b
 bad_case "--ids 12,12 --per-tag" 4 "tag36h11-12"             --ids 12,12 --per-tag
+bad_case "--manifest onto the PDF" 4 "two outputs"             --force --manifest "$TMP/bad$((n + 1))/./sheet.pdf"
+bad_case "--palette --name ../x" 2 "../x"                     --palette --name ../x
+bad_case "--dpi nan"          2 "dpi|DPI"                    --dpi nan
+bad_case "--size 1e308cm"     2 "1e308cm"                    --size 1e308cm
 
 # Unwritable output folder.
 run "$GEN" --dpi "$DPI" --out /proc/chromatag-test
@@ -208,14 +212,16 @@ sys.exit(0 if ok and min(r["contrast_a"], r["contrast_b"]) > 72.9 and os.path.ge
 
 # An interrupted run leaves nothing behind, not even temporary files.
 INT="$TMP/interrupted"
-"$GEN" --ids all --dpi 600 --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
+# Four copies of the family at 1200 dpi: several seconds of work on any machine.
+"$GEN" --ids all,all,all,all --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
 pid=$!
-sleep 0.4
+sleep 0.5
 kill -INT "$pid" 2>/dev/null
 wait "$pid"
 RC=$?
-LAST_CMD="chromatag-gen --ids all, interrupted"
-check "gen interrupted: exits non-zero" rc_nonzero
+LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, interrupted"
+check "gen interrupted: exits 130" rc_is 130
+check "gen interrupted: says so" stderr_has "interrupted"
 check "gen interrupted: leaves no file" absent_or_empty "$INT"
 
 # --- chromatag-detect on the generated sheet ---------------------------------------

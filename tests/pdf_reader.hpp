@@ -2,12 +2,15 @@
 // Reading a PDF back with qpdf: pages, colour operators, output intent, info.
 #define POINTERHOLDER_TRANSITION 4
 #include <qpdf/Buffer.hh>
+#include <qpdf/BufferInputSource.hh>
 #include <qpdf/QPDF.hh>
 #include <qpdf/QPDFObjectHandle.hh>
 #include <qpdf/QPDFPageDocumentHelper.hh>
 #include <qpdf/QPDFPageObjectHelper.hh>
 
+#include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,7 +48,11 @@ private:
 
 inline PdfContents read_pdf(QPDF& pdf, const std::vector<std::uint8_t>& bytes) {
     pdf.setSuppressWarnings(true);
-    pdf.processMemoryFile("test.pdf", reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    // qpdf reads lazily: it must own its copy of the bytes (the caller's
+    // vector is often a temporary).
+    auto* copy = new Buffer(bytes.size());
+    std::copy(bytes.begin(), bytes.end(), copy->getBuffer());
+    pdf.processInputSource(std::make_shared<BufferInputSource>("test.pdf", copy, true));
     PdfContents c;
     ColourOps ops(c);
     for (QPDFPageObjectHelper& page : QPDFPageDocumentHelper(pdf).getAllPages()) {

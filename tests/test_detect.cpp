@@ -101,6 +101,9 @@ TEST(Detect, RejectsFramesItCannotUse) {
     EXPECT_THROW(det.detect(cv::Mat()), std::invalid_argument);
     EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
     EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_32FC3, cv::Scalar(0))), std::invalid_argument);
+    // A few pixels hold no tag; libapriltag must not be asked.
+    EXPECT_TRUE(det.detect(cv::Mat(4, 4, CV_8UC3, cv::Scalar(0))).empty());
+    EXPECT_TRUE(det.detect(cv::Mat(3, 100, CV_8UC3, cv::Scalar(0))).empty());
     DetectorOptions bad;
     bad.threads = 0;
     EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), bad), std::invalid_argument);

@@ -98,14 +98,11 @@ TEST(RoundTrip, SwappedIdsFail) {
 }
 
 TEST(RoundTrip, MissingTagFails) {
-    Sheet s = sheet_of("tag36h11", "12,40", 30);
-    s.pages[0].tags.pop_back();
-    s.pages[0].tags.front().spec = {12, 12};
-    Sheet claims = s;
-    claims.pages[0].tags.push_back(claims.pages[0].tags.front());
-    claims.pages[0].tags.back().spec = {41, 41};
-    claims.pages[0].tags.back().cells.cells.assign(claims.pages[0].tags.back().cells.cells.size(), kBitA | kBitB);
-    const CheckResult r = round_trip(claims);  // a blank square where 41 should be
+    // Tag 12 printed as it is; where the manifest states 41, a blank square.
+    Sheet claims = sheet_of("tag36h11", "12,41", 30);
+    PlacedTag& blank = claims.pages[0].tags.back();
+    blank.cells.cells.assign(blank.cells.cells.size(), kBitA | kBitB);
+    const CheckResult r = round_trip(claims);
     EXPECT_FALSE(r.ok);
     EXPECT_NE(joined(r).find("tag 41 expected 1x, found 0x"), std::string::npos) << joined(r);
 }

@@ -342,6 +342,10 @@ TEST(Simulate, SurvivalPerPreset) {
                 lost += (lost.empty() ? "  lost: " : ", ") + preset.captures[i].name;
         }
         if (preset.name == "clean") clean = ok;
+        // What CI runs on every tag must hold for this one.
+        if (preset.name == "default") {
+            EXPECT_EQ(ok, static_cast<int>(preset.captures.size())) << lost;
+        }
         std::printf("  %-12s %2d/%-2zu%s\n", preset.name.c_str(), ok, preset.captures.size(), lost.c_str());
     }
     EXPECT_EQ(clean, 1);

@@ -45,7 +45,7 @@ std::string load(const std::filesystem::path& p) {
 // An RGB PNG of `bgr` carrying `manifest` and `icc`: a file as a third
 // party might rewrite one.
 void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std::string& manifest,
-               const std::vector<std::uint8_t>& icc) {
+               const std::vector<std::uint8_t>& icc, double dpi = 150) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png_create_info_struct(png);
@@ -53,6 +53,8 @@ void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std:
     png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_iCCP(png, info, "icc", PNG_COMPRESSION_TYPE_BASE, icc.data(), static_cast<png_uint_32>(icc.size()));
+    const auto ppm = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
+    png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
     png_text text{};
     text.compression = PNG_ITXT_COMPRESSION_zTXt;
     text.key = const_cast<char*>("chromatag-manifest");
@@ -230,6 +232,24 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     write_png(dir / "s3.png", img, stated, Profile::srgb().icc());
     r = verify_file(dir / "s3.png", options());
     EXPECT_TRUE(r.ok()) << problems(r);
+    // The same pixels claiming 3% more of them to the inch: printed at 97%.
+    write_png(dir / "s4.png", img, stated, Profile::srgb().icc(), 150 / 0.97);
+    r = verify_file(dir / "s4.png", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("page is"), std::string::npos) << problems(r);
+    // SVG: the document declared 97% of its size.
+    const auto bytes = render_svg(s, 0);
+    std::string svg(bytes.begin(), bytes.end());
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"width=\"210mm\"", "width=\"203.7mm\""},
+                                   {"height=\"297mm\"", "height=\"288.09mm\""}}) {
+        const auto at = svg.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        svg.replace(at, from.size(), to);
+    }
+    save(dir / "s.svg", svg);
+    r = verify_file(dir / "s.svg", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("page is"), std::string::npos) << problems(r);
 }
 
 TEST(Mutation, ProfileDifferentFromTheManifestFails) {

@@ -3,6 +3,7 @@
 // its folder and renamed into place only when every file of the set is ready.
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,11 +22,16 @@ public:
     AtomicFileSet(const AtomicFileSet&) = delete;
     AtomicFileSet& operator=(const AtomicFileSet&) = delete;
 
-    // Stages one file; throws OutputError when it exists (without force) or
+    // Claims a path before anything is rendered for it: throws OutputError
+    // when it exists (without force) or is claimed twice, however spelt.
+    void reserve(const std::filesystem::path& path);
+    // Stages one file (reserving it if need be); throws OutputError when it
     // cannot be written.
     void add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
     void add(const std::filesystem::path& path, const std::string& text);
-    // Renames every staged file into place.
+    // Renames every staged file into place. If one cannot be, the files this
+    // call already placed are removed again (without force they were new),
+    // and it throws.
     std::vector<std::filesystem::path> commit();
 
 private:
@@ -34,6 +40,8 @@ private:
     };
     bool force_;
     std::vector<Staged> staged_;
+    std::set<std::filesystem::path> claimed_;  // canonical forms of the final paths
+    std::set<std::filesystem::path> written_;  // of those, the ones staged
 };
 
 // Asks every file set being written to stop (from a signal handler, say):

@@ -64,6 +64,10 @@ public:
     std::size_t pages() const { return manifest_.pages.size(); }
     // MD5 of the profile the file embeds (PDF OutputIntent, PNG iCCP); empty for SVG.
     const std::string& embedded_profile_md5() const { return embedded_md5_; }
+    // The page size the file itself declares (PDF MediaBox, SVG width and
+    // height, PNG pixels over its pHYs resolution), in mm; 0 if it declares none.
+    double declared_width_mm() const { return declared_w_; }
+    double declared_height_mm() const { return declared_h_; }
     // Page i rendered; throws ReadError.
     virtual cv::Mat page(std::size_t i) const = 0;
 
@@ -73,6 +77,7 @@ protected:
     Manifest manifest_;
     double dpi_ = 0;
     std::string embedded_md5_;
+    double declared_w_ = 0, declared_h_ = 0;
 };
 
 // Reads the manifest a PNG written by render_png carries. Throws ReadError.

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
             ++count;
             if (json) {
                 nlohmann::ordered_json j;
-                j["frame"] = name;
+                j[source->is_sequence() ? "frame" : "file"] = name;
                 j["width"] = frame.cols;
                 j["height"] = frame.rows;
                 j["detections"] = nlohmann::ordered_json::array();

@@ -164,6 +164,8 @@ int main(int argc, char** argv) {
             throw std::invalid_argument(msg);
         }
         if (palette_only) {
+            if (basename.empty() || basename.find('/') != std::string::npos || basename[0] == '.')
+                throw std::invalid_argument("bad output name '" + basename + "' (a plain file name, without folders)");
             ensure_directory(out_dir);
             AtomicFileSet files(force);
             files.add(std::filesystem::path(out_dir) / (basename + "-palette.png"), render_palette_chart(palette, sample_gamut(profile, gamut)));
@@ -189,12 +191,13 @@ int main(int argc, char** argv) {
         so.per_tag = per_tag;
         so.april = april;
         so.tag_size_mm = parse_length_mm(size_text);
-        so.margin_mm = parse_length_mm(margin_text);
+        so.margin_mm = parse_length_mm(margin_text, /*allow_zero=*/true);
         const Sheet sheet = layout_sheet(family, specs, palette, so);
 
         OutputOptions oo;
         oo.dir = out_dir;
         oo.basename = basename;
+        if (!std::isfinite(dpi)) throw std::invalid_argument("--dpi must be a number from 36 to 2400");
         oo.dpi = dpi;
         oo.force = force;
         oo.manifest = manifest_path;
@@ -231,6 +234,9 @@ int main(int argc, char** argv) {
     } catch (const OutputError& e) {
         cli::error(kProgram, e.what());
         return interrupted ? 128 + interrupted.load() : cli::kOutput;
+    } catch (const std::filesystem::filesystem_error& e) {
+        cli::error(kProgram, e.what());
+        return cli::kOutput;
     } catch (const std::invalid_argument& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;

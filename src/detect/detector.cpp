@@ -49,6 +49,8 @@ Detector::~Detector() = default;
 
 namespace {
 
+constexpr int kMinFrame = 16;  // pixels a side; libapriltag crashes on frames of a few
+
 // libapriltag allocates each matrix in one block (a flexible array), and
 // does not export matd_destroy.
 void free_matrix(matd_t* m) { std::free(m); }
@@ -97,6 +99,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     if (frame.channels() == 4) cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
     const bool chroma = options_.mode == DetectMode::chroma;
     if (chroma && bgr.channels() != 3) throw std::invalid_argument("ChromaTag detection needs a colour frame");
+    // No tag fits in a frame of a few pixels (and libapriltag crashes on one).
+    if (frame.cols < kMinFrame || frame.rows < kMinFrame) {
+        if (stats) *stats = {};
+        return {};
+    }
 
     cv::Mat channel = chroma ? detect::a_channel(bgr, options_.threads) : detect::grey(bgr);
     if (!channel.isContinuous()) channel = channel.clone();

@@ -47,12 +47,21 @@ void AtomicFileSet::add(const std::filesystem::path& path, const std::string& te
     add(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 }
 
-void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-    if (cancel_requested()) throw OutputError("interrupted: nothing was written");
-    for (const Staged& s : staged_)
-        if (s.final == path) throw OutputError("two outputs would be written to " + path.string());
+void AtomicFileSet::reserve(const std::filesystem::path& path) {
+    std::error_code ec;
+    const std::filesystem::path key = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+    if (!claimed_.insert(ec ? path : key).second) throw OutputError("two outputs would be written to " + path.string());
     if (!force_ && std::filesystem::exists(path))
         throw OutputError(path.string() + " already exists (use --force to replace it)");
+}
+
+void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+    if (cancel_requested()) throw OutputError("interrupted: nothing was written");
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+    const std::filesystem::path& key = ec ? path : canonical;
+    if (!claimed_.count(key)) reserve(path);
+    if (!written_.insert(key).second) throw OutputError("two outputs would be written to " + path.string());
     std::string name = path.filename().string();
     name.insert(0, 1, '.');  // hidden while incomplete
     name.append(".XXXXXX");
@@ -79,7 +88,13 @@ std::vector<std::filesystem::path> AtomicFileSet::commit() {
         // Without --force, refuse to replace a file that appeared meanwhile.
         const int rc = force_ ? ::rename(s.temp.c_str(), s.final.c_str())
                               : ::renameat2(AT_FDCWD, s.temp.c_str(), AT_FDCWD, s.final.c_str(), RENAME_NOREPLACE);
-        if (rc != 0) throw OutputError("cannot move " + s.final.string() + " into place: " + why());
+        if (rc != 0) {
+            const std::string problem = "cannot move " + s.final.string() + " into place: " + why();
+            // All or nothing: without --force what was placed was new, so it goes.
+            if (!force_)
+                for (const auto& placed : done) ::unlink(placed.c_str());
+            throw OutputError(problem + (force_ || done.empty() ? "" : " (nothing was written)"));
+        }
         done.push_back(s.final);
     }
     staged_.clear();

@@ -100,8 +100,9 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
     const double usable_w = sheet.paper.width_mm - 2 * options.margin_mm;
     const double usable_h = sheet.paper.height_mm - 2 * options.margin_mm - sheet.footer_mm;
     const double pitch_x = grid + gap, pitch_y = grid + label_h + gap;
-    const int cols = static_cast<int>(std::floor((usable_w + gap) / pitch_x));
-    const int rows = static_cast<int>(std::floor((usable_h + gap) / pitch_y));
+    // Capped: paper is at most 100 m, but a grid that large is still no page.
+    const int cols = static_cast<int>(std::clamp(std::floor((usable_w + gap) / pitch_x), -1.0, 10000.0));
+    const int rows = static_cast<int>(std::clamp(std::floor((usable_h + gap) / pitch_y), -1.0, 10000.0));
     if (cols < 1 || rows < 1 || usable_w < 60)
         throw LayoutError("a " + format_mm(options.tag_size_mm) + " tag (" + format_mm(grid) +
                           " with its quiet zone) does not fit on " + sheet.paper.name + " within " +

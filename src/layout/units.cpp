@@ -6,7 +6,7 @@
 
 namespace chromatag {
 
-double parse_length_mm(std::string_view text) {
+double parse_length_mm(std::string_view text, bool allow_zero) {
     const std::string original(text);
     while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
     while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
@@ -25,7 +25,9 @@ double parse_length_mm(std::string_view text) {
         throw UnitError("length '" + original + "' has no unit (use mm, cm, in or pt, e.g. 3cm)");
     else
         throw UnitError("unknown unit '" + std::string(unit) + "' in length '" + original + "' (use mm, cm, in or pt)");
-    if (!(mm > 0)) throw UnitError("length '" + original + "' must be positive");
+    if (allow_zero ? !(mm >= 0) : !(mm > 0))
+        throw UnitError("length '" + original + "' must be " + (allow_zero ? "zero or more" : "positive"));
+    if (mm > 100000) throw UnitError("length '" + original + "' is over 100 m");
     return mm;
 }
 

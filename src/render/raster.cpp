@@ -67,11 +67,12 @@ void draw_text(IndexedImage& img, const TextRun& t, double ppm, cairo_t* measure
 
 IndexedImage rasterise(const Scene& scene, double ppm) {
     IndexedImage img;
-    img.width = static_cast<int>(std::lround(scene.width_mm * ppm));
-    img.height = static_cast<int>(std::lround(scene.height_mm * ppm));
-    if (img.width <= 0 || img.height <= 0 || static_cast<double>(img.width) * img.height > 2e9)
-        throw std::invalid_argument("page of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                                    " pixels is out of range");
+    const double w = std::round(scene.width_mm * ppm), h = std::round(scene.height_mm * ppm);
+    if (!(w >= 1 && h >= 1 && w <= 200000 && h <= 200000 && w * h <= 2e9))
+        throw std::invalid_argument("a page of " + std::to_string(w) + " x " + std::to_string(h) +
+                                    " pixels is out of range (at most 200000 a side, 2e9 in all): lower --dpi");
+    img.width = static_cast<int>(w);
+    img.height = static_cast<int>(h);
     img.index.assign(static_cast<std::size_t>(img.width) * img.height, static_cast<std::uint8_t>(Ink::paper));
     for (const Box& b : scene.boxes) fill_box(img, b, ppm);
     SurfacePtr scratch(cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1), cairo_surface_destroy);

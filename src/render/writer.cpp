@@ -70,6 +70,10 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
                                                const WriteHooks& hooks) {
     AtomicFileSet files(options.force);
     const std::vector<Job> jobs = plan(sheet, options);
+    // Every path claimed before anything is rendered: a clash or an existing
+    // file is refused at once.
+    for (const Job& j : jobs) files.reserve(j.path);
+    if (!options.manifest.empty()) files.reserve(options.manifest);
     const std::size_t total = jobs.size() + (options.manifest.empty() ? 0 : 1);
 
     // Workers take jobs in turn; each holds one rendered file at a time.

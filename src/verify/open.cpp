@@ -47,6 +47,7 @@ struct DecodedPng {
     int width = 0, height = 0;
     bool indexed = false;             // palette indices, else RGB
     bool nibbles = false;             // indexed, two pixels a byte (what the generator writes)
+    double px_per_mm = 0;             // from pHYs, 0 if absent
     std::vector<unsigned char> data;  // indices or RGB, row-major
     std::vector<cv::Vec3b> palette;   // RGB of each index
     std::vector<unsigned char> icc;
@@ -100,6 +101,10 @@ bool decode_png(std::FILE* file, DecodedPng* out) {
     png_bytep profile = nullptr;
     png_uint_32 len = 0;
     if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) out->icc.assign(profile, profile + len);
+    png_uint_32 rx = 0, ry = 0;
+    int unit = 0;
+    if (png_get_pHYs(png, info, &rx, &ry, &unit) && unit == PNG_RESOLUTION_METER && rx == ry && rx > 0)
+        out->px_per_mm = rx / 1000.0;
     std::free(rows);
     png_destroy_read_struct(&png, &info, nullptr);
     return true;
@@ -180,6 +185,7 @@ public:
         const bool ok = decode_png(f, &png);
         std::fclose(f);
         if (!ok) throw ReadError(path.string() + ": truncated or corrupt PNG");
+        if (png.px_per_mm > 0) declared_w_ = png.width / png.px_per_mm, declared_h_ = png.height / png.px_per_mm;
         const cv::Size want = page_pixels(manifest_, dpi);
         cv::Mat rgb;
         if (png.indexed) {
@@ -224,21 +230,26 @@ public:
         manifest_ = parse_manifest(verify::svg_manifest(svg_, path), path.string());
         if (manifest_.pages.size() != 1) throw ReadError(path.string() + ": an SVG manifest must describe one page");
         GError* error = nullptr;
-        RsvgHandle* h = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), &error);
-        if (!h) {
+        RsvgHandle* handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), &error);
+        if (!handle) {
             const std::string why = error ? error->message : "unknown error";
             if (error) g_error_free(error);
             throw ReadError(path.string() + ": not a readable SVG (" + why + ")");
         }
+        gboolean has_w = false, has_h = false, has_box = false;
+        RsvgLength w{}, h{};
+        RsvgRectangle box{};
+        rsvg_handle_get_intrinsic_dimensions(handle, &has_w, &w, &has_h, &h, &has_box, &box);
+        if (has_w && has_h) declared_w_ = to_mm(w), declared_h_ = to_mm(h);
         const cv::Size size = page_pixels(manifest_, dpi);
         cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, size.height);
         cairo_t* cr = cairo_create(surface);
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_paint(cr);
         const RsvgRectangle viewport{0, 0, static_cast<double>(size.width), static_cast<double>(size.height)};
-        const bool ok = rsvg_handle_render_document(h, cr, &viewport, &error);
+        const bool ok = rsvg_handle_render_document(handle, cr, &viewport, &error);
         cairo_destroy(cr);
-        g_object_unref(h);
+        g_object_unref(handle);
         if (!ok) {
             cairo_surface_destroy(surface);
             const std::string why = error ? error->message : "unknown error";
@@ -254,6 +265,18 @@ public:
     cv::Mat page(std::size_t) const override { return image_; }
 
 private:
+    // An SVG length in millimetres (px at CSS's 96 a inch).
+    static double to_mm(const RsvgLength& l) {
+        switch (l.unit) {
+        case RSVG_UNIT_MM: return l.length;
+        case RSVG_UNIT_CM: return l.length * 10;
+        case RSVG_UNIT_IN: return l.length * kMmPerInch;
+        case RSVG_UNIT_PT: return l.length / kPtPerMm;
+        case RSVG_UNIT_PC: return l.length * 12 / kPtPerMm;
+        case RSVG_UNIT_PX: return l.length * kMmPerInch / 96;
+        default: return 0;  // relative units: no size of its own
+        }
+    }
     std::string svg_;
     cv::Mat image_;
 };
@@ -304,7 +327,15 @@ public:
             QPDF pdf;
             pdf.setSuppressWarnings(true);
             pdf.processFile(path.c_str());
-            pdf_pages = QPDFPageDocumentHelper(pdf).getAllPages().size();
+            auto all = QPDFPageDocumentHelper(pdf).getAllPages();
+            pdf_pages = all.size();
+            if (!all.empty()) {
+                QPDFObjectHandle box = all.front().getAttribute("/MediaBox", false);
+                if (box.isRectangle()) {
+                    const auto r = box.getArrayAsRectangle();
+                    declared_w_ = (r.urx - r.llx) / kPtPerMm, declared_h_ = (r.ury - r.lly) / kPtPerMm;
+                }
+            }
             // A file qpdf had to repair (truncated, damaged xref) is not what was written.
             if (pdf.anyWarnings()) throw ReadError(path.string() + ": damaged or truncated PDF");
             QPDFObjectHandle info = pdf.getTrailer().getKey("/Info");
@@ -332,7 +363,7 @@ public:
 
         std::string t = (std::filesystem::temp_directory_path() / "chromatag-verify-XXXXXX").string();
         if (!::mkdtemp(t.data())) throw ReadError(path.string() + ": cannot make a temporary folder");
-        dir_ = t;
+        dir_.path = t;
         // DeviceCMYK through the file's output intent, relative colorimetric
         // without black point compensation: the transform the palette was
         // predicted with. Page size fixed to the manifest's, in points. Long
@@ -351,7 +382,8 @@ public:
                  "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
                  "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
                  "-dFirstPage=" + std::to_string(first + 1), "-dLastPage=" + std::to_string(last),
-                 "-sOutputFile=" + (dir_ / ("part" + std::to_string(part) + "-%d.png")).string(), path.string()},
+                 "-sOutputFile=" + (dir_ / ("part" + std::to_string(part) + "-%d.png")).string(),
+                 std::filesystem::absolute(path).string()},  // never read as a switch
                 dir_ / ("gs" + std::to_string(part) + ".log"), problem));
         }
         for (std::size_t part = 0; part < pids.size(); ++part) {
@@ -361,10 +393,7 @@ public:
         }
         if (!problem.empty()) throw ReadError(path.string() + ": " + problem);
     }
-    ~PdfFile() override {
-        std::error_code ec;
-        if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
-    }
+
     cv::Mat page(std::size_t i) const override {
         std::size_t part = first_page_.size() - 1;
         while (first_page_[part] > i) --part;
@@ -377,7 +406,16 @@ public:
     }
 
 private:
-    std::filesystem::path dir_;
+    // Removed with everything in it however the constructor ends.
+    struct Folder {
+        std::filesystem::path path;
+        ~Folder() {
+            std::error_code ec;
+            if (!path.empty()) std::filesystem::remove_all(path, ec);
+        }
+        std::filesystem::path operator/(const std::string& name) const { return path / name; }
+    };
+    Folder dir_;
     std::vector<std::size_t> first_page_;  // first page of each Ghostscript's part
 };
 

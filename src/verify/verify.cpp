@@ -208,6 +208,15 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
         return result;
     }
 
+    // The page must be the size its manifest states: a file scaled for
+    // printing ("fit to page") is not the sheet it says it is.
+    if (file->declared_width_mm() <= 0)
+        result.problems.push_back("declares no page size of its own (PNG without pHYs, SVG without width and height)");
+    else if (std::abs(file->declared_width_mm() - m.paper_width_mm) > 0.1 ||
+             std::abs(file->declared_height_mm() - m.paper_height_mm) > 0.1)
+        result.problems.push_back(fmt("page is %.2f x %.2f mm", file->declared_width_mm(), file->declared_height_mm()) +
+                                  fmt(" but its manifest says %.2f x %.2f mm", m.paper_width_mm, m.paper_height_mm));
+
     // The profile the file embeds must be the one its manifest names (PNG
     // and SVG of a non-RGB device carry the sRGB proof).
     const std::string srgb_md5 = Profile::srgb().md5();
