@@ -12,3 +12,8 @@ $gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40
 for profile in srgb swop; do
   $gen -q --force --palette --profile $profile --out docs/images --name $profile > output-samples/palette-$profile.txt
 done
+# What the verifier sees, with its detections drawn.
+ann=$(mktemp -d)
+build/chromatag-verify --annotate "$ann" output-samples/example-12-40-swop.pdf > /dev/null
+cp "$ann"/*example-12-40-swop.pdf-p1.png docs/images/verified-example.png
+rm -rf "$ann"

@@ -67,6 +67,15 @@ cv::Mat crop_for_capture(const cv::Mat& page, const ChromaFamily& family, const 
     return page(r).clone();
 }
 
+// The file's whole path as one name, so a/sheet.pdf and b/sheet.pdf do not
+// write over each other's pictures.
+std::string annotation_name(const std::filesystem::path& path) {
+    std::string name = std::filesystem::absolute(path).lexically_normal().relative_path().string();
+    for (char& c : name)
+        if (c == '/' || c == '\\' || c == ' ') c = '_';
+    return name;
+}
+
 void annotate_page(const cv::Mat& page, const std::vector<Detection>& found, const PageOutcome& outcome, double ppm,
                    const std::filesystem::path& file) {
     cv::Mat img = page.clone();
@@ -168,8 +177,7 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
     if (!o.annotate.empty()) {
         std::filesystem::create_directories(o.annotate);
         annotate_page(page, found, out, ppm,
-                      o.annotate / (file.path().stem().string() + "-" + to_string(file.kind()) + "-p" +
-                                    std::to_string(index + 1) + ".png"));
+                      o.annotate / (annotation_name(file.path()) + "-p" + std::to_string(index + 1) + ".png"));
     }
     return out;
 }
