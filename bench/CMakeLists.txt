@@ -25,3 +25,8 @@ add_executable(chromatag-bench-detect detect_bench.cpp)
 target_link_libraries(chromatag-bench-detect PRIVATE chromatag)
 target_include_directories(chromatag-bench-detect PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-bench-detect PRIVATE ${CHROMATAG_WARNINGS})
+
+# chromatag-bench-robustness: both systems through the same simulated captures.
+add_executable(chromatag-bench-robustness robustness_bench.cpp)
+target_link_libraries(chromatag-bench-robustness PRIVATE chromatag)
+target_compile_options(chromatag-bench-robustness PRIVATE ${CHROMATAG_WARNINGS})

@@ -1,0 +1,166 @@
+// chromatag-bench-robustness: ChromaTag and AprilTag through the same
+// simulated prints and captures, condition by condition. Both systems get
+// the same tags (code A of each ChromaTag is its twin AprilTag's code), the
+// same geometry and the same seeds; a capture counts as decoded when the
+// detector reports the right ids. Prints markdown tables and writes a plot
+// of detection rate against tag edge in pixels.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/simulate.hpp"
+#include "chromatag/tag.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+constexpr int kPx = 24;  // print pixels a cell
+
+struct Print {
+    cv::Mat img;
+    std::array<cv::Point2d, 4> corners;
+};
+
+// The tag face on with two cells of paper around it.
+Print print_of(const CellGrid& g, const Palette& p, int border_offset, int width_at_border) {
+    const int margin = 2 * kPx;
+    Print out{cv::Mat((g.width) * kPx + 2 * margin, g.width * kPx + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255)), {}};
+    for (int y = 0; y < g.width; ++y)
+        for (int x = 0; x < g.width; ++x) {
+            const auto& c = p.swatches[g.at(x, y)].srgb;
+            out.img(cv::Rect(margin + x * kPx, margin + y * kPx, kPx, kPx))
+                .setTo(cv::Scalar(std::round(c[2] * 255), std::round(c[1] * 255), std::round(c[0] * 255)));
+        }
+    const double a = margin + border_offset * kPx, b = a + width_at_border * kPx;
+    out.corners = {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
+    return out;
+}
+
+struct System {
+    const char* name;
+    bool april;
+    Detector* detector;
+    std::vector<Print> prints;
+};
+
+bool decoded(System& s, const SimFrame& f, TagSpec spec) {
+    cv::Mat frame = f.bgr;
+    if (s.april) cv::cvtColor(f.bgr, frame, cv::COLOR_BGR2GRAY);
+    for (const Detection& d : s.detector->detect(frame))
+        if (d.a.id == static_cast<int>(spec.a) && (s.april || (d.b && d.b->id == static_cast<int>(spec.b)))) return true;
+    return false;
+}
+
+double rate(System& s, const std::vector<TagSpec>& specs, const Capture& c, std::uint64_t seed) {
+    int ok = 0;
+    for (std::size_t i = 0; i < specs.size(); ++i)
+        ok += decoded(s, simulate_capture(s.prints[i].img, s.prints[i].corners, c, seed + i), specs[i]);
+    return static_cast<double>(ok) / static_cast<double>(specs.size());
+}
+
+void plot(const std::vector<double>& edges, const std::vector<std::vector<double>>& rates, const char* file) {
+    const int W = 900, H = 560, L = 80, R = 30, T = 50, B = 70;
+    cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+    const double emax = *std::max_element(edges.begin(), edges.end());
+    const auto X = [&](double e) { return static_cast<int>(L + e / emax * (W - L - R)); };
+    const auto Y = [&](double r) { return static_cast<int>(H - B - r * (H - T - B)); };
+    for (int i = 0; i <= 10; ++i) {
+        cv::line(img, {L, Y(i / 10.0)}, {W - R, Y(i / 10.0)}, cv::Scalar(225, 225, 225), 1);
+        cv::putText(img, std::to_string(i * 10) + "%", {12, Y(i / 10.0) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    }
+    for (double e : edges) {
+        cv::line(img, {X(e), H - B}, {X(e), H - B + 6}, cv::Scalar(60, 60, 60), 1);
+        char t[16];
+        std::snprintf(t, sizeof t, "%.0f", e);
+        cv::putText(img, t, {X(e) - 8, H - B + 24}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    }
+    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30)};
+    const char* names[] = {"ChromaTag", "AprilTag"};
+    for (std::size_t s = 0; s < rates.size(); ++s) {
+        for (std::size_t i = 0; i + 1 < edges.size(); ++i)
+            cv::line(img, {X(edges[i]), Y(rates[s][i])}, {X(edges[i + 1]), Y(rates[s][i + 1])}, colours[s], 2, cv::LINE_AA);
+        for (std::size_t i = 0; i < edges.size(); ++i) cv::circle(img, {X(edges[i]), Y(rates[s][i])}, 4, colours[s], -1, cv::LINE_AA);
+        cv::putText(img, names[s], {W - 220, H - B - 90 + 26 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.7, colours[s], 2, cv::LINE_AA);
+    }
+    cv::putText(img, "detection rate against tag edge (px), D65, frontal, clean capture", {L, 30}, cv::FONT_HERSHEY_SIMPLEX,
+                0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, "tag edge in pixels (the size square)", {W / 2 - 150, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::imwrite(file, img);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int n = 40;
+    std::string plot_file = "robustness-distance.png";
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
+        else {
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png]\n");
+            return 2;
+        }
+    }
+    const ChromaFamily& family = ChromaFamily::get("tag36h11");
+    cv::RNG rng(5);
+    std::vector<TagSpec> specs;
+    for (int i = 0; i < n; ++i)
+        specs.push_back({static_cast<std::uint32_t>(rng.uniform(0, 587)), static_cast<std::uint32_t>(rng.uniform(0, 587))});
+    const Palette colour = choose_palette(Profile::srgb()), bw = black_and_white_palette(Profile::srgb());
+    Detector chroma(family);
+    DetectorOptions ao;
+    ao.mode = DetectMode::april;
+    Detector april(family, ao);
+    System systems[2] = {{"ChromaTag", false, &chroma, {}}, {"AprilTag", true, &april, {}}};
+    for (const TagSpec& s : specs) {
+        systems[0].prints.push_back(print_of(compose(family, s), colour, family.border_offset(), family.width_at_border()));
+        systems[1].prints.push_back(print_of(compose(family, {s.a, s.a}), bw, family.border_offset(), family.width_at_border()));
+    }
+
+    std::printf("chromatag-bench-robustness: %d tags of tag36h11 (sRGB palette; the AprilTag twin black and white),\n"
+                "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n);
+    std::printf("| preset | capture | ChromaTag | AprilTag |\n| --- | --- | --- | --- |\n");
+    for (const SimPreset& p : simulation_presets()) {
+        if (p.name == "default" || p.name == "distance") continue;
+        for (std::size_t c = 0; c < p.captures.size(); ++c) {
+            const double rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
+            std::printf("| %s | %s | %.0f%% | %.0f%% |\n", p.name.c_str(), p.captures[c].name.c_str(), 100 * rc, 100 * ra);
+        }
+    }
+
+    // Distance: a fine sweep of the edge, clean capture otherwise.
+    std::vector<double> edges;
+    for (double e = 60; e >= 8; e -= e > 24 ? 6 : 2) edges.push_back(e);
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::vector<double>> rates(2);
+    std::printf("\n| tag edge (px) | ChromaTag | AprilTag |\n| --- | --- | --- |\n");
+    for (double e : edges) {
+        Capture c;
+        c.name = "edge";
+        c.edge_px = e;
+        for (int s = 0; s < 2; ++s) rates[static_cast<std::size_t>(s)].push_back(rate(systems[s], specs, c, 77));
+        std::printf("| %.0f | %.0f%% | %.0f%% |\n", e, 100 * rates[0].back(), 100 * rates[1].back());
+    }
+    for (int s = 0; s < 2; ++s) {
+        double smallest = 0;
+        for (std::size_t i = 0; i < edges.size(); ++i)
+            if (rates[static_cast<std::size_t>(s)][i] >= 0.9) {
+                smallest = edges[i];
+                break;
+            }
+        std::printf("\n%s: smallest edge decoded in at least 90%% of tags: %.0f px", systems[s].name, smallest);
+    }
+    std::printf("\n");
+    plot(edges, rates, plot_file.c_str());
+    std::printf("plot: %s\n", plot_file.c_str());
+    return 0;
+}
