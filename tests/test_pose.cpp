@@ -74,31 +74,22 @@ Measured measure(bool april) {
 
 }  // namespace
 
-TEST(Pose, ChromaTagPoseWithinADegreeAndOnePercent) {
-    const Measured m = measure(false);
-    std::printf("ChromaTag: %d/6 found, worst rotation %.3f deg (face on %.3f), worst translation %.3f%%, "
+void expect_accurate(const char* system, const Measured& m, double frontal_limit_deg) {
+    std::printf("%s: %d/6 found, worst rotation %.3f deg (face on %.3f), worst translation %.3f%%, "
                 "mean corner error %.3f px\n",
-                m.found, m.worst_rotation_deg, m.frontal_rotation_deg, m.worst_translation * 100, m.corner_error_px);
+                system, m.found, m.worst_rotation_deg, m.frontal_rotation_deg, m.worst_translation * 100, m.corner_error_px);
     EXPECT_EQ(m.found, 6);
     EXPECT_LT(m.worst_rotation_deg, 1.0);
-    EXPECT_LT(m.frontal_rotation_deg, 1.0);
+    EXPECT_LT(m.frontal_rotation_deg, frontal_limit_deg);
     EXPECT_LT(m.worst_translation, 0.01);
     EXPECT_LE(m.corner_error_px, 0.3);
 }
 
-TEST(Pose, AprilTagPoseWithinADegreeAndOnePercent) {
-    const Measured m = measure(true);
-    std::printf("AprilTag: %d/6 found, worst rotation %.3f deg (face on %.3f), worst translation %.3f%%, "
-                "mean corner error %.3f px\n",
-                m.found, m.worst_rotation_deg, m.frontal_rotation_deg, m.worst_translation * 100, m.corner_error_px);
-    EXPECT_EQ(m.found, 6);
-    EXPECT_LT(m.worst_rotation_deg, 1.0);
-    // Face on, a planar pose turns on sub-pixel corner differences: at about
-    // 80 px a tag, a tenth of a pixel moves it by a degree or two.
-    EXPECT_LT(m.frontal_rotation_deg, 3.0);
-    EXPECT_LT(m.worst_translation, 0.01);
-    EXPECT_LE(m.corner_error_px, 0.3);
-}
+TEST(Pose, ChromaTagPoseWithinADegreeAndOnePercent) { expect_accurate("ChromaTag", measure(false), 1.0); }
+
+// Face on, a planar pose turns on sub-pixel corner differences: at about 80 px
+// a tag, a tenth of a pixel moves it by a degree or two.
+TEST(Pose, AprilTagPoseWithinADegreeAndOnePercent) { expect_accurate("AprilTag", measure(true), 3.0); }
 
 TEST(Pose, FrontalTagFacesTheCamera) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");

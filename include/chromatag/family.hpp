@@ -2,6 +2,7 @@
 // A family is libapriltag's own data: its codes and its cell layout.
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,12 @@ public:
     // total_width x total_width cells, 1 = white, 0 = black.
     CellGrid render(std::uint32_t id) const;
 
+    // The grid every code shares: the cells libapriltag draws alike in all
+    // of them (border, quiet zone) as 1 white or 0 black, and kDataCell where
+    // a data bit goes. Computed once.
+    static constexpr std::uint8_t kDataCell = 2;
+    const CellGrid& layout() const;
+
     apriltag_family* raw() const { return raw_; }
 
     // A private copy of libapriltag's family struct for one detector:
@@ -63,6 +70,8 @@ private:
     apriltag_family* (*create_)();
     void (*destroy_)(apriltag_family*);
     apriltag_family* raw_;
+    mutable std::once_flag layout_once_;
+    mutable CellGrid layout_;
 };
 
 }  // namespace chromatag

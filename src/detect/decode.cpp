@@ -91,17 +91,15 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat&
 
     // Cells that are the same in every code (border, quiet zone) tell what
     // light and dark look like here.
-    std::vector<bool> data(static_cast<std::size_t>(w * w), false);
-    for (int i = 0; i < family.bits(); ++i) data[static_cast<std::size_t>((family.bit_y(i) + off) * w + family.bit_x(i) + off)] = true;
-    const CellGrid fixed = family.render(0);
+    const CellGrid& fixed = family.layout();
     std::vector<cv::Point2d> light_at, dark_at;
     std::vector<double> light, dark;
     for (int y = 0; y < w; ++y)
         for (int x = 0; x < w; ++x) {
-            if (data[static_cast<std::size_t>(y * w + x)]) continue;
+            if (fixed.at(x, y) == Family::kDataCell) continue;
             // Where the turned code puts this cell (fixed cells map onto fixed cells).
             const auto [fx, fy] = turn_cell(x, y, w, 4 - quarter_turns);
-            const bool is_light = fixed.at(fx, fy) != 0;
+            const bool is_light = fixed.at(fx, fy) == 1;
             (is_light ? light_at : dark_at).push_back(cell_centre(family, x, y));
             (is_light ? light : dark).push_back(value[static_cast<std::size_t>(y * w + x)]);
         }

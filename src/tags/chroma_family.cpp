@@ -22,9 +22,8 @@ std::filesystem::path families_dir() {
 
 // Cells libapriltag draws the same in every code: not a data bit.
 std::vector<bool> fixed_cells(const Family& f) {
-    const int w = f.total_width(), off = f.border_offset();
-    std::vector<bool> fixed(static_cast<std::size_t>(w * w), true);
-    for (int i = 0; i < f.bits(); ++i) fixed[static_cast<std::size_t>((f.bit_y(i) + off) * w + f.bit_x(i) + off)] = false;
+    std::vector<bool> fixed;
+    for (std::uint8_t c : f.layout().cells) fixed.push_back(c != Family::kDataCell);
     return fixed;
 }
 

@@ -83,6 +83,15 @@ std::uint64_t Family::code(std::uint32_t id) const {
     return raw_->codes[id];
 }
 
+const CellGrid& Family::layout() const {
+    std::call_once(layout_once_, [this] {
+        layout_ = render(0);
+        const int off = border_offset();
+        for (int i = 0; i < bits(); ++i) layout_.at(bit_x(i) + off, bit_y(i) + off) = kDataCell;
+    });
+    return layout_;
+}
+
 CellGrid Family::render(std::uint32_t id) const {
     if (id >= raw_->ncodes) throw std::out_of_range("id " + std::to_string(id) + " not in " + name_);
     image_u8_t* im = apriltag_to_image(raw_, static_cast<int>(id));
