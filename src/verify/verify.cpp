@@ -175,9 +175,17 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
                                    fmt(" at (%.1f, %.1f) mm", d.centre.x / ppm, d.centre.y / ppm));
         }
     if (!o.annotate.empty()) {
-        std::filesystem::create_directories(o.annotate);
-        annotate_page(page, found, out, ppm,
-                      o.annotate / (annotation_name(file.path()) + "-p" + std::to_string(index + 1) + ".png"));
+        // A picture that cannot be written is a problem of the run, not of the file.
+        const auto picture = o.annotate / (annotation_name(file.path()) + "-p" + std::to_string(index + 1) + ".png");
+        std::string why;
+        try {
+            std::filesystem::create_directories(o.annotate);
+            annotate_page(page, found, out, ppm, picture);
+            if (!std::filesystem::exists(picture)) why = "not written";
+        } catch (const std::exception& e) {
+            why = e.what();
+        }
+        if (!why.empty()) out.problems.push_back("cannot write the annotated page " + picture.string() + ": " + why);
     }
     return out;
 }
