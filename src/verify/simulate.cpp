@@ -504,6 +504,24 @@ std::vector<SimPreset> make_presets() {
     out.push_back({"phone", "a phone under office light: F11 white balanced, +0.3 EV, 35 degrees, 80 px, blur 0.7, noise 0.01, Bayer, JPEG 80",
                    {phone_capture()}});
 
+    // Where tags are lost: small, soft, dim, coloured, compressed at once.
+    SimPreset ha{"hard", "combinations at the edge of decoding, to tell systems apart: small tags with blur, JPEG, "
+                         "underexposure, noise or untreated coloured light", {}};
+    const auto hard = [&](const std::string& name, double px, double blur, int jpeg, double ev, double noise, bool bayer,
+                          Illuminant light, bool wb, double tilt) {
+        Capture c = base;
+        c.edge_px = px, c.blur_sigma_px = blur, c.jpeg_quality = jpeg, c.exposure_ev = ev, c.noise = noise;
+        c.bayer = bayer, c.illuminant = light, c.white_balance = wb, c.tilt_deg = tilt;
+        ha.captures.push_back(named(name, c));
+    };
+    hard("24 px, blur 1, JPEG 70", 24, 1.0, 70, 0, 0, false, Illuminant::d65, true, 0);
+    hard("30 px, A without white balance, noise 0.02", 30, 0, 0, 0, 0.02, false, Illuminant::a, false, 0);
+    hard("40 px, -1.5 EV, noise 0.03, Bayer", 40, 0, 0, -1.5, 0.03, true, Illuminant::d65, true, 0);
+    hard("60 px, 60 degrees, blur 1.5", 60, 1.5, 0, 0, 0, false, Illuminant::d65, true, 60);
+    hard("20 px, Bayer, JPEG 80", 20, 0, 80, 0, 0, true, Illuminant::d65, true, 0);
+    hard("32 px, F11 without white balance, blur 1, JPEG 60", 32, 1.0, 60, 0, 0, false, Illuminant::f11, false, 0);
+    out.push_back(ha);
+
     Capture tungsten = base;
     tungsten.illuminant = Illuminant::a;
     tungsten.edge_px = 90;
