@@ -317,6 +317,22 @@ check "verify: a DPI out of range exits 3 (could not be used)" rc_is 3
 check "verify: names the DPI" stderr_has "5000"
 run "$VER" --mode april 2>/dev/null
 check "verify: an unknown option exits 2" rc_is 2
+# A terminated verifier takes its Ghostscripts with it.
+BIG="$TMP/big"
+"$GEN" --ids all,all --format pdf --out "$BIG" -q
+mkdir -p "$TMP/vtmp"
+TMPDIR="$TMP/vtmp" "$VER" --dpi 600 "$BIG/sheet.pdf" >/dev/null 2>&1 &
+vpid=$!
+sleep 0.6
+kill -TERM "$vpid" 2>/dev/null
+wait "$vpid"
+RC=$?
+sleep 0.5
+LAST_CMD="chromatag-verify --dpi 600 on 1174 tags, terminated"
+check "verify terminated: exits 143" rc_is 143
+# Its own temporary folder names its Ghostscripts (others may be running).
+check "verify terminated: leaves no Ghostscript running" eval '! pgrep -f "$TMP/vtmp/" >/dev/null'
+
 # Verify an AprilTag sheet the same way.
 APR="$TMP/april"
 run "$GEN" --dpi "$DPI" --out "$APR" --mode april

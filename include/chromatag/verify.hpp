@@ -141,6 +141,10 @@ struct FileResult {
     bool ok() const;
 };
 
+// Ends the Ghostscript processes rendering for the verifier right now: for a
+// signal handler (async-signal-safe), so an interrupted run leaves none behind.
+void stop_renderers() noexcept;
+
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);

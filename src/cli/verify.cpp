@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <mutex>
 #include <thread>
@@ -23,6 +24,13 @@ using namespace chromatag;
 namespace {
 
 const char* kProgram = "chromatag-verify";
+
+// Ghostscript children go with us; then the signal's own default.
+void on_signal(int sig) {
+    stop_renderers();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
 constexpr int kFailed = 1;  // a tag failed a check (cli::kInput: an input could not be read)
 
 nlohmann::ordered_json tag_json(const TagResult& t) {
@@ -161,6 +169,8 @@ int main(int argc, char** argv) {
         return cli::kInput;
     }
 
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     // Several files: one a core, each on one thread; one file: its pages
     // on every core. Reports come out in the order the files were given.
     std::vector<FileResult> results(files.size());

@@ -9,11 +9,13 @@
 #include <qpdf/QPDFExc.hh>
 #include <qpdf/QPDFPageDocumentHelper.hh>
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -283,6 +285,18 @@ private:
 
 // ---- PDF: qpdf for the manifest and the output intent, Ghostscript to render ----
 
+// Ghostscripts running now, for stop_renderers(): plain atomics, so a signal
+// handler may read them.
+constexpr int kMaxRenderers = 64;
+std::atomic<pid_t> renderers[kMaxRenderers];
+
+void track(pid_t pid, bool running) {
+    for (auto& slot : renderers) {
+        pid_t expected = running ? 0 : pid;
+        if (slot.compare_exchange_strong(expected, running ? pid : 0)) return;
+    }
+}
+
 // Starts Ghostscript with its output in `log`; returns the pid, or -1 with
 // `problem` set.
 pid_t start_ghostscript(const std::vector<std::string>& args, const std::filesystem::path& log, std::string& problem) {
@@ -301,6 +315,7 @@ pid_t start_ghostscript(const std::vector<std::string>& args, const std::filesys
         problem = std::string("cannot run Ghostscript (gs): ") + std::strerror(rc);
         return -1;
     }
+    track(pid, true);
     return pid;
 }
 
@@ -308,6 +323,7 @@ std::string wait_ghostscript(pid_t pid, const std::filesystem::path& log) {
     int status = 0;
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
+    track(pid, false);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
     std::ifstream in(log);
     std::string first;
@@ -420,6 +436,11 @@ private:
 };
 
 }  // namespace
+
+void stop_renderers() noexcept {
+    for (auto& slot : renderers)
+        if (const pid_t pid = slot.load(); pid > 0) ::kill(pid, SIGTERM);
+}
 
 std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
     if (!(dpi >= 36 && dpi <= 1200)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (36-1200)");
