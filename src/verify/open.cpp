@@ -43,6 +43,13 @@ cv::Size page_pixels(const Manifest& m, double dpi) {
     return {static_cast<int>(std::lround(m.paper_width_mm * ppm)), static_cast<int>(std::lround(m.paper_height_mm * ppm))};
 }
 
+// PNG and SVG files hold one page each.
+Manifest single_page_manifest(const std::string& json, const std::filesystem::path& path, const char* kind) {
+    Manifest m = parse_manifest(json, path.string());
+    if (m.pages.size() != 1) throw ReadError(path.string() + ": a " + kind + " manifest must describe one page");
+    return m;
+}
+
 // ---- PNG: decoded with libpng, through its embedded profile to sRGB ----
 
 struct DecodedPng {
@@ -53,6 +60,7 @@ struct DecodedPng {
     std::vector<unsigned char> data;  // indices or RGB, row-major
     std::vector<cv::Vec3b> palette;   // RGB of each index
     std::vector<unsigned char> icc;
+    std::string manifest;             // the manifest text chunk, if any
 };
 
 // libpng reports errors by longjmp, so nothing with a destructor is made
@@ -97,7 +105,13 @@ bool decode_png(std::FILE* file, DecodedPng* out) {
     png_set_check_for_invalid_index(png, 0);  // indices are checked against the palette below
     for (png_uint_32 y = 0; y < h; ++y) rows[y] = out->data.data() + static_cast<std::size_t>(y) * row_bytes;
     png_read_image(png, rows);
-    png_read_end(png, nullptr);
+    png_read_end(png, info);  // info gathers text chunks after the pixels too
+    png_textp chunks = nullptr;
+    int n_text = 0;
+    png_get_text(png, info, &chunks, &n_text);
+    for (int i = 0; i < n_text; ++i)
+        if (std::strcmp(chunks[i].key, verify::kManifestKey) == 0)
+            out->manifest.assign(chunks[i].text, chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length);
     png_charp name = nullptr;
     int comp = 0;
     png_bytep profile = nullptr;
@@ -179,14 +193,18 @@ public:
         path_ = path;
         kind_ = FileKind::png;
         dpi_ = dpi;
-        manifest_ = parse_manifest(verify::png_manifest(path), path.string());
-        if (manifest_.pages.size() != 1) throw ReadError(path.string() + ": a PNG manifest must describe one page");
         std::FILE* f = std::fopen(path.c_str(), "rb");
         if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
+        unsigned char sig[8] = {};
+        const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
+        std::rewind(f);
         DecodedPng png;
-        const bool ok = decode_png(f, &png);
+        const bool ok = is_png && decode_png(f, &png);
         std::fclose(f);
+        if (!is_png) throw ReadError(path.string() + ": not a PNG file");
         if (!ok) throw ReadError(path.string() + ": truncated or corrupt PNG");
+        if (png.manifest.empty()) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+        manifest_ = single_page_manifest(png.manifest, path, "PNG");
         if (png.px_per_mm > 0) declared_w_ = png.width / png.px_per_mm, declared_h_ = png.height / png.px_per_mm;
         const cv::Size want = page_pixels(manifest_, dpi);
         cv::Mat rgb;
@@ -200,7 +218,7 @@ public:
         if (!png.icc.empty()) {
             embedded_md5_ = icc_md5(png.icc);
             // Through the embedded profile to sRGB, unless it is sRGB already.
-            if (embedded_md5_ != Profile::srgb().md5()) to_srgb(png.icc, rgb, path);
+            if (embedded_md5_ != verify::srgb_md5()) to_srgb(png.icc, rgb, path);
         }
         cv::cvtColor(rgb, image_, cv::COLOR_RGB2BGR);
     }
@@ -229,8 +247,7 @@ public:
         kind_ = FileKind::svg;
         dpi_ = dpi;
         svg_ = verify::read_all(path);
-        manifest_ = parse_manifest(verify::svg_manifest(svg_, path), path.string());
-        if (manifest_.pages.size() != 1) throw ReadError(path.string() + ": an SVG manifest must describe one page");
+        manifest_ = single_page_manifest(verify::svg_manifest(svg_, path), path, "SVG");
         GError* error = nullptr;
         RsvgHandle* handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), &error);
         if (!handle) {

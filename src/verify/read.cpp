@@ -93,7 +93,7 @@ std::string png_manifest(const std::filesystem::path& path) {
     std::rewind(f);
     char* text = nullptr;
     std::size_t length = 0;
-    const bool read = is_png && read_png_text(f, "chromatag-manifest", &text, &length);
+    const bool read = is_png && read_png_text(f, kManifestKey, &text, &length);
     std::fclose(f);
     if (!is_png) throw ReadError(path.string() + ": not a PNG file");
     if (!read) throw ReadError(path.string() + ": corrupt PNG header");
@@ -101,6 +101,11 @@ std::string png_manifest(const std::filesystem::path& path) {
     std::string json(text, length);
     std::free(text);
     return json;
+}
+
+const std::string& srgb_md5() {
+    static const std::string md5 = Profile::srgb().md5();
+    return md5;
 }
 
 std::string svg_manifest(const std::string& svg, const std::filesystem::path& path) {

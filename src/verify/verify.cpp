@@ -11,6 +11,7 @@
 #include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
 #include "io/workers.hpp"
+#include "verify/files.hpp"
 
 namespace chromatag {
 namespace {
@@ -235,8 +236,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
 
     // The profile the file embeds must be the one its manifest names (PNG
     // and SVG of a non-RGB device carry the sRGB proof).
-    const std::string srgb_md5 = Profile::srgb().md5();
-    const std::string want = file->kind() == FileKind::pdf || m.profile_space == "rgb" ? m.profile_md5 : srgb_md5;
+    const std::string& want = file->kind() == FileKind::pdf || m.profile_space == "rgb" ? m.profile_md5 : verify::srgb_md5();
     if (file->kind() != FileKind::svg && file->embedded_profile_md5() != want)
         result.problems.push_back("embeds profile " + (file->embedded_profile_md5().empty() ? "none" : file->embedded_profile_md5()) +
                                   " but its manifest calls for " + want + " (" + m.profile_name + ")");
@@ -257,6 +257,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
     }
 
     CellColours colours;
+    const CameraView camera(Profile::srgb());
     for (PageOutcome& p : pages) {
         result.tags.insert(result.tags.end(), p.tags.begin(), p.tags.end());
         result.problems.insert(result.problems.end(), p.problems.begin(), p.problems.end());
@@ -268,7 +269,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
         // The mean colour as the camera's Lab, as the targets were computed.
         const cv::Vec3d bgr = colours.sum[bits] / static_cast<double>(colours.n[bits]) / 255.0;
         const double rgb[3] = {bgr[2], bgr[1], bgr[0]};
-        const Lab lab = CameraView(Profile::srgb()).lab_of(rgb);
+        const Lab lab = camera.lab_of(rgb);
         const cv::Vec3d L(lab.L, lab.a, lab.b);
         const Lab& t = m.palette[bits];
         result.palette_delta_e[bits] = std::sqrt((L[0] - t.L) * (L[0] - t.L) + (L[1] - t.a) * (L[1] - t.a) + (L[2] - t.b) * (L[2] - t.b));
