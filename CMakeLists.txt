@@ -59,6 +59,7 @@ add_library(chromatag
   src/render/chart.cpp
   src/detect/channels.cpp
   src/detect/decode.cpp
+  src/detect/refine.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
   src/verify/check.cpp

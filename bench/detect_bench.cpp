@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 
 using namespace chromatag;
 using chromatag::detect::a_channel;
+using chromatag::detect::opponent_channel;
 namespace fs = std::filesystem;
 
 namespace {
@@ -104,13 +106,8 @@ struct Tally {
     int frames = 0, expected = 0, found = 0, false_detections = 0;
 };
 
-template <typename Detect>
-void run(Tally& t, const cv::Mat& frame, const std::vector<Placement>& tags, bool april, int repeats, Detect detect) {
-    std::vector<Detection> out = detect(frame);  // warm, and the result
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < repeats; ++r) out = detect(frame);
-    t.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
-    ++t.frames;
+// Counts what one detector found in a frame against what was pasted there.
+void score(Tally& t, const std::vector<Detection>& out, const std::vector<Placement>& tags, bool april) {
     t.expected += static_cast<int>(tags.size());
     std::vector<bool> used(tags.size(), false);
     for (const Detection& d : out) {
@@ -122,11 +119,30 @@ void run(Tally& t, const cv::Mat& frame, const std::vector<Placement>& tags, boo
     }
 }
 
+// Times each job `repeats` times on one frame, the jobs taking turns so that
+// a slow spell of the machine falls on all of them alike; each job's time
+// for the frame is the median of its runs.
+void time_frame(const std::vector<std::pair<Tally*, std::function<void()>>>& jobs, int repeats) {
+    std::vector<std::vector<double>> runs(jobs.size());
+    for (int r = 0; r < repeats; ++r)
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+            const auto t0 = std::chrono::steady_clock::now();
+            jobs[j].second();
+            runs[j].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+        std::nth_element(runs[j].begin(), runs[j].begin() + repeats / 2, runs[j].end());
+        jobs[j].first->seconds += runs[j][static_cast<std::size_t>(repeats / 2)];
+        ++jobs[j].first->frames;
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string data = "/usr/share/doc/opencv-doc/examples/data";
-    int repeats = 3, tags_per_frame = 3;
+    int repeats = 5, tags_per_frame = 3;
+    int min_diff = kChromaMinWhiteBlackDiff;
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -134,8 +150,9 @@ int main(int argc, char** argv) {
         else if (a == "--repeat" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
         else if (a == "--tags" && i + 1 < argc) tags_per_frame = std::max(1, std::atoi(argv[++i]));
         else if (a == "--chroma-decimate" && i + 1 < argc) chroma_decimate = static_cast<float>(std::atof(argv[++i]));
+        else if (a == "--min-diff" && i + 1 < argc) min_diff = std::atoi(argv[++i]);
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS]\n");
             return 2;
         }
     }
@@ -153,19 +170,24 @@ int main(int argc, char** argv) {
     const Palette bw = black_and_white_palette(Profile::srgb());
     DetectorOptions co;
     co.quad_decimate = chroma_decimate;
+    co.min_white_black_diff = min_diff;
     Detector chroma(family, co);
+    co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
+    Detector chroma_lab(family, co);
     DetectorOptions ao;
     ao.mode = DetectMode::april;
     Detector april(family, ao);  // libapriltag's defaults, one thread
 
-    std::printf("chromatag-bench-detect: %zu photographs from %s, %d tags pasted in each, %d timed runs a frame\n",
+    std::printf("chromatag-bench-detect: %zu photographs from %s, %d tags pasted in each, %d timed runs a frame\n"
+                "(the systems taking turns; a frame's time is the median of its runs)\n",
                 photos.size(), data.c_str(), tags_per_frame, repeats);
-    std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f. AprilTag: libapriltag on the grey twin, its defaults\n"
-                "(grey conversion timed apart). One thread each.\n\n", chroma_decimate);
+    std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d; on its default opponent\n"
+                "channel and, as the seed paper has it, on Lab a*. AprilTag: libapriltag on the grey twin, its defaults\n"
+                "(grey conversion timed apart). One thread each.\n\n", chroma_decimate, min_diff);
     std::printf("%-10s %-10s %9s %7s %11s %7s\n", "frame", "system", "ms/frame", "recall", "false dets", "ratio");
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
-        Tally tc, ta, tg, ts;
+        Tally tc, tl, ta, tg, ts, tsl;
         for (const fs::path& path : photos) {
             const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
@@ -189,17 +211,20 @@ int main(int argc, char** argv) {
                 tags.push_back({spec, H});
                 ++n;
             }
-            run(tc, scene, tags, false, repeats, [&](const cv::Mat& f) { return chroma.detect(f); });
-            const auto s0 = std::chrono::steady_clock::now();
-            for (int r = 0; r < repeats; ++r) (void)a_channel(scene);
-            ts.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count() / repeats;
-            ++ts.frames;
             cv::Mat grey;
-            const auto g0 = std::chrono::steady_clock::now();
-            for (int r = 0; r < repeats; ++r) cv::cvtColor(twin, grey, cv::COLOR_BGR2GRAY);
-            tg.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count() / repeats;
-            ++tg.frames;
-            run(ta, grey, tags, true, repeats, [&](const cv::Mat& f) { return april.detect(f); });
+            cv::cvtColor(twin, grey, cv::COLOR_BGR2GRAY);
+            // The results, from a first run that also warms each detector.
+            score(tc, chroma.detect(scene), tags, false);
+            score(tl, chroma_lab.detect(scene), tags, false);
+            score(ta, april.detect(grey), tags, true);
+            cv::Mat scratch;
+            time_frame({{&tc, [&] { (void)chroma.detect(scene); }},
+                        {&tl, [&] { (void)chroma_lab.detect(scene); }},
+                        {&ta, [&] { (void)april.detect(grey); }},
+                        {&ts, [&] { (void)opponent_channel(scene); }},
+                        {&tsl, [&] { (void)a_channel(scene); }},
+                        {&tg, [&] { cv::cvtColor(twin, scratch, cv::COLOR_BGR2GRAY); }}},
+                       repeats);
         }
         const auto line = [&](const char* name, const Tally& t, double ratio) {
             std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d", size.width, size.height, name, 1000 * t.seconds / t.frames,
@@ -208,9 +233,12 @@ int main(int argc, char** argv) {
             std::printf("\n");
         };
         line("ChromaTag", tc, tc.seconds / ta.seconds);
+        line("Chroma a*", tl, tl.seconds / ta.seconds);
         line("AprilTag", ta, 0);
-        std::printf("%4dx%-5d %-10s %9.2f   a* channel, the part of ChromaTag's time before libapriltag\n", size.width,
-                    size.height, "a* only", 1000 * ts.seconds / std::max(1, ts.frames));
+        std::printf("%4dx%-5d %-10s %9.2f   the opponent channel, the part of ChromaTag's time before libapriltag\n", size.width,
+                    size.height, "opponent", 1000 * ts.seconds / std::max(1, ts.frames));
+        std::printf("%4dx%-5d %-10s %9.2f   Lab a*, the same part on the paper's channel\n", size.width, size.height, "a* only",
+                    1000 * tsl.seconds / std::max(1, tsl.frames));
         std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n", size.width, size.height, "grey",
                     1000 * tg.seconds / tg.frames);
     }

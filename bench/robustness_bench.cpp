@@ -101,12 +101,18 @@ void plot(const std::vector<double>& edges, const std::vector<std::vector<double
 int main(int argc, char** argv) {
     int n = 40;
     std::string plot_file = "robustness-distance.png";
+    DetectorOptions co;  // the detector's defaults unless asked otherwise
+    std::string profile = "srgb";  // the ChromaTags' palette
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
+        else if (a == "--channel" && i + 1 < argc && (std::string(argv[i + 1]) == "lab_a" || std::string(argv[i + 1]) == "opponent"))
+            co.channel = std::string(argv[++i]) == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
+        else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
+        else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--profile P]\n");
             return 2;
         }
     }
@@ -115,8 +121,8 @@ int main(int argc, char** argv) {
     std::vector<TagSpec> specs;
     for (int i = 0; i < n; ++i)
         specs.push_back({static_cast<std::uint32_t>(rng.uniform(0, 587)), static_cast<std::uint32_t>(rng.uniform(0, 587))});
-    const Palette colour = choose_palette(Profile::srgb()), bw = black_and_white_palette(Profile::srgb());
-    Detector chroma(family);
+    const Palette colour = choose_palette(Profile::load(profile)), bw = black_and_white_palette(Profile::srgb());
+    Detector chroma(family, co);
     DetectorOptions ao;
     ao.mode = DetectMode::april;
     Detector april(family, ao);
@@ -126,8 +132,8 @@ int main(int argc, char** argv) {
         systems[1].prints.push_back(print_of(compose(family, {s.a, s.a}), bw, family.border_offset(), family.width_at_border()));
     }
 
-    std::printf("chromatag-bench-robustness: %d tags of tag36h11 (sRGB palette; the AprilTag twin black and white),\n"
-                "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n);
+    std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
+                "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n, profile.c_str());
     std::printf("| preset | capture | ChromaTag | AprilTag |\n| --- | --- | --- | --- |\n");
     for (const SimPreset& p : simulation_presets()) {
         if (p.name == "default" || p.name == "distance") continue;

@@ -1,9 +1,11 @@
-// The detector's own a* and b* against OpenCV's full Lab conversion.
+// The detector's own channels: a* and b* against OpenCV's full Lab
+// conversion; the opponent channel against its formula and the palettes.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/palette.hpp"
+#include "chromatag/tag.hpp"
 #include "detect/channels.hpp"
 
 using namespace chromatag;
@@ -21,21 +23,66 @@ TEST(Channels, MatchOpenCvLabWithinOneLevel) {
     cv::Mat f, lab;
     bgr.convertTo(f, CV_32F, 1.0 / 255);
     cv::cvtColor(f, lab, cv::COLOR_BGR2Lab);
-    const cv::Mat a = detect::a_channel(bgr), b = detect::b_channel(bgr, {0, 0, 256, 256});
+    const cv::Mat a = detect::a_channel(bgr);
     double worst_a = 0, worst_b = 0;
     for (int y = 0; y < 256; ++y)
         for (int x = 0; x < 256; ++x) {
             const cv::Vec3f v = lab.at<cv::Vec3f>(y, x);
             worst_a = std::max(worst_a, std::abs(a.at<std::uint8_t>(y, x) - std::clamp(v[1] + 128.0, 0.0, 255.0)));
-            worst_b = std::max(worst_b, std::abs(b.at<std::uint8_t>(y, x) - std::clamp(v[2] + 128.0, 0.0, 255.0)));
+            worst_b = std::max(worst_b, std::abs(detect::b_at(bgr, x, y) - std::clamp(v[2] + 128.0, 0.0, 255.0)));
         }
     EXPECT_LE(worst_a, 1.0);
     EXPECT_LE(worst_b, 1.0);
 }
 
-TEST(Channels, BOnlyInsideTheRegion) {
-    cv::Mat bgr(40, 60, CV_8UC3, cv::Scalar(0, 255, 255));  // yellow: high b*
-    const cv::Mat b = detect::b_channel(bgr, {10, 5, 20, 30});
-    EXPECT_EQ(b.size(), cv::Size(20, 30));
-    EXPECT_GT(b.at<std::uint8_t>(0, 0), 128 + 80);
+TEST(Channels, OpponentIsItsFormulaAtEveryPixel) {
+    // 67 columns: the vector body and the scalar tail both run; a view with
+    // a row step wider than its width, and two threads.
+    cv::Mat big(40, 80, CV_8UC3);
+    cv::RNG rng(11);
+    rng.fill(big, cv::RNG::UNIFORM, 0, 256);
+    big.at<cv::Vec3b>(0, 0) = {255, 0, 255};  // the channel's extremes
+    big.at<cv::Vec3b>(0, 1) = {0, 255, 0};
+    const cv::Mat bgr = big(cv::Rect(0, 0, 67, 40));
+    for (int threads : {1, 2}) {
+        const cv::Mat o = detect::opponent_channel(bgr, threads);
+        ASSERT_EQ(o.size(), bgr.size());
+        int mismatches = 0;
+        for (int y = 0; y < bgr.rows; ++y)
+            for (int x = 0; x < bgr.cols; ++x) {
+                const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+                const double exact = std::min(255.0, 128 + (0.6 * p[2] - p[1] + 0.4 * p[0]) / 2);
+                mismatches += std::abs(o.at<std::uint8_t>(y, x) - exact) > 1.0;
+            }
+        EXPECT_EQ(mismatches, 0) << threads << " threads";
+        EXPECT_EQ(o.at<std::uint8_t>(0, 0), 255);
+        EXPECT_EQ(o.at<std::uint8_t>(0, 1), 0);
+    }
+}
+
+TEST(Channels, OpponentIgnoresBrightness) {
+    cv::Mat greys(1, 256, CV_8UC3);
+    for (int i = 0; i < 256; ++i) greys.at<cv::Vec3b>(0, i) = cv::Vec3b::all(static_cast<uchar>(i));
+    const cv::Mat o = detect::opponent_channel(greys);
+    for (int i = 0; i < 256; ++i) EXPECT_EQ(o.at<std::uint8_t>(0, i), 128) << "grey " << i;
+}
+
+// Each palette's colours, as the camera records them, must split by their
+// a-bit on the opponent channel, the b-bit moving it far less.
+TEST(Channels, OpponentSeparatesThePalettes) {
+    for (const char* name : {"srgb", "swop"}) {
+        const Palette p = choose_palette(Profile::load(name));
+        cv::Mat px(1, 4, CV_8UC3);
+        for (int i = 0; i < 4; ++i) {
+            const auto& c = p.swatches[static_cast<std::size_t>(i)].srgb;
+            px.at<cv::Vec3b>(0, i) = cv::Vec3b(static_cast<uchar>(std::lround(c[2] * 255)), static_cast<uchar>(std::lround(c[1] * 255)),
+                                               static_cast<uchar>(std::lround(c[0] * 255)));
+        }
+        const cv::Mat o = detect::opponent_channel(px);
+        const auto v = [&](int bits) { return static_cast<int>(o.at<std::uint8_t>(0, bits)); };
+        const int gap = std::min(v(kBitA), v(kBitA | kBitB)) - std::max(v(0), v(kBitB));
+        const int leak = std::max(std::abs(v(0) - v(kBitB)), std::abs(v(kBitA) - v(kBitA | kBitB)));
+        EXPECT_GE(gap, std::string(name) == "srgb" ? 110 : 65) << name;
+        EXPECT_LE(leak * 4, gap) << name;
+    }
 }

@@ -33,7 +33,7 @@ struct Measured {
     int found = 0;
 };
 
-Measured measure(bool april) {
+Measured measure(bool april, bool refine = true, double blur_px = 0) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette p = april ? black_and_white_palette(Profile::srgb()) : choose_palette(Profile::srgb());
     const cv::Mat print = draw_grid(compose(f, {12, 40}), p, kPx, kMargin);
@@ -42,6 +42,7 @@ Measured measure(bool april) {
     o.mode = april ? DetectMode::april : DetectMode::chroma;
     o.camera = CameraIntrinsics{kK(0, 0), kK(1, 1), kK(0, 2), kK(1, 2)};
     o.tag_size_m = kSize;
+    o.refine_corners = refine;
     Detector det(f, o);
     Measured m;
     double corner_sum = 0;
@@ -50,7 +51,8 @@ Measured measure(bool april) {
         const cv::Matx33d R = rotation_xyz(c.rx, c.ry, c.rz);
         const PerspectiveScene s = render_perspective(print, x0, x0, f.width_at_border(), kPx, kSize, kK, R, c.t, {1280, 720});
         cv::Mat frame = s.frame;
-        if (april) cv::cvtColor(s.frame, frame, cv::COLOR_BGR2GRAY);
+        if (blur_px > 0) cv::GaussianBlur(s.frame, frame, {0, 0}, blur_px);
+        if (april) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
         const auto found = det.detect(frame);
         if (found.size() != 1 || found[0].a.id != 12) continue;
         ++m.found;
@@ -74,7 +76,7 @@ Measured measure(bool april) {
 
 }  // namespace
 
-void expect_accurate(const char* system, const Measured& m, double frontal_limit_deg) {
+void expect_accurate(const char* system, const Measured& m, double frontal_limit_deg, double corner_limit_px = 0.3) {
     std::printf("%s: %d/6 found, worst rotation %.3f deg (face on %.3f), worst translation %.3f%%, "
                 "mean corner error %.3f px\n",
                 system, m.found, m.worst_rotation_deg, m.frontal_rotation_deg, m.worst_translation * 100, m.corner_error_px);
@@ -82,10 +84,24 @@ void expect_accurate(const char* system, const Measured& m, double frontal_limit
     EXPECT_LT(m.worst_rotation_deg, 1.0);
     EXPECT_LT(m.frontal_rotation_deg, frontal_limit_deg);
     EXPECT_LT(m.worst_translation, 0.01);
-    EXPECT_LE(m.corner_error_px, 0.3);
+    EXPECT_LE(m.corner_error_px, corner_limit_px);
 }
 
-TEST(Pose, ChromaTagPoseWithinADegreeAndOnePercent) { expect_accurate("ChromaTag", measure(false), 1.0); }
+// With its corners refitted to the border (DetectorOptions::refine_corners)
+// ChromaTag holds a tenth of a degree even face on, where a planar pose is
+// worst conditioned.
+TEST(Pose, ChromaTagPoseWithinADegreeAndOnePercent) { expect_accurate("ChromaTag", measure(false), 0.25, 0.05); }
+
+// The refit against libapriltag's own corners on the same channel, blurred
+// (sharp, the test above holds it to 0.05 px): better, and within a degree.
+TEST(Pose, RefittedCornersBeatLibapriltagsWhenBlurred) {
+    const Measured own = measure(false, false, 1.5), refit = measure(false, true, 1.5);
+    std::printf("blur 1.5 px: corner error %.3f px refitted, %.3f px libapriltag's\n", refit.corner_error_px, own.corner_error_px);
+    EXPECT_EQ(refit.found, 6);
+    EXPECT_LT(refit.corner_error_px, own.corner_error_px);
+    EXPECT_LT(refit.worst_rotation_deg, 1.0);
+    EXPECT_LT(refit.frontal_rotation_deg, 1.0);
+}
 
 // Face on, a planar pose turns on sub-pixel corner differences: at about 80 px
 // a tag, a tenth of a pixel moves it by a degree or two.

@@ -14,6 +14,12 @@
 
 namespace chromatag {
 
+// Chroma mode's tile contrast floor, in channel levels. The palettes' gap on
+// the opponent channel is about 120 levels (sRGB) and 70 (SWOP); every
+// simulated capture decodes alike from 5 to 40 (docs/benchmarks.md), and a
+// higher floor leaves more of a natural scene out of the quad search.
+inline constexpr int kChromaMinWhiteBlackDiff = 30;
+
 enum class DetectMode {
     chroma,  // ChromaTags: a* to libapriltag, b* decoded in each quad
     april,   // plain black-and-white AprilTags on the grey image, for comparison
@@ -32,13 +38,29 @@ struct Pose {
     double error = 0;  // libapriltag's object-space error of the fit
 };
 
+// The channel chroma mode hands libapriltag.
+enum class ChromaChannel {
+    opponent,  // 0.60 R - G + 0.40 B: a* to first order, a multiply-add a pixel (the default)
+    lab_a,     // CIELab a* itself, as the seed paper has it
+};
+
 // The knobs, named as libapriltag names them.
 struct DetectorOptions {
     DetectMode mode = DetectMode::chroma;
+    ChromaChannel channel = ChromaChannel::opponent;
+    // libapriltag's qtp.min_white_black_diff: a tile whose levels span less
+    // is left out of the quad search. Unset: 5 (libapriltag's own) in april
+    // mode; in chroma mode kChromaMinWhiteBlackDiff, since the palette's
+    // contrast on the channel is known (docs/method.md).
+    std::optional<int> min_white_black_diff;
     int threads = 1;
     float quad_decimate = 2.0f;
     float quad_sigma = 0.0f;
     bool refine_edges = true;
+    // Chroma mode: refit libapriltag's corners to the border's edges on the
+    // full-resolution channel (detect/refine.hpp); libapriltag's own are
+    // about a tenth of a pixel off, a degree or two of pose face on.
+    bool refine_corners = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel
     // Both set: every detection gets its pose (estimate_tag_pose). The size

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace chromatag::detect {
@@ -48,24 +49,59 @@ constexpr std::uint32_t kZ[3] = {q(0.019334 / 1.088754), q(0.119193 / 1.088754),
 
 inline std::size_t unit(std::uint32_t v) { return std::min<std::uint32_t>(v >> 15, 65535); }
 
-// One chroma channel: `scale` * (f(P) - f(Q)) + 128 for rows P, Q of the matrix.
-cv::Mat channel(const cv::Mat& bgr, const std::uint32_t (&p)[3], const std::uint32_t (&qrow)[3], int scale, int threads) {
-    const Tables& t = tables();
+// One chroma channel of one pixel: `scale` * (f(P) - f(Q)) + 128 for rows
+// P, Q of the matrix.
+inline std::uint8_t chroma_pixel(const Tables& t, const std::uint8_t* bgr, const std::uint32_t (&p)[3],
+                                 const std::uint32_t (&qrow)[3], int scale) {
+    const std::int16_t* f = t.f.data();
+    const std::uint32_t b = t.linear[bgr[0]], g = t.linear[bgr[1]], r = t.linear[bgr[2]];
+    const int fp = f[unit(p[0] * r + p[1] * g + p[2] * b)];
+    const int fq = f[unit(qrow[0] * r + qrow[1] * g + qrow[2] * b)];
+    // f is Q14; the difference times `scale`, back to units, rounded.
+    const int v = ((fp - fq) * scale + (1 << 13)) >> 14;
+    return static_cast<std::uint8_t>(std::clamp(v + 128, 0, 255));
+}
+
+// The opponent channel's weights in Q8 on 8-bit sRGB: 0.60 R - G + 0.40 B,
+// halved into 0..255. They sum to zero, so brightness alone never moves it.
+constexpr int kOppR = 77, kOppB = 51, kOppG = 128;
+static_assert(kOppR + kOppB == kOppG, "brightness must cancel");
+static_assert(kOppG == 1 << 7, "the SIMD path shifts G by 7");
+constexpr int kOppBias = 128 * 256 + 127;  // mid-grey at 128; keeps every sum in 16 bits unsigned
+
+inline std::uint8_t opponent_pixel(int b, int g, int r) {
+    return static_cast<std::uint8_t>((kOppR * r + kOppB * b + kOppBias - kOppG * g) >> 8);
+}
+
+void opponent_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
+    int x = 0;
+#if CV_SIMD
+    // 77 R + 51 B + bias stays below 65536 and 128 G below that sum, so
+    // OpenCV's saturating 16-bit arithmetic never saturates here.
+    const cv::v_uint16 wr = cv::vx_setall_u16(kOppR), wb = cv::vx_setall_u16(kOppB), bias = cv::vx_setall_u16(kOppBias);
+    constexpr int lanes = cv::v_uint8::nlanes;
+    for (; x + lanes <= n; x += lanes) {
+        cv::v_uint8 b, g, r;
+        cv::v_load_deinterleave(src + 3 * x, b, g, r);
+        cv::v_uint16 b0, b1, g0, g1, r0, r1;
+        cv::v_expand(b, b0, b1);
+        cv::v_expand(g, g0, g1);
+        cv::v_expand(r, r0, r1);
+        const cv::v_uint16 lo = cv::v_shr<8>(cv::v_mul_wrap(r0, wr) + cv::v_mul_wrap(b0, wb) + bias - cv::v_shl<7>(g0));
+        const cv::v_uint16 hi = cv::v_shr<8>(cv::v_mul_wrap(r1, wr) + cv::v_mul_wrap(b1, wb) + bias - cv::v_shl<7>(g1));
+        cv::v_store(dst + x, cv::v_pack(lo, hi));
+    }
+#endif
+    for (; x < n; ++x) dst[x] = opponent_pixel(src[3 * x], src[3 * x + 1], src[3 * x + 2]);
+}
+
+// One output row per input row, on `threads` threads.
+template <typename Row>
+cv::Mat per_row(const cv::Mat& bgr, int threads, Row row) {
+    CV_Assert(bgr.type() == CV_8UC3);
     cv::Mat out(bgr.size(), CV_8UC1);
     const auto rows_of = [&](const cv::Range& rows) {
-        const std::int16_t* f = t.f.data();
-        for (int y = rows.start; y < rows.end; ++y) {
-            const auto* src = bgr.ptr<cv::Vec3b>(y);
-            auto* dst = out.ptr<std::uint8_t>(y);
-            for (int x = 0; x < bgr.cols; ++x) {
-                const std::uint32_t b = t.linear[src[x][0]], g = t.linear[src[x][1]], r = t.linear[src[x][2]];
-                const int fp = f[unit(p[0] * r + p[1] * g + p[2] * b)];
-                const int fq = f[unit(qrow[0] * r + qrow[1] * g + qrow[2] * b)];
-                // f is Q14; the difference times `scale`, back to units, rounded.
-                const int v = ((fp - fq) * scale + (1 << 13)) >> 14;
-                dst[x] = static_cast<std::uint8_t>(std::clamp(v + 128, 0, 255));
-            }
-        }
+        for (int y = rows.start; y < rows.end; ++y) row(bgr.ptr<std::uint8_t>(y), out.ptr<std::uint8_t>(y), bgr.cols);
     };
     if (threads > 1) cv::parallel_for_(cv::Range(0, bgr.rows), rows_of, threads);
     else rows_of(cv::Range(0, bgr.rows));
@@ -74,9 +110,16 @@ cv::Mat channel(const cv::Mat& bgr, const std::uint32_t (&p)[3], const std::uint
 
 }  // namespace
 
-cv::Mat a_channel(const cv::Mat& bgr, int threads) { return channel(bgr, kX, kY, 500, threads); }
+cv::Mat opponent_channel(const cv::Mat& bgr, int threads) { return per_row(bgr, threads, opponent_row); }
 
-cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi) { return channel(bgr(roi), kY, kZ, 200, 1); }
+cv::Mat a_channel(const cv::Mat& bgr, int threads) {
+    const Tables& t = tables();
+    return per_row(bgr, threads, [&](const std::uint8_t* src, std::uint8_t* dst, int n) {
+        for (int x = 0; x < n; ++x) dst[x] = chroma_pixel(t, src + 3 * x, kX, kY, 500);
+    });
+}
+
+int b_at(const cv::Mat& bgr, int x, int y) { return chroma_pixel(tables(), bgr.ptr<std::uint8_t>(y) + 3 * x, kY, kZ, 200); }
 
 cv::Mat grey(const cv::Mat& frame) {
     if (frame.channels() == 1) return frame;

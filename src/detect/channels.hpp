@@ -5,10 +5,16 @@
 
 namespace chromatag::detect {
 
+// The channel quads are found on by default: a* linearised at neutral grey
+// and refit to the palettes, 0.60 R - G + 0.40 B of the 8-bit sRGB values,
+// halved and centred on 128. One multiply-add a channel against a*'s table
+// lookups and cube roots; docs/method.md gives the fit and the measurements.
+cv::Mat opponent_channel(const cv::Mat& bgr, int threads = 1);
 // On `threads` threads (the detector's own count, so comparisons are fair).
 cv::Mat a_channel(const cv::Mat& bgr, int threads = 1);
-// b* of the pixels inside `roi` only.
-cv::Mat b_channel(const cv::Mat& bgr, const cv::Rect& roi);
+// b* of one pixel: the detector reads b* only where it decodes, a few
+// thousand pixels a tag.
+int b_at(const cv::Mat& bgr, int x, int y);
 cv::Mat grey(const cv::Mat& frame);
 
 }  // namespace chromatag::detect

@@ -12,14 +12,13 @@
 namespace chromatag::detect {
 namespace {
 
-// Bilinear sample, or NaN outside the channel.
-double sample(const cv::Mat& ch, double x, double y) {
-    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-    if (x0 < 0 || y0 < 0 || x0 + 1 >= ch.cols || y0 + 1 >= ch.rows) return std::numeric_limits<double>::quiet_NaN();
-    const double fx = x - x0, fy = y - y0;
-    const auto at = [&](int xx, int yy) { return static_cast<double>(ch.at<std::uint8_t>(yy, xx)); };
-    return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
-           (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+// The pixel under (x, y), pixel i spanning [i, i+1) as in libapriltag; NaN
+// outside the frame. Nearest, not interpolated: a cell's value is already
+// the mean of nine, and the few thousand reads a tag are most of b*'s cost.
+double sample(const PixelChannel& ch, double x, double y) {
+    const int px = static_cast<int>(std::floor(x)), py = static_cast<int>(std::floor(y));
+    if (px < 0 || py < 0 || px >= ch.size.width || py >= ch.size.height) return std::numeric_limits<double>::quiet_NaN();
+    return ch.at(px, py);
 }
 
 // A plane v = c0 + c1 u + c2 w fitted to samples, so lighting that varies
@@ -35,16 +34,16 @@ Plane fit(const std::vector<cv::Point2d>& at, const std::vector<double>& value) 
     mean /= static_cast<double>(value.size());
     Plane flat{{mean, 0, 0}};
     if (value.size() < 6) return flat;
-    cv::Mat A(static_cast<int>(value.size()), 3, CV_64F), b(static_cast<int>(value.size()), 1, CV_64F);
-    for (int i = 0; i < A.rows; ++i) {
-        A.at<double>(i, 0) = 1;
-        A.at<double>(i, 1) = at[static_cast<std::size_t>(i)].x;
-        A.at<double>(i, 2) = at[static_cast<std::size_t>(i)].y;
-        b.at<double>(i) = value[static_cast<std::size_t>(i)];
+    // Least squares by the normal equations: three unknowns, a few dozen samples.
+    cv::Matx33d AtA = cv::Matx33d::zeros();
+    cv::Vec3d Atb(0, 0, 0);
+    for (std::size_t i = 0; i < value.size(); ++i) {
+        const cv::Vec3d r(1, at[i].x, at[i].y);
+        AtA += r * r.t();
+        Atb += r * value[i];
     }
-    cv::Mat x;
-    if (!cv::solve(A, b, x, cv::DECOMP_SVD)) return flat;
-    return {{x.at<double>(0), x.at<double>(1), x.at<double>(2)}};
+    if (std::abs(cv::determinant(AtA)) < 1e-12) return flat;
+    return {AtA.solve(Atb, cv::DECOMP_LU)};
 }
 
 // A position of the code's own image turned `r` quarter turns clockwise.
@@ -66,8 +65,8 @@ cv::Point2d cell_centre(const Family& family, int x, int y) {
     return {2 * (x - off + 0.5) / wab - 1, 2 * (y - off + 0.5) / wab - 1};
 }
 
-std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
-                                            const cv::Matx33d& H, int max_hamming, int quarter_turns) {
+std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
+                                            int max_hamming, int quarter_turns) {
     const int w = family.total_width();
     const int off = family.border_offset();
     // Mean of a 3x3 patch in the middle half of each cell: robust to blur
@@ -82,7 +81,7 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat&
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {
                     const cv::Point2d p = project(H, c.x + dx * step, c.y + dy * step);
-                    const double s = sample(channel, p.x - origin.x, p.y - origin.y);
+                    const double s = sample(channel, p.x, p.y);
                     if (!std::isnan(s)) sum += s, ++n;
                 }
             if (n == 0) return std::nullopt;  // the quad runs off the frame

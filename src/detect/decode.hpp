@@ -1,5 +1,6 @@
 #pragma once
 // Reading a code from one channel inside a quad already found.
+#include <functional>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -21,13 +22,19 @@ struct ChannelDecode {
     int rotation = 0;  // quarter turns of the code relative to the a* frame
 };
 
-// Samples `channel` (whose pixel (0,0) is image pixel `origin`) at every
-// cell of the quad given by H, thresholds each cell against the family's
-// fixed border cells, and returns the nearest code over the four rotations,
-// or nothing when no code is within `max_hamming` or the channel shows no
-// contrast between the border's light and dark cells.
+// A channel read only where decoding looks: its value at pixel (x, y) of a
+// frame of the given size.
+struct PixelChannel {
+    cv::Size size;
+    std::function<int(int x, int y)> at;
+};
+
+// Samples `channel` at every cell of the quad given by H, thresholds each
+// cell against the family's fixed border cells, and returns the nearest code
+// over the four rotations, or nothing when no code is within `max_hamming`
+// or the channel shows no contrast between the border's light and dark cells.
 // The family's fixed cells are looked for where `quarter_turns` puts them.
-std::optional<ChannelDecode> decode_channel(const Family& family, const cv::Mat& channel, cv::Point origin,
-                                            const cv::Matx33d& H, int max_hamming, int quarter_turns);
+std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
+                                            int max_hamming, int quarter_turns);
 
 }  // namespace chromatag::detect

@@ -13,6 +13,7 @@
 
 #include "detect/channels.hpp"
 #include "detect/decode.hpp"
+#include "detect/refine.hpp"
 
 namespace chromatag {
 
@@ -30,6 +31,8 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
     if (options_.max_hamming < 0 || options_.max_hamming > 3)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
+    if (options_.min_white_black_diff && (*options_.min_white_black_diff < 0 || *options_.min_white_black_diff > 255))
+        throw std::invalid_argument("min white-black difference must be 0..255 levels");
     if (options_.camera) {
         const CameraIntrinsics& k = *options_.camera;
         if (!(k.fx > 0) || !(k.fy > 0) || !(k.cx > 0) || !(k.cy > 0))
@@ -43,6 +46,8 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     impl_->td->quad_sigma = options_.quad_sigma;
     impl_->td->refine_edges = options_.refine_edges;
     impl_->td->decode_sharpening = options_.decode_sharpening;
+    if (options_.min_white_black_diff) impl_->td->qtp.min_white_black_diff = *options_.min_white_black_diff;
+    else if (options_.mode == DetectMode::chroma) impl_->td->qtp.min_white_black_diff = kChromaMinWhiteBlackDiff;
 }
 
 Detector::~Detector() = default;
@@ -76,18 +81,26 @@ cv::Matx33d homography(const apriltag_detection_t* det) {
     return H;
 }
 
-// Pixels covering the whole cell grid of the tag, quiet zone included.
-cv::Rect grid_bounds(const ChromaFamily& family, const cv::Matx33d& H, cv::Size frame) {
-    const double e = static_cast<double>(family.total_width()) / family.width_at_border();
-    std::vector<cv::Point2f> pts;
-    for (double u : {-e, e})
-        for (double v : {-e, e}) {
-            const cv::Point2d p = detect::project(H, u, v);
-            pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-        }
-    cv::Rect r = cv::boundingRect(pts);
-    r.x -= 2, r.y -= 2, r.width += 4, r.height += 4;
-    return r & cv::Rect(0, 0, frame.width, frame.height);
+// Moves the detection onto the refitted corners: ours, libapriltag's for
+// the pose it estimates from them, and the homography between.
+void refine(apriltag_detection_t* det, const cv::Mat& channel, Detection& d) {
+    const int cells = det->family->width_at_border;
+    const auto corners = detect::refine_corners(channel, homography(det), cells);
+    if (!corners) return;
+    const cv::Point2f tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+    cv::Point2f img[4];
+    for (int k = 0; k < 4; ++k) img[k] = cv::Point2f(static_cast<float>((*corners)[static_cast<std::size_t>(k)].x),
+                                                     static_cast<float>((*corners)[static_cast<std::size_t>(k)].y));
+    const cv::Matx33d H(cv::getPerspectiveTransform(tag, img, cv::DECOMP_SVD));
+    for (int k = 0; k < 4; ++k) {
+        d.corners[static_cast<std::size_t>(k)] = (*corners)[static_cast<std::size_t>(k)];
+        det->p[k][0] = d.corners[static_cast<std::size_t>(k)].x;
+        det->p[k][1] = d.corners[static_cast<std::size_t>(k)].y;
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) MATD_EL(det->H, r, c) = H(r, c) / H(2, 2);
+    d.centre = detect::project(H, 0, 0);
+    det->c[0] = d.centre.x, det->c[1] = d.centre.y;
 }
 
 }  // namespace
@@ -105,11 +118,15 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         return {};
     }
 
-    cv::Mat channel = chroma ? detect::a_channel(bgr, options_.threads) : detect::grey(bgr);
+    cv::Mat channel;
+    if (!chroma) channel = detect::grey(bgr);
+    else if (options_.channel == ChromaChannel::lab_a) channel = detect::a_channel(bgr, options_.threads);
+    else channel = detect::opponent_channel(bgr, options_.threads);
     if (!channel.isContinuous()) channel = channel.clone();
     image_u8_t im{channel.cols, channel.rows, static_cast<std::int32_t>(channel.step[0]), channel.data};
     zarray_t* found = apriltag_detector_detect(impl_->td, &im);
 
+    const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     DetectStats local;
     std::vector<Detection> out;
     for (int i = 0; i < zarray_size(found); ++i) {
@@ -122,12 +139,8 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
         d.centre = {det->c[0], det->c[1]};
         if (chroma) {
-            const cv::Matx33d H = homography(det);
-            const cv::Rect roi = grid_bounds(family_, H, bgr.size());
-            std::optional<detect::ChannelDecode> b;
-            if (roi.area() > 0)
-                b = detect::decode_channel(family_.b(), detect::b_channel(bgr, roi), roi.tl(), H, options_.max_hamming,
-                                           family_.b_quarter_turns());
+            const std::optional<detect::ChannelDecode> b =
+                detect::decode_channel(family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns());
             if (!b) {
                 ++local.rejected_b;
                 continue;
@@ -137,6 +150,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
                 continue;
             }
             d.b = b->read;
+            if (options_.refine_corners) refine(det, channel, d);
         }
         if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
         out.push_back(d);

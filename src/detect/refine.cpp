@@ -1,0 +1,104 @@
+#include "detect/refine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "detect/decode.hpp"
+
+namespace chromatag::detect {
+namespace {
+
+// Bilinear, pixel centres at i + 0.5; NaN off the frame.
+double value_at(const cv::Mat& ch, cv::Point2d p) {
+    const double x = p.x - 0.5, y = p.y - 0.5;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= ch.cols || y0 + 1 >= ch.rows) return std::nan("");
+    const double fx = x - x0, fy = y - y0;
+    const std::uint8_t* r0 = ch.ptr<std::uint8_t>(y0);
+    const std::uint8_t* r1 = ch.ptr<std::uint8_t>(y0 + 1);
+    return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) + (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
+}
+
+constexpr int kMaxNormals = 24, kMaxSteps = 24;  // per edge, per normal: a few hundredths of a pixel
+constexpr double kMinStep = 6;  // levels between the border and the ring; less is noise
+
+// Where the profile from `inside` (the dark border) to `outside` (the light
+// ring) steps, by its area: the end minus the integral of the profile scaled
+// 0..1 between the levels at its ends. Unlike a mid-level crossing of
+// interpolated pixels, this is unbiased wherever the edge falls in a pixel,
+// and under any symmetric blur.
+std::optional<cv::Point2d> step_at(const cv::Mat& ch, cv::Point2d inside, cv::Point2d outside, int steps) {
+    // A straight line in the tag is one in the image: sampled evenly there.
+    std::vector<double> v(static_cast<std::size_t>(steps + 1));
+    for (int i = 0; i <= steps; ++i) {
+        v[static_cast<std::size_t>(i)] = value_at(ch, inside + (outside - inside) * (static_cast<double>(i) / steps));
+        if (std::isnan(v[static_cast<std::size_t>(i)])) return std::nullopt;
+    }
+    // The levels: the outer sixth at each end.
+    const int k = std::max(1, steps / 6);
+    double lo = 0, hi = 0;
+    for (int i = 0; i < k; ++i) lo += v[static_cast<std::size_t>(i)], hi += v[static_cast<std::size_t>(steps - i)];
+    lo /= k, hi /= k;
+    if (hi - lo < kMinStep) return std::nullopt;
+    double area = 0;  // trapezoids, in units of the whole profile
+    for (int i = 0; i < steps; ++i) area += (v[static_cast<std::size_t>(i)] + v[static_cast<std::size_t>(i + 1)] - 2 * lo) / (2 * (hi - lo));
+    const double t = 1 - area / steps;
+    if (t <= 0 || t >= 1) return std::nullopt;
+    return inside + (outside - inside) * t;
+}
+
+struct Line {
+    cv::Point2d p, d;  // a point and the unit direction
+};
+
+cv::Point2d intersect(const Line& a, const Line& b) {
+    const double den = a.d.x * b.d.y - a.d.y * b.d.x;
+    const cv::Point2d w = b.p - a.p;
+    const double s = (w.x * b.d.y - w.y * b.d.x) / den;
+    return a.p + a.d * s;
+}
+
+}  // namespace
+
+std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& channel, const cv::Matx33d& H,
+                                                         int width_at_border) {
+    // The corners in tag coordinates, libapriltag's order, and the edge
+    // between each and the next.
+    const cv::Point2d tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+    const double cell = 2.0 / width_at_border;
+    // Edge length in pixels sets the sample count: about one a pixel.
+    std::array<Line, 4> lines;
+    for (int e = 0; e < 4; ++e) {
+        const cv::Point2d a = tag[e], b = tag[(e + 1) % 4];
+        const cv::Point2d along = (b - a) * 0.5, outward = cv::Point2d(a.x + b.x, a.y + b.y) * 0.5;  // unit in tag units
+        const double length_px = cv::norm(project(H, b.x, b.y) - project(H, a.x, a.y));
+        const double cell_px = length_px / width_at_border;
+        if (cell_px < 2) return std::nullopt;  // too small to find an edge in
+        // About a normal a pixel, at most kMaxNormals; half-pixel steps along each.
+        const int n = std::clamp(static_cast<int>(length_px), 8, kMaxNormals);
+        const int steps = std::clamp(static_cast<int>(std::ceil(cell_px * 1.2 * 2)), 6, kMaxSteps);
+        std::vector<cv::Point2f> points;
+        // Away from the corners by a cell, where the normals stay on this edge.
+        for (int i = 0; i < n; ++i) {
+            const double s = -1 + cell + (2 - 2 * cell) * (i + 0.5) / n;
+            const cv::Point2d on = (a + b) * 0.5 + along * s;
+            const cv::Point2d in = on - outward * (0.6 * cell), out = on + outward * (0.6 * cell);
+            const auto c = step_at(channel, project(H, in.x, in.y), project(H, out.x, out.y), steps);
+            if (c) points.emplace_back(static_cast<float>(c->x), static_cast<float>(c->y));
+        }
+        if (static_cast<int>(points.size()) < n / 2) return std::nullopt;
+        cv::Vec4f l;
+        cv::fitLine(points, l, cv::DIST_HUBER, 0, 0.01, 0.01);
+        lines[static_cast<std::size_t>(e)] = {{l[2], l[3]}, {l[0], l[1]}};
+    }
+    std::array<cv::Point2d, 4> corners;
+    // Corner k lies on edges k-1 and k.
+    for (int k = 0; k < 4; ++k)
+        corners[static_cast<std::size_t>(k)] = intersect(lines[static_cast<std::size_t>((k + 3) % 4)], lines[static_cast<std::size_t>(k)]);
+    return corners;
+}
+
+}  // namespace chromatag::detect
