@@ -60,6 +60,7 @@ add_library(chromatag
   src/detect/channels.cpp
   src/detect/decode.cpp
   src/detect/refine.cpp
+  src/detect/regions.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
   src/verify/check.cpp

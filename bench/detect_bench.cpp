@@ -165,6 +165,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
         return 1;
     }
+    // One thread each, OpenCV's own pool included: the detector's small
+    // OpenCV calls (morphology, labelling) would otherwise borrow the other core.
+    cv::setNumThreads(1);
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     const Palette colour = choose_palette(Profile::srgb());
     const Palette bw = black_and_white_palette(Profile::srgb());
@@ -188,6 +191,7 @@ int main(int argc, char** argv) {
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
         Tally tc, tl, ta, tg, ts, tsl;
+        double searched = 0;  // ChromaTag's share of each frame handed to libapriltag, summed
         for (const fs::path& path : photos) {
             const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
@@ -214,7 +218,9 @@ int main(int argc, char** argv) {
             cv::Mat grey;
             cv::cvtColor(twin, grey, cv::COLOR_BGR2GRAY);
             // The results, from a first run that also warms each detector.
-            score(tc, chroma.detect(scene), tags, false);
+            DetectStats st;
+            score(tc, chroma.detect(scene, &st), tags, false);
+            searched += st.searched;
             score(tl, chroma_lab.detect(scene), tags, false);
             score(ta, april.detect(grey), tags, true);
             cv::Mat scratch;
@@ -235,6 +241,8 @@ int main(int argc, char** argv) {
         line("ChromaTag", tc, tc.seconds / ta.seconds);
         line("Chroma a*", tl, tl.seconds / ta.seconds);
         line("AprilTag", ta, 0);
+        std::printf("%4dx%-5d %-10s %8.0f%%   of each frame ChromaTag handed libapriltag, on average (DetectStats::searched)\n",
+                    size.width, size.height, "searched", 100 * searched / std::max(1, tc.frames));
         std::printf("%4dx%-5d %-10s %9.2f   the opponent channel, the part of ChromaTag's time before libapriltag\n", size.width,
                     size.height, "opponent", 1000 * ts.seconds / std::max(1, ts.frames));
         std::printf("%4dx%-5d %-10s %9.2f   Lab a*, the same part on the paper's channel\n", size.width, size.height, "a* only",

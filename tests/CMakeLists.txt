@@ -14,6 +14,7 @@ add_executable(chromatag-tests
   test_chroma_family.cpp
   test_simulate.cpp
   test_channels.cpp
+  test_regions.cpp
   test_verify.cpp
   test_pose.cpp
   test_frames.cpp

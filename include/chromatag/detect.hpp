@@ -61,6 +61,10 @@ struct DetectorOptions {
     // full-resolution channel (detect/refine.hpp); libapriltag's own are
     // about a tenth of a pixel off, a degree or two of pose face on.
     bool refine_corners = true;
+    // Chroma mode: hand libapriltag only the parts of the frame where its
+    // threshold would find contrast, as rectangles aligned to its tiles
+    // (detect/regions.hpp); the same detections, for less of the frame.
+    bool search_regions = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel
     // Both set: every detection gets its pose (estimate_tag_pose). The size
@@ -90,6 +94,7 @@ struct DetectStats {
     int quads_a = 0;          // codes libapriltag decoded on a*
     int rejected_b = 0;       // of those, how many had no valid b* code
     int rejected_rotation = 0;  // or a b* code not 180 degrees from a*
+    double searched = 0;        // share of the frame handed to libapriltag
 };
 
 class Detector {

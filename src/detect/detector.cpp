@@ -14,6 +14,7 @@
 #include "detect/channels.hpp"
 #include "detect/decode.hpp"
 #include "detect/refine.hpp"
+#include "detect/regions.hpp"
 
 namespace chromatag {
 
@@ -103,6 +104,34 @@ void refine(apriltag_detection_t* det, const cv::Mat& channel, Detection& d) {
     det->c[0] = d.centre.x, det->c[1] = d.centre.y;
 }
 
+// Moves a detection made in a region whose corner is `at` into the frame.
+void shift(apriltag_detection_t* det, cv::Point at) {
+    for (auto& p : det->p) p[0] += at.x, p[1] += at.y;
+    det->c[0] += at.x, det->c[1] += at.y;
+    for (int c = 0; c < 3; ++c) {
+        MATD_EL(det->H, 0, c) += at.x * MATD_EL(det->H, 2, c);
+        MATD_EL(det->H, 1, c) += at.y * MATD_EL(det->H, 2, c);
+    }
+}
+
+// libapriltag's result lists, freed with the detector's frame.
+struct Found {
+    std::vector<zarray_t*> lists;
+    std::vector<apriltag_detection_t*> all;
+    // The same tag seen from two overlapping regions.
+    bool has_twin(const apriltag_detection_t* det) const {
+        return std::any_of(all.begin(), all.end(), [&](const apriltag_detection_t* o) {
+            return o->id == det->id && std::hypot(o->c[0] - det->c[0], o->c[1] - det->c[1]) < 1.0;
+        });
+    }
+    Found() = default;
+    Found(const Found&) = delete;
+    Found& operator=(const Found&) = delete;
+    ~Found() {
+        for (zarray_t* z : lists) apriltag_detections_destroy(z);
+    }
+};
+
 }  // namespace
 
 std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) {
@@ -123,15 +152,32 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     else if (options_.channel == ChromaChannel::lab_a) channel = detect::a_channel(bgr, options_.threads);
     else channel = detect::opponent_channel(bgr, options_.threads);
     if (!channel.isContinuous()) channel = channel.clone();
-    image_u8_t im{channel.cols, channel.rows, static_cast<std::int32_t>(channel.step[0]), channel.data};
-    zarray_t* found = apriltag_detector_detect(impl_->td, &im);
+    const cv::Rect whole(0, 0, channel.cols, channel.rows);
+    std::vector<cv::Rect> regions{whole};
+    if (chroma && options_.search_regions && options_.quad_decimate == std::floor(options_.quad_decimate))
+        regions = detect::search_regions(channel, {impl_->td->qtp.min_white_black_diff, static_cast<int>(options_.quad_decimate)});
+
+    DetectStats local;
+    // libapriltag on each region, a view into the channel; its results moved
+    // back into frame coordinates.
+    Found found;
+    for (const cv::Rect& r : regions) {
+        if (r.width < kMinFrame || r.height < kMinFrame) continue;
+        local.searched += static_cast<double>(r.area()) / whole.area();
+        image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
+        zarray_t* z = apriltag_detector_detect(impl_->td, &im);
+        found.lists.push_back(z);
+        for (int i = 0; i < zarray_size(z); ++i) {
+            apriltag_detection_t* det = nullptr;
+            zarray_get(z, i, &det);
+            if (r != whole) shift(det, r.tl());
+            if (!found.has_twin(det)) found.all.push_back(det);
+        }
+    }
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
-    DetectStats local;
     std::vector<Detection> out;
-    for (int i = 0; i < zarray_size(found); ++i) {
-        apriltag_detection_t* det = nullptr;
-        zarray_get(found, i, &det);
+    for (apriltag_detection_t* det : found.all) {
         ++local.quads_a;
         Detection d;
         d.family = family_.name();
@@ -155,7 +201,6 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
         out.push_back(d);
     }
-    apriltag_detections_destroy(found);
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);

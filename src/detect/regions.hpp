@@ -1,0 +1,25 @@
+#pragma once
+// Where in a frame libapriltag need look at all. Its threshold leaves out
+// every tile whose neighbourhood spans fewer than min_white_black_diff
+// levels, and no quad can form there; on the chroma channel that is most of
+// a natural scene. The same test, run first, gives the few rectangles that
+// hold everything the whole-frame search would find.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace chromatag::detect {
+
+struct RegionOptions {
+    int min_contrast = 5;        // libapriltag's qtp.min_white_black_diff
+    int decimate = 2;            // libapriltag's quad_decimate (whole numbers only)
+    double whole_frame_at = 0.5;  // search the whole frame once the rectangles cover this share of it
+};
+
+// Rectangles of `channel`, aligned to libapriltag's threshold tiles so that
+// it thresholds them as it would the whole frame, or the whole frame as one;
+// none when no tile has the contrast. Two may overlap, and then both may
+// hold the same tag.
+std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options);
+
+}  // namespace chromatag::detect

@@ -1,0 +1,98 @@
+// The search regions: where libapriltag need look, and that looking only
+// there finds what the whole frame does.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "detect/channels.hpp"
+#include "detect/regions.hpp"
+#include "tag_image.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+detect::RegionOptions options(int min_contrast) {
+    detect::RegionOptions o;
+    o.min_contrast = min_contrast;
+    return o;
+}
+
+}  // namespace
+
+TEST(Regions, NoneInAFlatFrame) {
+    const cv::Mat flat(120, 200, CV_8UC1, cv::Scalar(128));
+    EXPECT_TRUE(detect::search_regions(flat, options(5)).empty());
+}
+
+TEST(Regions, AlignedToTilesAndHoldingTheContrast) {
+    cv::Mat ch(300, 400, CV_8UC1, cv::Scalar(128));
+    const cv::Rect patch(203, 117, 30, 22);
+    ch(patch).setTo(200);
+    ch(cv::Rect(patch.x, patch.y, 15, 22)).setTo(60);
+    const auto r = detect::search_regions(ch, options(30));
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_EQ(r[0].x % 8, 0);
+    EXPECT_EQ(r[0].y % 8, 0);
+    EXPECT_EQ(r[0].width % 8, 0);
+    EXPECT_EQ(r[0].height % 8, 0);
+    // The patch, its tiles' neighbours and two tiles more, no more than that.
+    EXPECT_EQ(r[0] & patch, patch);
+    EXPECT_GE(patch.x - r[0].x, 16);
+    EXPECT_GE(r[0].br().x - patch.br().x, 16);
+    EXPECT_LT(r[0].area(), 100 * 100);
+    // Below the floor, nothing.
+    EXPECT_TRUE(detect::search_regions(ch, options(141)).empty());
+}
+
+TEST(Regions, WholeFrameWhenMostOfItHasContrast) {
+    cv::Mat noise(240, 320, CV_8UC1);
+    cv::RNG(4).fill(noise, cv::RNG::UNIFORM, 0, 256);
+    const auto r = detect::search_regions(noise, options(30));
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_EQ(r[0], cv::Rect(0, 0, 320, 240));
+}
+
+// Tags at several sizes and turns on a colourful background: searched by
+// regions, the detector must report what the whole-frame search does:
+// the same tags, corners within a hundredth of a pixel (libapriltag works in
+// single precision, from the region's corner rather than the frame's).
+TEST(Regions, DetectionsMatchTheWholeFrameSearch) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette p = choose_palette(Profile::srgb(), 256);
+    cv::Mat scene(480, 640, CV_8UC3);
+    cv::RNG rng(9);
+    rng.fill(scene, cv::RNG::UNIFORM, 60, 200);
+    cv::GaussianBlur(scene, scene, {0, 0}, 12);  // soft colour, as a scene's
+    for (int i = 0; i < 12; ++i)  // and some sharp colourful clutter
+        cv::circle(scene, {rng.uniform(0, 640), rng.uniform(0, 480)}, rng.uniform(3, 12),
+                   cv::Scalar(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256)), cv::FILLED);
+    const struct { TagSpec spec; int px; cv::Point at; double turn; } tags[] = {
+        {{3, 90}, 4, {40, 40}, 0}, {{120, 7}, 7, {300, 60}, 30}, {{500, 444}, 10, {120, 250}, -65}};
+    for (const auto& t : tags) {
+        const cv::Mat print = draw_grid(compose(f, t.spec), p, t.px, 2 * t.px);
+        const cv::Mat M = cv::getRotationMatrix2D(cv::Point2f(static_cast<float>(print.cols) / 2, static_cast<float>(print.rows) / 2), t.turn, 1.0);
+        cv::Mat turned, mask;
+        cv::warpAffine(print, turned, M, print.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+        cv::warpAffine(cv::Mat(print.size(), CV_8UC1, cv::Scalar(255)), mask, M, print.size());
+        turned.copyTo(scene(cv::Rect(t.at, print.size())), mask);
+    }
+    DetectorOptions whole_frame;
+    whole_frame.search_regions = false;
+    DetectStats by_region, by_frame;
+    const auto a = Detector(f).detect(scene, &by_region);
+    const auto b = Detector(f, whole_frame).detect(scene, &by_frame);
+    EXPECT_LT(by_region.searched, 0.5);
+    EXPECT_EQ(by_frame.searched, 1.0);
+    ASSERT_EQ(a.size(), 3u);
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].a.id, b[i].a.id);
+        EXPECT_EQ(a[i].b->id, b[i].b->id);
+        for (std::size_t k = 0; k < 4; ++k) {
+            EXPECT_NEAR(a[i].corners[k].x, b[i].corners[k].x, 0.01) << i << " corner " << k;
+            EXPECT_NEAR(a[i].corners[k].y, b[i].corners[k].y, 0.01) << i << " corner " << k;
+        }
+    }
+}
