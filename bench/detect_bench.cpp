@@ -192,6 +192,8 @@ int main(int argc, char** argv) {
         cv::RNG rng(2026);
         Tally tc, tl, ta, tg, ts, tsl;
         double searched = 0;  // ChromaTag's share of each frame handed to libapriltag, summed
+        double worst = 0;     // the frame where ChromaTag's time is the largest share of AprilTag's
+        std::string worst_photo;
         for (const fs::path& path : photos) {
             const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
@@ -224,6 +226,7 @@ int main(int argc, char** argv) {
             score(tl, chroma_lab.detect(scene), tags, false);
             score(ta, april.detect(grey), tags, true);
             cv::Mat scratch;
+            const double c0 = tc.seconds, a0 = ta.seconds;
             time_frame({{&tc, [&] { (void)chroma.detect(scene); }},
                         {&tl, [&] { (void)chroma_lab.detect(scene); }},
                         {&ta, [&] { (void)april.detect(grey); }},
@@ -231,6 +234,8 @@ int main(int argc, char** argv) {
                         {&tsl, [&] { (void)a_channel(scene); }},
                         {&tg, [&] { cv::cvtColor(twin, scratch, cv::COLOR_BGR2GRAY); }}},
                        repeats);
+            const double r = (tc.seconds - c0) / (ta.seconds - a0);
+            if (r > worst) worst = r, worst_photo = path.filename().string();
         }
         const auto line = [&](const char* name, const Tally& t, double ratio) {
             std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d", size.width, size.height, name, 1000 * t.seconds / t.frames,
@@ -243,6 +248,8 @@ int main(int argc, char** argv) {
         line("AprilTag", ta, 0);
         std::printf("%4dx%-5d %-10s %8.0f%%   of each frame ChromaTag handed libapriltag, on average (DetectStats::searched)\n",
                     size.width, size.height, "searched", 100 * searched / std::max(1, tc.frames));
+        std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio (%s)\n", size.width, size.height, "worst", worst,
+                    worst_photo.c_str());
         std::printf("%4dx%-5d %-10s %9.2f   the opponent channel, the part of ChromaTag's time before libapriltag\n", size.width,
                     size.height, "opponent", 1000 * ts.seconds / std::max(1, ts.frames));
         std::printf("%4dx%-5d %-10s %9.2f   Lab a*, the same part on the paper's channel\n", size.width, size.height, "a* only",

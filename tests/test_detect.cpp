@@ -77,6 +77,31 @@ TEST(Detect, NoBCodeNoDetection) {
     EXPECT_EQ(stats.rejected_b, 1);
 }
 
+// A cast can move the colours of one a-bit along b* more than the other's:
+// here (a 1, b 0) is a pink whose b* lies above the midpoint between the
+// border's and the ring's, so one threshold would read those cells as b 1.
+// Thresholded within each of code A's two groups of cells, code B reads.
+TEST(Detect, BThresholdedWithinEachGroupOfCodeA) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    Palette p = palette();
+    p.swatches[kBitA].device = {1.0, 0.0, 0.3};
+    const auto b_star = [&](int bits) {
+        cv::Mat px(1, 1, CV_32FC3), lab;
+        const cv::Vec3b c = bgr_of(p, bits);
+        px.at<cv::Vec3f>(0, 0) = cv::Vec3f(c[0], c[1], c[2]) / 255.0f;
+        cv::cvtColor(px, lab, cv::COLOR_BGR2Lab);
+        return lab.at<cv::Vec3f>(0, 0)[2];
+    };
+    ASSERT_GT(b_star(kBitA), (b_star(0) + b_star(kBitA | kBitB)) / 2) << "the premise: one threshold misreads";
+    ASSERT_LT(b_star(kBitA) + 20, b_star(kBitA | kBitB));
+    const auto found = Detector(f).detect(draw_grid(compose(f, {12, 40}), p, 16, 32));
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 12);
+    ASSERT_TRUE(found[0].b);
+    EXPECT_EQ(found[0].b->id, 40);
+    EXPECT_EQ(found[0].b->hamming, 0);
+}
+
 TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const CellGrid code = f.a().render(99);

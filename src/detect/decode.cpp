@@ -52,6 +52,55 @@ cv::Point turn(cv::Point p, int w, int r) {
     return {x, y};
 }
 
+// Rethresholds `level` (value minus threshold, per cell) within each group
+// of cells the other code's bit puts together: two means per group, one
+// held by the group's fixed cells of this code, the other found among its
+// data cells. A group whose two means are closer than `min_contrast` keeps
+// the common threshold.
+void split_by(const CellGrid& other, const CellGrid& fixed, int quarter_turns, std::vector<double>& level, double min_contrast) {
+    const int w = other.width;
+    for (int g = 0; g < 2; ++g) {
+        std::vector<std::size_t> known[2], data;
+        for (int y = 0; y < w; ++y)
+            for (int x = 0; x < w; ++x) {
+                if ((other.at(x, y) ? 1 : 0) != g) continue;
+                const std::size_t i = static_cast<std::size_t>(y * w + x);
+                const auto [fx, fy] = turn_cell(x, y, w, 4 - quarter_turns);
+                const std::uint8_t f = fixed.at(fx, fy);
+                if (f == Family::kDataCell) data.push_back(i);
+                else known[f].push_back(i);
+            }
+        if (data.empty()) continue;
+        const auto mean = [&](const std::vector<std::size_t>& cells) {
+            double sum = 0;
+            for (std::size_t i : cells) sum += level[i];
+            return sum / static_cast<double>(cells.size());
+        };
+        double m[2];
+        bool have[2] = {!known[0].empty(), !known[1].empty()};
+        for (int v = 0; v < 2; ++v) m[v] = have[v] ? mean(known[v]) : 0;
+        if (!have[0] && !have[1]) continue;
+        // The missing mean starts at the data cell farthest from the other.
+        for (int v = 0; v < 2; ++v)
+            if (!have[v]) {
+                m[v] = level[data[0]];
+                for (std::size_t i : data)
+                    if (std::abs(level[i] - m[1 - v]) > std::abs(m[v] - m[1 - v])) m[v] = level[i];
+            }
+        for (int iter = 0; iter < 8; ++iter) {
+            std::vector<std::size_t> side[2] = {known[0], known[1]};
+            for (std::size_t i : data) side[std::abs(level[i] - m[1]) < std::abs(level[i] - m[0]) ? 1 : 0].push_back(i);
+            for (int v = 0; v < 2; ++v)
+                if (!side[v].empty()) m[v] = mean(side[v]);
+        }
+        if (m[1] - m[0] < min_contrast) continue;
+        const double mid = (m[0] + m[1]) / 2;
+        for (std::size_t i : data) level[i] -= mid;
+        for (int v = 0; v < 2; ++v)
+            for (std::size_t i : known[v]) level[i] -= mid;
+    }
+}
+
 }  // namespace
 
 cv::Point2d project(const cv::Matx33d& H, double u, double v) {
@@ -66,7 +115,7 @@ cv::Point2d cell_centre(const Family& family, int x, int y) {
 }
 
 std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
-                                            int max_hamming, int quarter_turns) {
+                                            int max_hamming, int quarter_turns, const CellGrid* other) {
     const int w = family.total_width();
     const int off = family.border_offset();
     // Mean of a 3x3 patch in the middle half of each cell: robust to blur
@@ -107,6 +156,18 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
     constexpr double kMinContrast = 8;  // Lab units; below this the channel carries no code
     if (lp.at({0, 0}) - dp.at({0, 0}) < kMinContrast) return std::nullopt;
 
+    // Each cell's value against its threshold. With the other code's cells
+    // known, the two groups they split the cells into are thresholded
+    // apart: a colour cast moves the other axis's colours unequally along
+    // this one (docs/method.md).
+    std::vector<double> level(value.size());
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            const cv::Point2d t = cell_centre(family, x, y);
+            level[static_cast<std::size_t>(y * w + x)] = value[static_cast<std::size_t>(y * w + x)] - (lp.at(t) + dp.at(t)) / 2;
+        }
+    if (other) split_by(*other, fixed, quarter_turns, level, kMinContrast);
+
     // Read the code in each of the four orientations of its own image.
     ChannelDecode best;
     best.read.hamming = std::numeric_limits<int>::max();
@@ -114,9 +175,7 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
         std::uint64_t word = 0;
         for (int i = 0; i < family.bits(); ++i) {
             const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, r);
-            const double v = value[static_cast<std::size_t>(cell.y * w + cell.x)];
-            const cv::Point2d t = cell_centre(family, cell.x, cell.y);
-            word = (word << 1) | (v > (lp.at(t) + dp.at(t)) / 2 ? 1u : 0u);
+            word = (word << 1) | (level[static_cast<std::size_t>(cell.y * w + cell.x)] > 0 ? 1u : 0u);
         }
         for (std::uint32_t id = 0; id < family.size(); ++id) {
             const int h = std::popcount(word ^ family.code(id));
@@ -131,8 +190,7 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
     int light_n = 0, dark_n = 0;
     for (int i = 0; i < family.bits(); ++i) {
         const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, best.rotation);
-        const cv::Point2d t = cell_centre(family, cell.x, cell.y);
-        const double d = value[static_cast<std::size_t>(cell.y * w + cell.x)] - (lp.at(t) + dp.at(t)) / 2;
+        const double d = level[static_cast<std::size_t>(cell.y * w + cell.x)];
         if (d > 0) light_sum += d, ++light_n;
         else dark_sum -= d, ++dark_n;
     }

@@ -34,7 +34,10 @@ struct PixelChannel {
 // over the four rotations, or nothing when no code is within `max_hamming`
 // or the channel shows no contrast between the border's light and dark cells.
 // The family's fixed cells are looked for where `quarter_turns` puts them.
+// `other`, when given: the other code's cells, in H's frame (for code B,
+// code A as decoded); each of its two groups of cells is then thresholded
+// on its own.
 std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
-                                            int max_hamming, int quarter_turns);
+                                            int max_hamming, int quarter_turns, const CellGrid* other = nullptr);
 
 }  // namespace chromatag::detect

@@ -185,8 +185,10 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
         d.centre = {det->c[0], det->c[1]};
         if (chroma) {
-            const std::optional<detect::ChannelDecode> b =
-                detect::decode_channel(family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns());
+            // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
+            const CellGrid a_cells = family_.a().render(static_cast<std::uint32_t>(det->id));
+            const std::optional<detect::ChannelDecode> b = detect::decode_channel(
+                family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells);
             if (!b) {
                 ++local.rejected_b;
                 continue;
