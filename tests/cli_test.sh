@@ -245,6 +245,17 @@ pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)
 sys.exit(0 if pairs == [(12, 12), (40, 40)] else 1)
 ' <"$TMP/stdout" 2>/dev/null
 
+# The paper's channel and libapriltag's search and corners, on request: same tags.
+run "$DET" --channel lab_a --whole-frame --libapriltag-corners --min-diff 5 "$SHEET"
+check "detect --channel lab_a --whole-frame --libapriltag-corners exits 0" rc_is 0
+check "detect --channel lab_a finds 12:12 and 40:40" \
+    sh -c 'grep -Eq "(^|[[:space:]])12:12([[:space:]]|$)" "$1" && grep -Eq "(^|[[:space:]])40:40([[:space:]]|$)" "$1"' _ "$TMP/stdout"
+run "$DET" --channel b_star "$SHEET"
+check "detect --channel b_star exits 2" rc_is 2
+check "detect --channel b_star names the option" stderr_has "--channel"
+run "$DET" --min-diff 300 "$SHEET"
+check "detect --min-diff 300 exits 2" rc_is 2
+
 # --- chromatag-detect on bad inputs -----------------------------------------------
 MISSING="$TMP/no-such-image.png"
 run "$DET" "$MISSING"

@@ -36,6 +36,22 @@ TEST(Detect, FindsBothCodesAndTheCorners) {
     EXPECT_NEAR(found[0].centre.y, 140, 1.0);
 }
 
+// Refitted corners land on the cell edges, small tag or large: on a large
+// one a profile must still be sampled finely (a coarse one was once 1 px off).
+TEST(Detect, CornersOnTheBorderEdgeAtAnySize) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    for (int px : {6, 20, 90}) {
+        const int margin = 2 * px;
+        const auto found = Detector(f).detect(draw_grid(compose(f, {12, 40}), palette(), px, margin));
+        ASSERT_EQ(found.size(), 1u) << px;
+        const double lo = margin + px * f.border_offset(), hi = lo + px * f.width_at_border();
+        for (const auto& c : found[0].corners) {
+            EXPECT_NEAR(std::min(std::abs(c.x - lo), std::abs(c.x - hi)), 0, 0.02) << px << " px a cell: " << c;
+            EXPECT_NEAR(std::min(std::abs(c.y - lo), std::abs(c.y - hi)), 0, 0.02) << px << " px a cell: " << c;
+        }
+    }
+}
+
 TEST(Detect, AnyOrientationOfTheWholeTag) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     cv::Mat img = draw_grid(compose(f, {7, 300}), palette(), 16, 32);

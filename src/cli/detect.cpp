@@ -63,8 +63,9 @@ void print_detection(const Detection& d) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"Find ChromaTags in images: libapriltag on the a* channel, then the b* code\n"
-                 "read inside each quad found there, 180 degrees from the a* code.",
+    CLI::App app{"Find ChromaTags in images: libapriltag on the opponent channel (a* to first\n"
+                 "order), then the b* code read inside each quad found there, 180 degrees from\n"
+                 "the a* code. docs/method.md describes each stage.",
                  kProgram};
     app.footer("Examples:\n"
                "  chromatag-detect photo.jpg\n"
@@ -98,10 +99,26 @@ int main(int argc, char** argv) {
     app.add_option("--max-hamming", options.max_hamming, "Bits corrected per channel")
         ->check(CLI::Range(0, 3))
         ->capture_default_str();
+    std::string channel = "opponent";
+    app.add_option("--channel", channel, "opponent: 0.60 R - G + 0.40 B, fast; lab_a: CIELab a*, as the seed paper")
+        ->check(CLI::IsMember({"opponent", "lab_a"}))
+        ->capture_default_str();
+    int min_diff = -1;
+    app.add_option("--min-diff", min_diff,
+                   "libapriltag min_white_black_diff (default: " + std::to_string(kChromaMinWhiteBlackDiff) +
+                       " in chroma mode, 5 in april mode)")
+        ->check(CLI::Range(0, 255));
+    bool whole_frame = false, libapriltag_corners = false;
+    app.add_flag("--whole-frame", whole_frame, "Search the whole frame, not only the regions with contrast");
+    app.add_flag("--libapriltag-corners", libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
     app.add_flag("--json", json, "JSON on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     options.mode = mode == "april" ? DetectMode::april : DetectMode::chroma;
+    options.channel = channel == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
+    if (min_diff >= 0) options.min_white_black_diff = min_diff;
+    options.search_regions = !whole_frame;
+    options.refine_corners = !libapriltag_corners;
 
     std::unique_ptr<Detector> detector;
     try {
@@ -163,7 +180,7 @@ int main(int argc, char** argv) {
                 j["detections"] = nlohmann::ordered_json::array();
                 for (const Detection& d : found) j["detections"].push_back(detection_json(d));
                 j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b},
-                              {"rejected_rotation", stats.rejected_rotation}};
+                              {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched}};
                 frames.push_back(j);
             } else {
                 std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");

@@ -22,7 +22,9 @@ double value_at(const cv::Mat& ch, cv::Point2d p) {
     return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) + (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
 }
 
-constexpr int kMaxNormals = 24, kMaxSteps = 24;  // per edge, per normal: a few hundredths of a pixel
+constexpr int kMaxNormals = 24;   // per edge: a few hundredths of a pixel on the line
+constexpr double kMaxReach = 16;  // pixels each side of the edge a profile spans: room for blur, not more
+constexpr double kStep = 0.5;     // pixels between a profile's samples; coarser biases the area
 constexpr double kMinStep = 6;  // levels between the border and the ring; less is noise
 
 // Where the profile from `inside` (the dark border) to `outside` (the light
@@ -77,15 +79,18 @@ std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& channel,
         const double length_px = cv::norm(project(H, b.x, b.y) - project(H, a.x, a.y));
         const double cell_px = length_px / width_at_border;
         if (cell_px < 2) return std::nullopt;  // too small to find an edge in
-        // About a normal a pixel, at most kMaxNormals; half-pixel steps along each.
+        // About a normal a pixel, at most kMaxNormals. Each reaches 0.6 of a
+        // cell either side, inside the border and the ring, or kMaxReach
+        // pixels on large tags; sampled every kStep pixels.
         const int n = std::clamp(static_cast<int>(length_px), 8, kMaxNormals);
-        const int steps = std::clamp(static_cast<int>(std::ceil(cell_px * 1.2 * 2)), 6, kMaxSteps);
+        const double reach = std::min(0.6 * cell, kMaxReach / cell_px * cell);  // tag units
+        const int steps = std::max(6, static_cast<int>(std::ceil(2 * reach / cell * cell_px / kStep)));
         std::vector<cv::Point2f> points;
         // Away from the corners by a cell, where the normals stay on this edge.
         for (int i = 0; i < n; ++i) {
             const double s = -1 + cell + (2 - 2 * cell) * (i + 0.5) / n;
             const cv::Point2d on = (a + b) * 0.5 + along * s;
-            const cv::Point2d in = on - outward * (0.6 * cell), out = on + outward * (0.6 * cell);
+            const cv::Point2d in = on - outward * reach, out = on + outward * reach;
             const auto c = step_at(channel, project(H, in.x, in.y), project(H, out.x, out.y), steps);
             if (c) points.emplace_back(static_cast<float>(c->x), static_cast<float>(c->y));
         }
