@@ -137,12 +137,46 @@ void time_frame(const std::vector<std::pair<Tally*, std::function<void()>>>& job
     }
 }
 
+// Time a frame, per system and frame size, as bars.
+struct Bar {
+    std::string label;
+    double ms[3];  // ChromaTag, ChromaTag on a*, AprilTag
+};
+
+void plot(const std::vector<Bar>& bars, const char* file) {
+    const int W = 900, row = 110, T = 70, L = 120, R = 110, H = T + row * static_cast<int>(bars.size()) + 20;
+    cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 160, 240), cv::Scalar(30, 30, 30)};
+    const char* names[] = {"ChromaTag", "ChromaTag on Lab a*", "AprilTag"};
+    double most = 0;
+    for (const Bar& b : bars)
+        for (double m : b.ms) most = std::max(most, m);
+    cv::putText(img, "time a frame, ms (one thread; opencv-doc photographs, 3 tags each)", {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    for (int s = 0; s < 3; ++s)
+        cv::putText(img, names[s], {20 + 230 * s, 55}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[s], 2, cv::LINE_AA);
+    for (std::size_t i = 0; i < bars.size(); ++i) {
+        const int y = T + row * static_cast<int>(i);
+        cv::putText(img, bars[i].label, {20, y + 50}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+        for (int s = 0; s < 3; ++s) {
+            const int top = y + 12 + 28 * s, len = static_cast<int>(bars[i].ms[s] / most * (W - L - R));
+            cv::rectangle(img, {L, top}, {L + std::max(1, len), top + 22}, colours[s], cv::FILLED);
+            char t[32];
+            std::snprintf(t, sizeof t, "%.2f", bars[i].ms[s]);
+            cv::putText(img, t, {L + len + 8, top + 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[s], 1, cv::LINE_AA);
+        }
+    }
+    cv::imwrite(file, img);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string data = "/usr/share/doc/opencv-doc/examples/data";
     int repeats = 5, tags_per_frame = 3;
     int min_diff = kChromaMinWhiteBlackDiff;
+    std::string plot_file;
+    std::vector<Bar> bars;
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -151,8 +185,9 @@ int main(int argc, char** argv) {
         else if (a == "--tags" && i + 1 < argc) tags_per_frame = std::max(1, std::atoi(argv[++i]));
         else if (a == "--chroma-decimate" && i + 1 < argc) chroma_decimate = static_cast<float>(std::atof(argv[++i]));
         else if (a == "--min-diff" && i + 1 < argc) min_diff = std::atoi(argv[++i]);
+        else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--plot FILE.png]\n");
             return 2;
         }
     }
@@ -246,6 +281,8 @@ int main(int argc, char** argv) {
         line("ChromaTag", tc, tc.seconds / ta.seconds);
         line("Chroma a*", tl, tl.seconds / ta.seconds);
         line("AprilTag", ta, 0);
+        bars.push_back({std::to_string(size.width) + "x" + std::to_string(size.height),
+                        {1000 * tc.seconds / tc.frames, 1000 * tl.seconds / tl.frames, 1000 * ta.seconds / ta.frames}});
         std::printf("%4dx%-5d %-10s %8.0f%%   of each frame ChromaTag handed libapriltag, on average (DetectStats::searched)\n",
                     size.width, size.height, "searched", 100 * searched / std::max(1, tc.frames));
         std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio (%s)\n", size.width, size.height, "worst", worst,
@@ -256,6 +293,10 @@ int main(int argc, char** argv) {
                     1000 * tsl.seconds / std::max(1, tsl.frames));
         std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n", size.width, size.height, "grey",
                     1000 * tg.seconds / tg.frames);
+    }
+    if (!plot_file.empty()) {
+        plot(bars, plot_file.c_str());
+        std::printf("\nplot: %s", plot_file.c_str());
     }
     std::printf("\nratio: ChromaTag time / AprilTag time per frame (target at most 0.33, with 100%% recall and no false detection)\n");
     return 0;

@@ -96,23 +96,48 @@ void plot(const std::vector<double>& edges, const std::vector<std::vector<double
     cv::imwrite(file, img);
 }
 
+// Both systems' rates for each capture of the `hard` preset, as paired bars.
+void plot_hard(const std::vector<std::string>& names, const std::vector<std::array<double, 2>>& rates, const char* file) {
+    const int row = 56, L = 20, T = 60, W = 900, H = T + row * static_cast<int>(names.size()) + 30;
+    const int bar_l = 20, bar_w = W - bar_l - 90;
+    cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30)};
+    cv::putText(img, "hard preset: share of 40 tags decoded", {L, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, "ChromaTag", {W - 260, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[0], 2, cv::LINE_AA);
+    cv::putText(img, "AprilTag", {W - 130, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colours[1], 2, cv::LINE_AA);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const int y = T + row * static_cast<int>(i);
+        cv::putText(img, names[i], {bar_l, y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+        for (int s = 0; s < 2; ++s) {
+            const int top = y + 16 + 14 * s, len = static_cast<int>(rates[i][static_cast<std::size_t>(s)] * bar_w);
+            cv::rectangle(img, {bar_l, top}, {bar_l + bar_w, top + 11}, cv::Scalar(235, 235, 235), cv::FILLED);
+            if (len > 0) cv::rectangle(img, {bar_l, top}, {bar_l + len, top + 11}, colours[s], cv::FILLED);
+            char t[16];
+            std::snprintf(t, sizeof t, "%.0f%%", 100 * rates[i][static_cast<std::size_t>(s)]);
+            cv::putText(img, t, {bar_l + bar_w + 8, top + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.42, colours[s], 1, cv::LINE_AA);
+        }
+    }
+    cv::imwrite(file, img);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     int n = 40;
-    std::string plot_file = "robustness-distance.png";
+    std::string plot_file = "robustness-distance.png", hard_file = "robustness-hard.png";
     DetectorOptions co;  // the detector's defaults unless asked otherwise
     std::string profile = "srgb";  // the ChromaTags' palette
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
+        else if (a == "--plot-hard" && i + 1 < argc) hard_file = argv[++i];
         else if (a == "--channel" && i + 1 < argc && (std::string(argv[i + 1]) == "lab_a" || std::string(argv[i + 1]) == "opponent"))
             co.channel = std::string(argv[++i]) == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
         else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--profile P]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--profile P]\n");
             return 2;
         }
     }
@@ -135,11 +160,14 @@ int main(int argc, char** argv) {
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
                 "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n, profile.c_str());
     std::printf("| preset | capture | ChromaTag | AprilTag |\n| --- | --- | --- | --- |\n");
+    std::vector<std::string> hard_names;
+    std::vector<std::array<double, 2>> hard_rates;
     for (const SimPreset& p : simulation_presets()) {
         if (p.name == "default" || p.name == "distance") continue;
         for (std::size_t c = 0; c < p.captures.size(); ++c) {
             const double rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
             std::printf("| %s | %s | %.0f%% | %.0f%% |\n", p.name.c_str(), p.captures[c].name.c_str(), 100 * rc, 100 * ra);
+            if (p.name == "hard") hard_names.push_back(p.captures[c].name), hard_rates.push_back({rc, ra});
         }
     }
 
@@ -167,6 +195,7 @@ int main(int argc, char** argv) {
     }
     std::printf("\n");
     plot(edges, rates, plot_file.c_str());
-    std::printf("plot: %s\n", plot_file.c_str());
+    plot_hard(hard_names, hard_rates, hard_file.c_str());
+    std::printf("plots: %s, %s\n", plot_file.c_str(), hard_file.c_str());
     return 0;
 }

@@ -56,8 +56,9 @@ struct Line {
     cv::Point2d p, d;  // a point and the unit direction
 };
 
-cv::Point2d intersect(const Line& a, const Line& b) {
+std::optional<cv::Point2d> intersect(const Line& a, const Line& b) {
     const double den = a.d.x * b.d.y - a.d.y * b.d.x;
+    if (std::abs(den) < 1e-6) return std::nullopt;  // parallel: no corner
     const cv::Point2d w = b.p - a.p;
     const double s = (w.x * b.d.y - w.y * b.d.x) / den;
     return a.p + a.d * s;
@@ -71,14 +72,15 @@ std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& channel,
     // between each and the next.
     const cv::Point2d tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
     const double cell = 2.0 / width_at_border;
-    // Edge length in pixels sets the sample count: about one a pixel.
     std::array<Line, 4> lines;
+    double cell_px_min = 1e9;
     for (int e = 0; e < 4; ++e) {
         const cv::Point2d a = tag[e], b = tag[(e + 1) % 4];
         const cv::Point2d along = (b - a) * 0.5, outward = cv::Point2d(a.x + b.x, a.y + b.y) * 0.5;  // unit in tag units
         const double length_px = cv::norm(project(H, b.x, b.y) - project(H, a.x, a.y));
         const double cell_px = length_px / width_at_border;
         if (cell_px < 2) return std::nullopt;  // too small to find an edge in
+        cell_px_min = std::min(cell_px_min, cell_px);
         // About a normal a pixel, at most kMaxNormals. Each reaches 0.6 of a
         // cell either side, inside the border and the ring, or kMaxReach
         // pixels on large tags; sampled every kStep pixels.
@@ -100,9 +102,14 @@ std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& channel,
         lines[static_cast<std::size_t>(e)] = {{l[2], l[3]}, {l[0], l[1]}};
     }
     std::array<cv::Point2d, 4> corners;
-    // Corner k lies on edges k-1 and k.
-    for (int k = 0; k < 4; ++k)
-        corners[static_cast<std::size_t>(k)] = intersect(lines[static_cast<std::size_t>((k + 3) % 4)], lines[static_cast<std::size_t>(k)]);
+    // Corner k lies on edges k-1 and k. A refit that moves a corner by more
+    // than a quarter cell (an occluded or broken edge) is not trusted.
+    const double most = std::max(1.5, 0.25 * cell_px_min);
+    for (int k = 0; k < 4; ++k) {
+        const auto c = intersect(lines[static_cast<std::size_t>((k + 3) % 4)], lines[static_cast<std::size_t>(k)]);
+        if (!c || cv::norm(*c - project(H, tag[k].x, tag[k].y)) > most) return std::nullopt;
+        corners[static_cast<std::size_t>(k)] = *c;
+    }
     return corners;
 }
 
