@@ -143,7 +143,7 @@ struct Bar {
     double ms[3];  // ChromaTag, ChromaTag on a*, AprilTag
 };
 
-void plot(const std::vector<Bar>& bars, const char* file) {
+void plot(const std::vector<Bar>& bars, int threads, const char* file) {
     const int W = 900, row = 110, T = 70, L = 120, R = 110, H = T + row * static_cast<int>(bars.size()) + 20;
     cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
     const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 160, 240), cv::Scalar(30, 30, 30)};
@@ -151,7 +151,9 @@ void plot(const std::vector<Bar>& bars, const char* file) {
     double most = 0;
     for (const Bar& b : bars)
         for (double m : b.ms) most = std::max(most, m);
-    cv::putText(img, "time a frame, ms (one thread; opencv-doc photographs, 3 tags each)", {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
+    const std::string title = "time a frame, ms (" + std::to_string(threads) + (threads == 1 ? " thread" : " threads") +
+                              "; opencv-doc photographs, 3 tags each)";
+    cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     for (int s = 0; s < 3; ++s)
         cv::putText(img, names[s], {20 + 230 * s, 55}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[s], 2, cv::LINE_AA);
@@ -176,6 +178,7 @@ int main(int argc, char** argv) {
     int repeats = 5, tags_per_frame = 3;
     int min_diff = kChromaMinWhiteBlackDiff;
     std::string plot_file;
+    int threads = 1;  // the same count for both systems
     std::vector<Bar> bars;
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     for (int i = 1; i < argc; ++i) {
@@ -186,8 +189,9 @@ int main(int argc, char** argv) {
         else if (a == "--chroma-decimate" && i + 1 < argc) chroma_decimate = static_cast<float>(std::atof(argv[++i]));
         else if (a == "--min-diff" && i + 1 < argc) min_diff = std::atoi(argv[++i]);
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
+        else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--plot FILE.png]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--plot FILE.png] [--threads N]\n");
             return 2;
         }
     }
@@ -200,28 +204,30 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
         return 1;
     }
-    // One thread each, OpenCV's own pool included: the detector's small
-    // OpenCV calls (morphology, labelling) would otherwise borrow the other core.
-    cv::setNumThreads(1);
+    // The same threads each, OpenCV's own pool included: the detector's
+    // small OpenCV calls (morphology, labelling) would otherwise borrow more.
+    cv::setNumThreads(threads);
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     const Palette colour = choose_palette(Profile::srgb());
     const Palette bw = black_and_white_palette(Profile::srgb());
     DetectorOptions co;
     co.quad_decimate = chroma_decimate;
     co.min_white_black_diff = min_diff;
+    co.threads = threads;
     Detector chroma(family, co);
     co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
     Detector chroma_lab(family, co);
     DetectorOptions ao;
     ao.mode = DetectMode::april;
-    Detector april(family, ao);  // libapriltag's defaults, one thread
+    ao.threads = threads;
+    Detector april(family, ao);  // libapriltag's defaults, the same threads
 
     std::printf("chromatag-bench-detect: %zu photographs from %s, %d tags pasted in each, %d timed runs a frame\n"
                 "(the systems taking turns; a frame's time is the median of its runs)\n",
                 photos.size(), data.c_str(), tags_per_frame, repeats);
     std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d; on its default opponent\n"
                 "channel and, as the seed paper has it, on Lab a*. AprilTag: libapriltag on the grey twin, its defaults\n"
-                "(grey conversion timed apart). One thread each.\n\n", chroma_decimate, min_diff);
+                "(grey conversion timed apart). %d thread(s) each.\n\n", chroma_decimate, min_diff, threads);
     std::printf("%-10s %-10s %9s %7s %11s %7s\n", "frame", "system", "ms/frame", "recall", "false dets", "ratio");
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
@@ -295,7 +301,7 @@ int main(int argc, char** argv) {
                     1000 * tg.seconds / tg.frames);
     }
     if (!plot_file.empty()) {
-        plot(bars, plot_file.c_str());
+        plot(bars, threads, plot_file.c_str());
         std::printf("\nplot: %s", plot_file.c_str());
     }
     std::printf("\nratio: ChromaTag time / AprilTag time per frame (target at most 0.33, with 100%% recall and no false detection)\n");

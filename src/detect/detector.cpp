@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -125,12 +126,36 @@ struct Found {
         });
     }
     Found() = default;
+    Found(Found&& o) noexcept : lists(std::move(o.lists)), all(std::move(o.all)) { o.lists.clear(); }
     Found(const Found&) = delete;
     Found& operator=(const Found&) = delete;
     ~Found() {
         for (zarray_t* z : lists) apriltag_detections_destroy(z);
     }
 };
+
+// libapriltag on each region, a view into the channel, its results moved
+// back into frame coordinates.
+// (`channel` by value: a header, whose pixels libapriltag reads through a
+// non-const pointer.)
+Found search(apriltag_detector_t* td, cv::Mat channel, const std::vector<cv::Rect>& regions, DetectStats& stats) {
+    const cv::Rect whole(0, 0, channel.cols, channel.rows);
+    Found found;
+    for (const cv::Rect& r : regions) {
+        if (r.width < kMinFrame || r.height < kMinFrame) continue;
+        stats.searched += static_cast<double>(r.area()) / whole.area();
+        image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
+        zarray_t* z = apriltag_detector_detect(td, &im);
+        found.lists.push_back(z);
+        for (int i = 0; i < zarray_size(z); ++i) {
+            apriltag_detection_t* det = nullptr;
+            zarray_get(z, i, &det);
+            if (r != whole) shift(det, r.tl());
+            if (!found.has_twin(det)) found.all.push_back(det);
+        }
+    }
+    return found;
+}
 
 }  // namespace
 
@@ -152,28 +177,12 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     else if (options_.channel == ChromaChannel::lab_a) channel = detect::a_channel(bgr, options_.threads);
     else channel = detect::opponent_channel(bgr, options_.threads);
     if (!channel.isContinuous()) channel = channel.clone();
-    const cv::Rect whole(0, 0, channel.cols, channel.rows);
-    std::vector<cv::Rect> regions{whole};
+    std::vector<cv::Rect> regions{cv::Rect(0, 0, channel.cols, channel.rows)};
     if (chroma && options_.search_regions && options_.quad_decimate == std::floor(options_.quad_decimate))
         regions = detect::search_regions(channel, {impl_->td->qtp.min_white_black_diff, static_cast<int>(options_.quad_decimate)});
 
     DetectStats local;
-    // libapriltag on each region, a view into the channel; its results moved
-    // back into frame coordinates.
-    Found found;
-    for (const cv::Rect& r : regions) {
-        if (r.width < kMinFrame || r.height < kMinFrame) continue;
-        local.searched += static_cast<double>(r.area()) / whole.area();
-        image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
-        zarray_t* z = apriltag_detector_detect(impl_->td, &im);
-        found.lists.push_back(z);
-        for (int i = 0; i < zarray_size(z); ++i) {
-            apriltag_detection_t* det = nullptr;
-            zarray_get(z, i, &det);
-            if (r != whole) shift(det, r.tl());
-            if (!found.has_twin(det)) found.all.push_back(det);
-        }
-    }
+    const Found found = search(impl_->td, channel, regions, local);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
