@@ -81,8 +81,17 @@ TEST(Regions, DetectionsMatchTheWholeFrameSearch) {
     DetectorOptions whole_frame;
     whole_frame.search_regions = false;
     DetectStats by_region, by_frame;
+    DetectorOptions two_threads;
+    two_threads.threads = 2;  // regions searched side by side
     const auto a = Detector(f).detect(scene, &by_region);
     const auto b = Detector(f, whole_frame).detect(scene, &by_frame);
+    const auto c = Detector(f, two_threads).detect(scene);
+    ASSERT_EQ(c.size(), a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(c[i].a.id, a[i].a.id);
+        EXPECT_EQ(c[i].b->id, a[i].b->id);
+        for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(c[i].corners[k], a[i].corners[k]) << "two threads, " << i << " corner " << k;
+    }
     EXPECT_LT(by_region.searched, 0.5);
     EXPECT_EQ(by_frame.searched, 1.0);
     ASSERT_EQ(a.size(), 3u);

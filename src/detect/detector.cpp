@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "detect/channels.hpp"
@@ -19,17 +20,40 @@
 
 namespace chromatag {
 
-struct Detector::Impl {
-    Family::Instance family;  // this detector's own copy (see Family::instance)
+namespace detect {
+
+// One libapriltag detector and the family copy it decodes with (each needs
+// its own: see Family::instance).
+struct Engine {
+    Family::Instance family;
     apriltag_detector_t* td = nullptr;
-    explicit Impl(Family::Instance f) : family(std::move(f)) {}
-    ~Impl() {
-        if (td) apriltag_detector_destroy(td);  // before the family it points into
+    Engine(const Family& f, const DetectorOptions& o, int threads) : family(f.instance()), td(apriltag_detector_create()) {
+        apriltag_detector_add_family_bits(td, family.get(), o.max_hamming);
+        td->nthreads = threads;
+        td->quad_decimate = o.quad_decimate;
+        td->quad_sigma = o.quad_sigma;
+        td->refine_edges = o.refine_edges;
+        td->decode_sharpening = o.decode_sharpening;
+        if (o.min_white_black_diff) td->qtp.min_white_black_diff = *o.min_white_black_diff;
+        else if (o.mode == DetectMode::chroma) td->qtp.min_white_black_diff = kChromaMinWhiteBlackDiff;
     }
+    Engine(const Engine&) = delete;
+    Engine& operator=(const Engine&) = delete;
+    ~Engine() { apriltag_detector_destroy(td); }  // before the family it points into
+};
+
+}  // namespace detect
+
+// The first engine searches a whole frame on all the threads; with more
+// than one thread, regions are searched side by side, one engine and one
+// thread each (libapriltag's own threads cost more than they save on a
+// small region: measured, docs/benchmarks.md).
+struct Detector::Impl {
+    std::vector<std::unique_ptr<detect::Engine>> engines;
 };
 
 Detector::Detector(const ChromaFamily& family, DetectorOptions options)
-    : family_(family), options_(options), impl_(std::make_unique<Impl>(family.a().instance())) {
+    : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
     if (options_.max_hamming < 0 || options_.max_hamming > 3)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
@@ -41,15 +65,10 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
             throw std::invalid_argument("camera intrinsics fx, fy, cx and cy must all be positive");
         if (!(options_.tag_size_m > 0)) throw std::invalid_argument("a pose needs the tag size (positive)");
     }
-    impl_->td = apriltag_detector_create();
-    apriltag_detector_add_family_bits(impl_->td, impl_->family.get(), options_.max_hamming);
-    impl_->td->nthreads = options_.threads;
-    impl_->td->quad_decimate = options_.quad_decimate;
-    impl_->td->quad_sigma = options_.quad_sigma;
-    impl_->td->refine_edges = options_.refine_edges;
-    impl_->td->decode_sharpening = options_.decode_sharpening;
-    if (options_.min_white_black_diff) impl_->td->qtp.min_white_black_diff = *options_.min_white_black_diff;
-    else if (options_.mode == DetectMode::chroma) impl_->td->qtp.min_white_black_diff = kChromaMinWhiteBlackDiff;
+    impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, options_.threads));
+    const bool regions = options_.mode == DetectMode::chroma && options_.search_regions;
+    if (regions && options_.threads > 1)
+        for (int i = 0; i < options_.threads; ++i) impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, 1));
 }
 
 Detector::~Detector() = default;
@@ -134,26 +153,57 @@ struct Found {
     }
 };
 
-// libapriltag on each region, a view into the channel, its results moved
-// back into frame coordinates.
-// (`channel` by value: a header, whose pixels libapriltag reads through a
-// non-const pointer.)
-Found search(apriltag_detector_t* td, cv::Mat channel, const std::vector<cv::Rect>& regions, DetectStats& stats) {
-    const cv::Rect whole(0, 0, channel.cols, channel.rows);
-    Found found;
-    for (const cv::Rect& r : regions) {
-        if (r.width < kMinFrame || r.height < kMinFrame) continue;
-        stats.searched += static_cast<double>(r.area()) / whole.area();
-        image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
-        zarray_t* z = apriltag_detector_detect(td, &im);
-        found.lists.push_back(z);
+// libapriltag on one region, a view into the channel, its results moved
+// back into frame coordinates. (`channel` by value: a header, whose pixels
+// libapriltag reads through a non-const pointer.)
+zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r) {
+    image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
+    zarray_t* z = apriltag_detector_detect(td, &im);
+    if (r != cv::Rect(0, 0, channel.cols, channel.rows))
         for (int i = 0; i < zarray_size(z); ++i) {
             apriltag_detection_t* det = nullptr;
             zarray_get(z, i, &det);
-            if (r != whole) shift(det, r.tl());
+            shift(det, r.tl());
+        }
+    return z;
+}
+
+// Every region, the whole frame on the first engine; regions shared out
+// among the others, largest first to the least loaded, and searched side by
+// side.
+Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const cv::Mat& channel, std::vector<cv::Rect> regions,
+             DetectStats& stats) {
+    const cv::Rect whole(0, 0, channel.cols, channel.rows);
+    std::erase_if(regions, [](const cv::Rect& r) { return r.width < kMinFrame || r.height < kMinFrame; });
+    for (const cv::Rect& r : regions) stats.searched += static_cast<double>(r.area()) / whole.area();
+    Found found;
+    const bool side_by_side = engines.size() > 1 && !(regions.size() == 1 && regions[0] == whole);
+    if (!side_by_side) {
+        for (const cv::Rect& r : regions) found.lists.push_back(search_one(engines[0]->td, channel, r));
+    } else {
+        const std::size_t n = std::min(engines.size() - 1, regions.size());
+        std::sort(regions.begin(), regions.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
+        std::vector<std::vector<cv::Rect>> share(n);
+        std::vector<double> load(n, 0);
+        for (const cv::Rect& r : regions) {
+            const std::size_t k = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+            share[k].push_back(r);
+            load[k] += r.area();
+        }
+        std::vector<std::vector<zarray_t*>> lists(n);
+        cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
+            for (int k = range.start; k < range.end; ++k)
+                for (const cv::Rect& r : share[static_cast<std::size_t>(k)])
+                    lists[static_cast<std::size_t>(k)].push_back(search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r));
+        }, static_cast<double>(n));
+        for (const auto& l : lists) found.lists.insert(found.lists.end(), l.begin(), l.end());
+    }
+    for (zarray_t* z : found.lists)
+        for (int i = 0; i < zarray_size(z); ++i) {
+            apriltag_detection_t* det = nullptr;
+            zarray_get(z, i, &det);
             if (!found.has_twin(det)) found.all.push_back(det);
         }
-    }
     return found;
 }
 
@@ -179,10 +229,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     if (!channel.isContinuous()) channel = channel.clone();
     std::vector<cv::Rect> regions{cv::Rect(0, 0, channel.cols, channel.rows)};
     if (chroma && options_.search_regions && options_.quad_decimate == std::floor(options_.quad_decimate))
-        regions = detect::search_regions(channel, {impl_->td->qtp.min_white_black_diff, static_cast<int>(options_.quad_decimate)});
+        regions = detect::search_regions(channel, {impl_->engines[0]->td->qtp.min_white_black_diff,
+                                                   static_cast<int>(options_.quad_decimate)});
 
     DetectStats local;
-    const Found found = search(impl_->td, channel, regions, local);
+    const Found found = search(impl_->engines, channel, std::move(regions), local);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
