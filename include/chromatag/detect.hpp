@@ -1,7 +1,9 @@
 #pragma once
-// Detection, the seed paper's method: the a* channel of the frame goes to
-// libapriltag; inside each quad found there the b* code is decoded, and its
-// rotation must be 180 degrees from the a* code's.
+// Detection, the seed paper's method: the a* channel of the frame (by
+// default an opponent channel that is a* to first order, searched only where
+// it has contrast) goes to libapriltag; inside each quad found there the b*
+// code is decoded, and its rotation must be 180 degrees from the a* code's.
+// docs/method.md describes each stage.
 #include <array>
 #include <memory>
 #include <optional>
@@ -91,7 +93,7 @@ struct Detection {
 
 // What the detector saw besides its detections, for diagnostics.
 struct DetectStats {
-    int quads_a = 0;          // codes libapriltag decoded on a*
+    int quads_a = 0;          // codes libapriltag decoded on the a* (or opponent) channel
     int rejected_b = 0;       // of those, how many had no valid b* code
     int rejected_rotation = 0;  // or a b* code not 180 degrees from a*
     double searched = 0;        // share of the frame handed to libapriltag
@@ -99,8 +101,8 @@ struct DetectStats {
 
 class Detector {
 public:
-    // Chroma mode finds family.a() codes on a* and reads family.b() codes on
-    // b*; april mode finds family.a() codes on grey.
+    // Chroma mode finds family.a() codes on the chosen a* channel and reads
+    // family.b() codes on b*; april mode finds family.a() codes on grey.
     explicit Detector(const ChromaFamily& family, DetectorOptions options = {});
     ~Detector();
     Detector(const Detector&) = delete;

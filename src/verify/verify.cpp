@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -200,6 +203,22 @@ bool FileResult::ok() const {
     return true;
 }
 
+namespace {
+
+// This thread's detector for a family and mode, built once: building one
+// builds libapriltag's decode table, which cost a third of verifying a
+// 20-tag page when each file built its own.
+Detector& thread_detector(const ChromaFamily& family, const DetectorOptions& options) {
+    // Families live as long as the program (ChromaFamily::get), so their
+    // addresses are keys.
+    thread_local std::map<std::pair<const ChromaFamily*, DetectMode>, std::unique_ptr<Detector>> detectors;
+    auto& d = detectors[{&family, options.mode}];
+    if (!d) d = std::make_unique<Detector>(family, options);
+    return *d;
+}
+
+}  // namespace
+
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     FileResult result;
@@ -247,7 +266,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
     dopt.mode = m.mode == "april" ? DetectMode::april : DetectMode::chroma;
     try {
         io::on_workers(pages.size(), o.threads, [&] {
-            return [&, detector = std::make_shared<Detector>(*family, dopt)](std::size_t i) {
+            return [&, detector = &thread_detector(*family, dopt)](std::size_t i) {
                 pages[i] = check_page(*file, i, *family, *detector, o);
             };
         });
