@@ -274,6 +274,17 @@ check "detect on a good and a bad file still reports 12:12 and 40:40" \
     eval 'stdout_has "(^|[[:space:]])12:12([[:space:]]|$)" && stdout_has "(^|[[:space:]])40:40([[:space:]]|$)"'
 check "detect on a good and a bad file names the bad one on stderr" stderr_has_fixed "$NOTIMG"
 
+EMPTYIMG="$TMP/empty.png"
+: >"$EMPTYIMG"
+TRUNCIMG="$TMP/truncated.png"
+head -c 3000 "$SHEET" >"$TRUNCIMG"
+run "$DET" "$EMPTYIMG" "$TRUNCIMG" "$SHEET"
+check "detect on an empty and a truncated PNG exits 3" rc_is 3
+check "detect on an empty PNG says it is empty" stderr_has_fixed "$EMPTYIMG: empty file"
+check "detect on a truncated PNG names it" stderr_has_fixed "$TRUNCIMG"
+check "detect after an empty and a truncated PNG still reports the good one" \
+    eval 'stdout_has "(^|[[:space:]])12:12([[:space:]]|$)" && stdout_has "(^|[[:space:]])40:40([[:space:]]|$)"'
+
 run "$DET" --size 3cm --fx 2000 --fy 2000 --cx 1240 --cy 1754 --json "$SHEET"
 check "detect --size with intrinsics reports a pose for each tag" python3 -c '
 import json, sys
