@@ -328,6 +328,31 @@ run "$VER" "$TMP/truncated.pdf" "$OUT1/sheet.svg"
 check "verify: an unreadable input exits 3" rc_is 3
 check "verify: names the truncated file" stderr_has_fixed "$TMP/truncated.pdf"
 check "verify: still verifies and reports the other file" stdout_has "^PASS .*sheet.svg"
+# A manifest with bytes that are not UTF-8: unreadable, and --json still valid JSON.
+python3 - "$OUT1/sheet.svg" "$TMP/bad-utf8.svg" <<'PY'
+import sys
+b = open(sys.argv[1], 'rb').read()
+open(sys.argv[2], 'wb').write(b.replace(b'"family":"tag36h11"', b'"family":"tag\xff36h11"', 1))
+PY
+run "$VER" --json "$TMP/bad-utf8.svg"
+check "verify --json: a manifest that is not UTF-8 exits 3" rc_is 3
+check "verify --json: a manifest that is not UTF-8 still gives valid JSON, unreadable" python3 -c '
+import json, sys
+r = json.load(sys.stdin)
+sys.exit(0 if len(r) == 1 and r[0]["readable"] is False and "UTF-8" in r[0]["error"] else 1)
+' <"$TMP/stdout" 2>/dev/null
+# A profile whose path is not UTF-8: the manifest replaces the bad byte.
+ICC_SRC=$(ls /usr/share/color/icc/ghostscript/esrgb.icc 2>/dev/null || true)
+if [ -n "$ICC_SRC" ]; then
+    BADICC="$TMP/$(printf 'p\377').icc"
+    cp "$ICC_SRC" "$BADICC"
+    run "$GEN" --ids 12 --size 3cm --format svg --profile "$BADICC" --out "$TMP/badicc" -q
+    check "gen --profile at a path that is not UTF-8 exits 0" rc_is 0
+    run "$VER" "$TMP/badicc/sheet.svg"
+    check "verify: that sheet passes" stdout_has "^PASS "
+else
+    fail "no ghostscript esrgb.icc (package libgs-common) for the non-UTF-8 profile path check"
+fi
 run "$VER" "$NOTIMG"
 check "verify: a file without a manifest exits 3" rc_is 3
 check "verify: says it has no manifest" stderr_has "not a PNG|no ChromaTag manifest"

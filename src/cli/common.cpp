@@ -27,4 +27,8 @@ void warning(const std::string& program, const std::string& message) {
     std::cerr << program << ": warning: " << message << "\n";
 }
 
+std::string json_text(const nlohmann::ordered_json& report) {
+    return report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 }  // namespace chromatag::cli

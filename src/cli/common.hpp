@@ -1,6 +1,7 @@
 #pragma once
 // What the command-line programs share: exit codes and error reporting.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <string>
 
@@ -22,5 +23,10 @@ int parse(CLI::App& app, int argc, char** argv, const std::string& program);
 // "chromatag-gen: error: <message>" on stderr.
 void error(const std::string& program, const std::string& message);
 void warning(const std::string& program, const std::string& message);
+
+// A --json report as text. Strings that are not UTF-8 (a file name, or a
+// message quoting a broken file) have their bad bytes replaced by U+FFFD
+// rather than ending the program.
+std::string json_text(const nlohmann::ordered_json& report);
 
 }  // namespace chromatag::cli

@@ -195,6 +195,6 @@ int main(int argc, char** argv) {
             std::printf("%s: %zu frames, %.1f frames/s (detection time only)\n", path.c_str(), count, fps);
         }
     }
-    if (json) std::cout << report.dump(2) << "\n";
+    if (json) std::cout << cli::json_text(report) << "\n";
     return exit_code;
 }

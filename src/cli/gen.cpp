@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
             if (json) {
                 auto j = palette_json(palette);
                 j["chart"] = written.front().string();
-                std::cout << j.dump(2) << "\n";
+                std::cout << cli::json_text(j) << "\n";
             } else {
                 print_palette(palette);
                 if (!quiet) std::printf("chart: %s\n", written.front().c_str());
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
             r["tag_size_mm"] = so.tag_size_mm;
             r["palette"] = palette_json(palette);
             for (const auto& p : written) r["files"].push_back(p.string());
-            std::cout << r.dump(2) << "\n";
+            std::cout << cli::json_text(r) << "\n";
         } else if (!quiet) {
             std::printf("%zu %s tag%s on %zu page%s, %.4g mm:\n", specs.size(), family.name().c_str(),
                         specs.size() == 1 ? "" : "s", sheet.pages.size(), sheet.pages.size() == 1 ? "" : "s",

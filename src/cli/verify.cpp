@@ -209,6 +209,6 @@ int main(int argc, char** argv) {
         if (!r.readable()) cli::error(kProgram, r.read_error);
     }
     for (std::thread& t : pool) t.join();
-    if (json) std::cout << report.dump(2) << "\n";
+    if (json) std::cout << cli::json_text(report) << "\n";
     return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;
 }

@@ -38,7 +38,8 @@ std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t cou
         pages.push_back({{"page", i - first + 1}, {"tags", tags}});
     }
     m["pages"] = pages;
-    return m.dump();
+    // A profile path need not be UTF-8; the manifest must be.
+    return m.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace chromatag
