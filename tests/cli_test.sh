@@ -379,6 +379,7 @@ LAST_CMD="chromatag-verify --dpi 600 on 1174 tags, terminated"
 check "verify terminated: exits 143" rc_is 143
 # Its own temporary folder names its Ghostscripts (others may be running).
 check "verify terminated: leaves no Ghostscript running" eval '! pgrep -f "$TMP/vtmp/" >/dev/null'
+check "verify terminated: leaves no temporary folder" absent_or_empty "$TMP/vtmp"
 
 # Verify an AprilTag sheet the same way.
 APR="$TMP/april"

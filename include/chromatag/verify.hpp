@@ -144,6 +144,9 @@ struct FileResult {
 // Ends the Ghostscript processes rendering for the verifier right now: for a
 // signal handler (async-signal-safe), so an interrupted run leaves none behind.
 void stop_renderers() noexcept;
+// Removes the temporary folders those processes render into, for an
+// interrupted run (not from a signal handler: it takes a lock).
+void remove_render_folders() noexcept;
 
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result.

@@ -16,10 +16,14 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <thread>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -306,6 +310,7 @@ private:
 // handler may read them.
 constexpr int kMaxRenderers = 64;
 std::atomic<pid_t> renderers[kMaxRenderers];
+std::atomic<bool> stopping{false};
 
 void track(pid_t pid, bool running) {
     for (auto& slot : renderers) {
@@ -314,9 +319,24 @@ void track(pid_t pid, bool running) {
     }
 }
 
+// The temporary folders Ghostscripts render into, for remove_render_folders().
+std::mutex folders_mutex;
+std::set<std::filesystem::path> folders;
+
+void track_folder(const std::filesystem::path& dir, bool live) {
+    std::lock_guard lock(folders_mutex);
+    if (live) folders.insert(dir);
+    else folders.erase(dir);
+}
+
 // Starts Ghostscript with its output in `log`; returns the pid, or -1 with
-// `problem` set.
+// `problem` set. It starts with no signal blocked and the default action for
+// SIGINT and SIGTERM, whatever the calling thread has.
 pid_t start_ghostscript(const std::vector<std::string>& args, const std::filesystem::path& log, std::string& problem) {
+    if (stopping) {
+        problem = "interrupted";
+        return -1;
+    }
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -325,8 +345,19 @@ pid_t start_ghostscript(const std::vector<std::string>& args, const std::filesys
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGTERM);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &defaults);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     pid_t pid = -1;
-    const int rc = posix_spawnp(&pid, "gs", &actions, nullptr, argv.data(), environ);
+    const int rc = posix_spawnp(&pid, "gs", &actions, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) {
         problem = std::string("cannot run Ghostscript (gs): ") + std::strerror(rc);
@@ -394,9 +425,7 @@ public:
             throw ReadError(path.string() + ": has " + std::to_string(pdf_pages) + " pages, its manifest " +
                             std::to_string(manifest_.pages.size()));
 
-        std::string t = (std::filesystem::temp_directory_path() / "chromatag-verify-XXXXXX").string();
-        if (!::mkdtemp(t.data())) throw ReadError(path.string() + ": cannot make a temporary folder");
-        dir_.path = t;
+        dir_.make(path);
         // DeviceCMYK through the file's output intent, relative colorimetric
         // without black point compensation: the transform the palette was
         // predicted with. Page size fixed to the manifest's, in points. Long
@@ -442,9 +471,17 @@ private:
     // Removed with everything in it however the constructor ends.
     struct Folder {
         std::filesystem::path path;
+        void make(const std::filesystem::path& file) {
+            std::string t = (std::filesystem::temp_directory_path() / "chromatag-verify-XXXXXX").string();
+            if (!::mkdtemp(t.data())) throw ReadError(file.string() + ": cannot make a temporary folder");
+            path = t;
+            track_folder(path, true);
+        }
         ~Folder() {
+            if (path.empty()) return;
             std::error_code ec;
-            if (!path.empty()) std::filesystem::remove_all(path, ec);
+            std::filesystem::remove_all(path, ec);
+            track_folder(path, false);
         }
         std::filesystem::path operator/(const std::string& name) const { return path / name; }
     };
@@ -455,8 +492,26 @@ private:
 }  // namespace
 
 void stop_renderers() noexcept {
+    stopping = true;  // and none started after this
     for (auto& slot : renderers)
         if (const pid_t pid = slot.load(); pid > 0) ::kill(pid, SIGTERM);
+}
+
+void remove_render_folders() noexcept {
+    // The Ghostscripts told to stop may write a page more: give them up to
+    // two seconds to be gone (their waiting threads clear the slots).
+    for (int i = 0; i < 200; ++i) {
+        bool running = false;
+        for (auto& slot : renderers) running = running || slot.load() > 0;
+        if (!running) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::lock_guard lock(folders_mutex);
+    for (const std::filesystem::path& dir : folders) {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+    folders.clear();
 }
 
 std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
