@@ -141,8 +141,9 @@ struct FileResult {
     bool ok() const;
 };
 
-// Ends the Ghostscript processes rendering for the verifier right now: for a
-// signal handler (async-signal-safe), so an interrupted run leaves none behind.
+// Ends the Ghostscript processes rendering for the verifier right now, and
+// starts none after, so an interrupted run leaves none behind
+// (async-signal-safe).
 void stop_renderers() noexcept;
 // Removes the temporary folders those processes render into, for an
 // interrupted run (not from a signal handler: it takes a lock).

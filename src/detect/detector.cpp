@@ -145,7 +145,7 @@ struct Found {
         });
     }
     Found() = default;
-    Found(Found&& o) noexcept : lists(std::move(o.lists)), all(std::move(o.all)) { o.lists.clear(); }
+    Found(Found&&) noexcept = default;  // a moved-from vector is empty: the lists are freed once
     Found(const Found&) = delete;
     Found& operator=(const Found&) = delete;
     ~Found() {
@@ -159,12 +159,11 @@ struct Found {
 zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r) {
     image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
     zarray_t* z = apriltag_detector_detect(td, &im);
-    if (r != cv::Rect(0, 0, channel.cols, channel.rows))
-        for (int i = 0; i < zarray_size(z); ++i) {
-            apriltag_detection_t* det = nullptr;
-            zarray_get(z, i, &det);
-            shift(det, r.tl());
-        }
+    for (int i = 0; i < zarray_size(z); ++i) {
+        apriltag_detection_t* det = nullptr;
+        zarray_get(z, i, &det);
+        shift(det, r.tl());  // by nothing for the whole frame
+    }
     return z;
 }
 

@@ -66,9 +66,9 @@ std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions
         std::uint8_t* l = lo.ptr<std::uint8_t>(ty);
         std::uint8_t* h = hi.ptr<std::uint8_t>(ty);
         for (int tx = 0; tx < tw; ++tx) {
-            const auto b = col_lo.begin() + tx * tile, e = col_lo.begin() + std::min(channel.cols, (tx + 1) * tile);
-            l[tx] = *std::min_element(b, e);
-            h[tx] = *std::max_element(col_hi.begin() + tx * tile, col_hi.begin() + (e - col_lo.begin()));
+            const std::ptrdiff_t x0 = tx * tile, x1 = std::min(channel.cols, (tx + 1) * tile);
+            l[tx] = *std::min_element(col_lo.begin() + x0, col_lo.begin() + x1);
+            h[tx] = *std::max_element(col_hi.begin() + x0, col_hi.begin() + x1);
         }
     }
     // A tile is searched when its 3x3 neighbourhood of tiles has the contrast.
