@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -140,36 +142,50 @@ void time_frame(const std::vector<std::pair<Tally*, std::function<void()>>>& job
 // Time a frame, per system and frame size, as bars.
 struct Bar {
     std::string label;
-    double ms[3];  // ChromaTag, ChromaTag on a*, AprilTag
+    std::vector<double> ms;  // one per system, in the order of `names`
 };
 
-void plot(const std::vector<Bar>& bars, int threads, const char* file) {
-    const int W = 900, row = 110, T = 70, L = 120, R = 110, H = T + row * static_cast<int>(bars.size()) + 20;
+void plot(const std::vector<Bar>& bars, const std::vector<std::string>& names, int threads, const char* file) {
+    const int n = static_cast<int>(names.size());
+    const int W = 900, bar_h = 20, row = 20 + (bar_h + 6) * n, T = 60 + 22 * ((n + 2) / 3), L = 120, R = 110;
+    const int H = T + row * static_cast<int>(bars.size()) + 20;
     cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 160, 240), cv::Scalar(30, 30, 30)};
-    const char* names[] = {"ChromaTag", "ChromaTag on Lab a*", "AprilTag"};
+    const cv::Scalar palette[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 160, 240), cv::Scalar(30, 30, 30),
+                                  cv::Scalar(110, 110, 110), cv::Scalar(30, 140, 60), cv::Scalar(170, 170, 170)};
     double most = 0;
     for (const Bar& b : bars)
         for (double m : b.ms) most = std::max(most, m);
     const std::string title = "time a frame, ms (" + std::to_string(threads) + (threads == 1 ? " thread" : " threads") +
-                              "; opencv-doc photographs, 3 tags each)";
-    cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    for (int s = 0; s < 3; ++s)
-        cv::putText(img, names[s], {20 + 230 * s, 55}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[s], 2, cv::LINE_AA);
+                              " each; opencv-doc photographs, 3 tags each)";
+    cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    for (int s = 0; s < n; ++s)
+        cv::putText(img, names[static_cast<std::size_t>(s)], {20 + 290 * (s % 3), 55 + 22 * (s / 3)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                    palette[s % 6], 2, cv::LINE_AA);
     for (std::size_t i = 0; i < bars.size(); ++i) {
         const int y = T + row * static_cast<int>(i);
-        cv::putText(img, bars[i].label, {20, y + 50}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-        for (int s = 0; s < 3; ++s) {
-            const int top = y + 12 + 28 * s, len = static_cast<int>(bars[i].ms[s] / most * (W - L - R));
-            cv::rectangle(img, {L, top}, {L + std::max(1, len), top + 22}, colours[s], cv::FILLED);
+        cv::putText(img, bars[i].label, {20, y + row / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+        for (int s = 0; s < n; ++s) {
+            const double ms = bars[i].ms[static_cast<std::size_t>(s)];
+            const int top = y + 8 + (bar_h + 6) * s, len = static_cast<int>(ms / most * (W - L - R));
+            cv::rectangle(img, {L, top}, {L + std::max(1, len), top + bar_h}, palette[s % 6], cv::FILLED);
             char t[32];
-            std::snprintf(t, sizeof t, "%.2f", bars[i].ms[s]);
-            cv::putText(img, t, {L + len + 8, top + 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[s], 1, cv::LINE_AA);
+            std::snprintf(t, sizeof t, "%.2f", ms);
+            cv::putText(img, t, {L + len + 8, top + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, palette[s % 6], 1, cv::LINE_AA);
         }
     }
     cv::imwrite(file, img);
 }
+
+// One detector under test: what it is handed (the colour scene or the grey
+// twin), and what it did.
+struct System {
+    std::string name;
+    std::unique_ptr<Detector> detector;
+    bool april = false;
+    Tally tally;
+    double searched = 0, worst = 0;
+    std::string worst_photo;
+};
 
 }  // namespace
 
@@ -177,10 +193,12 @@ int main(int argc, char** argv) {
     std::string data = "/usr/share/doc/opencv-doc/examples/data";
     int repeats = 5, tags_per_frame = 3;
     int min_diff = kChromaMinWhiteBlackDiff;
+    std::optional<int> region_diff;
     std::string plot_file;
     int threads = 1;  // the same count for both systems
-    std::vector<Bar> bars;
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
+    std::vector<int> floors = {30, 60, 90, 120};  // AprilTag's tuned floors tried
+    bool lab = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -188,10 +206,20 @@ int main(int argc, char** argv) {
         else if (a == "--tags" && i + 1 < argc) tags_per_frame = std::max(1, std::atoi(argv[++i]));
         else if (a == "--chroma-decimate" && i + 1 < argc) chroma_decimate = static_cast<float>(std::atof(argv[++i]));
         else if (a == "--min-diff" && i + 1 < argc) min_diff = std::atoi(argv[++i]);
+        else if (a == "--region-diff" && i + 1 < argc) region_diff = std::atoi(argv[++i]);
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
         else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
-        else {
-            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--plot FILE.png] [--threads N]\n");
+        else if (a == "--no-lab") lab = false;
+        else if (a == "--april-floors" && i + 1 < argc) {
+            floors.clear();
+            for (std::string list = argv[++i]; !list.empty();) {
+                const std::size_t comma = list.find(',');
+                floors.push_back(std::clamp(std::atoi(list.substr(0, comma).c_str()), 0, 255));
+                list = comma == std::string::npos ? "" : list.substr(comma + 1);
+            }
+        } else {
+            std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
+                                 "                              [--april-floors F,F,...] [--no-lab] [--plot FILE.png] [--threads N]\n");
             return 2;
         }
     }
@@ -210,31 +238,54 @@ int main(int argc, char** argv) {
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     const Palette colour = choose_palette(Profile::srgb());
     const Palette bw = black_and_white_palette(Profile::srgb());
+
+    // The systems: ChromaTag as it ships (and on the paper's Lab a*);
+    // AprilTag with libapriltag's defaults, and tuned alike: the same
+    // search-region step, at each floor tried.
+    const auto make = [&](std::string name, DetectorOptions o, bool april) {
+        o.threads = threads;
+        System s;
+        s.name = std::move(name);
+        s.april = april;
+        s.detector = std::make_unique<Detector>(family, o);
+        return s;
+    };
+    std::vector<System> systems;
     DetectorOptions co;
     co.quad_decimate = chroma_decimate;
     co.min_white_black_diff = min_diff;
-    co.threads = threads;
-    Detector chroma(family, co);
-    co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
-    Detector chroma_lab(family, co);
+    co.region_min_diff = region_diff;
+    systems.push_back(make("ChromaTag", co, false));
+    if (lab) {
+        co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
+        systems.push_back(make("Chroma a*", co, false));
+    }
     DetectorOptions ao;
     ao.mode = DetectMode::april;
-    ao.threads = threads;
-    Detector april(family, ao);  // libapriltag's defaults, the same threads
+    ao.search_regions = false;
+    systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
+    const std::size_t first_tuned = systems.size();
+    for (int f : floors) {
+        ao.search_regions = true;
+        ao.min_white_black_diff = f;
+        systems.push_back(make("April " + std::to_string(f), ao, true));
+    }
 
     std::printf("chromatag-bench-detect: %zu photographs from %s, %d tags pasted in each, %d timed runs a frame\n"
-                "(the systems taking turns; a frame's time is the median of its runs)\n",
-                photos.size(), data.c_str(), tags_per_frame, repeats);
-    std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d; on its default opponent\n"
-                "channel and, as the seed paper has it, on Lab a*. AprilTag: libapriltag on the grey twin, its defaults\n"
-                "(grey conversion timed apart). %d thread(s) each.\n\n", chroma_decimate, min_diff, threads);
-    std::printf("%-10s %-10s %9s %7s %11s %7s\n", "frame", "system", "ms/frame", "recall", "false dets", "ratio");
+                "(the systems taking turns; a frame's time is the median of its runs), %d thread(s) each\n",
+                photos.size(), data.c_str(), tags_per_frame, repeats, threads);
+    std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d%s.\n"
+                "AprilTag: libapriltag on the grey twin (grey conversion timed apart): 'April def' with its defaults\n"
+                "(min_white_black_diff 5, the whole frame); 'April F' tuned alike: floor F and the same search regions.\n\n",
+                chroma_decimate, min_diff, lab ? "; 'Chroma a*' the same on Lab a*, as the seed paper has it" : "");
+    std::vector<Bar> bars;
+    std::vector<std::string> plotted;
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
-        Tally tc, tl, ta, tg, ts, tsl;
-        double searched = 0;  // ChromaTag's share of each frame handed to libapriltag, summed
-        double worst = 0;     // the frame where ChromaTag's time is the largest share of AprilTag's
-        std::string worst_photo;
+        for (System& s : systems) s.tally = {}, s.searched = 0, s.worst = 0, s.worst_photo.clear();
+        Tally ts, tsl, tg;
+        std::vector<double> frame_ms(systems.size());
+        std::vector<std::vector<double>> per_frame(systems.size());
         for (const fs::path& path : photos) {
             const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
@@ -261,49 +312,74 @@ int main(int argc, char** argv) {
             cv::Mat grey;
             cv::cvtColor(twin, grey, cv::COLOR_BGR2GRAY);
             // The results, from a first run that also warms each detector.
-            DetectStats st;
-            score(tc, chroma.detect(scene, &st), tags, false);
-            searched += st.searched;
-            score(tl, chroma_lab.detect(scene), tags, false);
-            score(ta, april.detect(grey), tags, true);
+            for (System& s : systems) {
+                DetectStats st;
+                score(s.tally, s.detector->detect(s.april ? grey : scene, &st), tags, s.april);
+                s.searched += st.searched;
+            }
             cv::Mat scratch;
-            const double c0 = tc.seconds, a0 = ta.seconds;
-            time_frame({{&tc, [&] { (void)chroma.detect(scene); }},
-                        {&tl, [&] { (void)chroma_lab.detect(scene); }},
-                        {&ta, [&] { (void)april.detect(grey); }},
-                        {&ts, [&] { (void)opponent_channel(scene); }},
-                        {&tsl, [&] { (void)a_channel(scene); }},
-                        {&tg, [&] { cv::cvtColor(twin, scratch, cv::COLOR_BGR2GRAY); }}},
-                       repeats);
-            const double r = (tc.seconds - c0) / (ta.seconds - a0);
-            if (r > worst) worst = r, worst_photo = path.filename().string();
+            std::vector<std::pair<Tally*, std::function<void()>>> jobs;
+            std::vector<double> before;
+            for (System& s : systems) {
+                jobs.push_back({&s.tally, [&s, &scene, &grey] { (void)s.detector->detect(s.april ? grey : scene); }});
+                before.push_back(s.tally.seconds);
+            }
+            jobs.push_back({&ts, [&] { (void)opponent_channel(scene); }});
+            if (lab) jobs.push_back({&tsl, [&] { (void)a_channel(scene); }});
+            jobs.push_back({&tg, [&] { cv::cvtColor(twin, scratch, cv::COLOR_BGR2GRAY); }});
+            time_frame(jobs, repeats);
+            for (std::size_t i = 0; i < systems.size(); ++i) per_frame[i].push_back(systems[i].tally.seconds - before[i]);
         }
-        const auto line = [&](const char* name, const Tally& t, double ratio) {
-            std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d", size.width, size.height, name, 1000 * t.seconds / t.frames,
-                        100.0 * t.found / t.expected, t.false_detections);
-            if (ratio > 0) std::printf(" %7.2f", ratio);
-            std::printf("\n");
-        };
-        line("ChromaTag", tc, tc.seconds / ta.seconds);
-        line("Chroma a*", tl, tl.seconds / ta.seconds);
-        line("AprilTag", ta, 0);
-        bars.push_back({std::to_string(size.width) + "x" + std::to_string(size.height),
-                        {1000 * tc.seconds / tc.frames, 1000 * tl.seconds / tl.frames, 1000 * ta.seconds / ta.frames}});
-        std::printf("%4dx%-5d %-10s %8.0f%%   of each frame ChromaTag handed libapriltag, on average (DetectStats::searched)\n",
-                    size.width, size.height, "searched", 100 * searched / std::max(1, tc.frames));
-        std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio (%s)\n", size.width, size.height, "worst", worst,
-                    worst_photo.c_str());
-        std::printf("%4dx%-5d %-10s %9.2f   the opponent channel, the part of ChromaTag's time before libapriltag\n", size.width,
-                    size.height, "opponent", 1000 * ts.seconds / std::max(1, ts.frames));
-        std::printf("%4dx%-5d %-10s %9.2f   Lab a*, the same part on the paper's channel\n", size.width, size.height, "a* only",
-                    1000 * tsl.seconds / std::max(1, tsl.frames));
-        std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n", size.width, size.height, "grey",
-                    1000 * tg.seconds / tg.frames);
+        // The tuned baseline: the fastest floor that keeps recall at 100% with no false detection.
+        std::size_t tuned = first_tuned - 1;  // the default, if no floor keeps it
+        for (std::size_t i = first_tuned; i < systems.size(); ++i) {
+            const Tally& t = systems[i].tally;
+            if (t.found == t.expected && t.false_detections == 0 && t.seconds < systems[tuned].tally.seconds) tuned = i;
+        }
+        const double untuned = systems[first_tuned - 1].tally.seconds, best = systems[tuned].tally.seconds;
+        for (std::size_t i = 0; i < systems.size(); ++i) {
+            System& s = systems[i];
+            for (std::size_t f = 0; f < per_frame[i].size(); ++f) {
+                const double r = per_frame[i][f] / per_frame[tuned][f];
+                if (!s.april && r > s.worst) s.worst = r, s.worst_photo = photos[f].filename().string();
+            }
+        }
+        std::printf("%-10s %-10s %9s %7s %11s %9s %9s %9s\n", "frame", "system", "ms/frame", "recall", "false dets", "searched",
+                    "/tuned", "/default");
+        for (std::size_t i = 0; i < systems.size(); ++i) {
+            const System& s = systems[i];
+            const Tally& t = s.tally;
+            std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d %8.0f%% %9.2f %9.2f%s\n", size.width, size.height, s.name.c_str(),
+                        1000 * t.seconds / t.frames, 100.0 * t.found / t.expected, t.false_detections,
+                        100 * s.searched / std::max(1, t.frames), t.seconds / best, t.seconds / untuned,
+                        i == tuned ? "   <- tuned AprilTag: the fastest floor with 100% recall" : "");
+        }
+        for (const System& s : systems)
+            if (!s.april)
+                std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio to the tuned AprilTag (%s)\n", size.width, size.height,
+                            s.name.c_str(), s.worst, s.worst_photo.c_str());
+        std::printf("%4dx%-5d %-10s %9.2f   the opponent channel alone\n", size.width, size.height, "opponent",
+                    1000 * ts.seconds / std::max(1, ts.frames));
+        if (lab)
+            std::printf("%4dx%-5d %-10s %9.2f   Lab a* alone, the paper's channel\n", size.width, size.height, "a* only",
+                        1000 * tsl.seconds / std::max(1, tsl.frames));
+        std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n\n", size.width, size.height, "grey",
+                    1000 * tg.seconds / std::max(1, tg.frames));
+        Bar bar{std::to_string(size.width) + "x" + std::to_string(size.height), {}};
+        plotted.clear();
+        for (std::size_t i = 0; i < first_tuned; ++i) {
+            bar.ms.push_back(1000 * systems[i].tally.seconds / systems[i].tally.frames);
+            plotted.push_back(systems[i].april ? std::string("AprilTag, defaults") : systems[i].name);
+        }
+        bar.ms.push_back(1000 * best / systems[tuned].tally.frames);
+        plotted.push_back("AprilTag, tuned (fastest floor)");
+        bars.push_back(bar);
     }
     if (!plot_file.empty()) {
-        plot(bars, threads, plot_file.c_str());
-        std::printf("\nplot: %s", plot_file.c_str());
+        plot(bars, plotted, threads, plot_file.c_str());
+        std::printf("plot: %s\n", plot_file.c_str());
     }
-    std::printf("\nratio: ChromaTag time / AprilTag time per frame (target at most 0.33, with 100%% recall and no false detection)\n");
+    std::printf("/tuned: time over the tuned AprilTag's (target for ChromaTag: at most 0.33, with 100%% recall and no false\n"
+                "detection); /default: over libapriltag's defaults\n");
     return 0;
 }

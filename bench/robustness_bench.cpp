@@ -50,19 +50,36 @@ struct System {
     std::vector<Print> prints;
 };
 
-bool decoded(System& s, const SimFrame& f, TagSpec spec) {
+// What a detector made of one capture: code A found (the quad and the id a
+// user's pipeline needs first), and the whole pair read.
+struct Outcome {
+    bool found = false, pair = false;
+};
+
+Outcome decoded(System& s, const SimFrame& f, TagSpec spec) {
     cv::Mat frame = f.bgr;
     if (s.april) cv::cvtColor(f.bgr, frame, cv::COLOR_BGR2GRAY);
-    for (const Detection& d : s.detector->detect(frame))
-        if (d.a.id == static_cast<int>(spec.a) && (s.april || (d.b && d.b->id == static_cast<int>(spec.b)))) return true;
-    return false;
+    Outcome o;
+    for (const Detection& d : s.detector->detect(frame)) {
+        if (d.a.id != static_cast<int>(spec.a)) continue;
+        o.found = true;
+        o.pair = o.pair || s.april || (d.b && d.b->id == static_cast<int>(spec.b));
+    }
+    return o;
 }
 
-double rate(System& s, const std::vector<TagSpec>& specs, const Capture& c, std::uint64_t seed) {
-    int ok = 0;
-    for (std::size_t i = 0; i < specs.size(); ++i)
-        ok += decoded(s, simulate_capture(s.prints[i].img, s.prints[i].corners, c, seed + i), specs[i]);
-    return static_cast<double>(ok) / static_cast<double>(specs.size());
+struct Rate {
+    double found = 0, pair = 0;
+};
+
+Rate rate(System& s, const std::vector<TagSpec>& specs, const Capture& c, std::uint64_t seed) {
+    int found = 0, pair = 0;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        const Outcome o = decoded(s, simulate_capture(s.prints[i].img, s.prints[i].corners, c, seed + i), specs[i]);
+        found += o.found, pair += o.pair;
+    }
+    const double n = static_cast<double>(specs.size());
+    return {found / n, pair / n};
 }
 
 void plot(const std::vector<double>& edges, const std::vector<std::vector<double>>& rates, const char* file) {
@@ -135,9 +152,11 @@ int main(int argc, char** argv) {
         else if (a == "--channel" && i + 1 < argc && (std::string(argv[i + 1]) == "lab_a" || std::string(argv[i + 1]) == "opponent"))
             co.channel = std::string(argv[++i]) == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
         else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
+        else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
+        else if (a == "--pairs-only") co.pairs_only = true;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--profile P]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--profile P]\n");
             return 2;
         }
     }
@@ -159,15 +178,16 @@ int main(int argc, char** argv) {
 
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
                 "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n, profile.c_str());
-    std::printf("| preset | capture | ChromaTag | AprilTag |\n| --- | --- | --- | --- |\n");
+    std::printf("| preset | capture | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- |\n");
     std::vector<std::string> hard_names;
     std::vector<std::array<double, 2>> hard_rates;
     for (const SimPreset& p : simulation_presets()) {
         if (p.name == "default" || p.name == "distance") continue;
         for (std::size_t c = 0; c < p.captures.size(); ++c) {
-            const double rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
-            std::printf("| %s | %s | %.0f%% | %.0f%% |\n", p.name.c_str(), p.captures[c].name.c_str(), 100 * rc, 100 * ra);
-            if (p.name == "hard") hard_names.push_back(p.captures[c].name), hard_rates.push_back({rc, ra});
+            const Rate rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
+            std::printf("| %s | %s | %.0f%% | %.0f%% | %.0f%% |%s\n", p.name.c_str(), p.captures[c].name.c_str(), 100 * rc.found,
+                        100 * rc.pair, 100 * ra.found, rc.found < ra.found ? " worse" : "");
+            if (p.name == "hard") hard_names.push_back(p.captures[c].name), hard_rates.push_back({rc.found, ra.found});
         }
     }
 
@@ -176,13 +196,14 @@ int main(int argc, char** argv) {
     for (double e = 60; e >= 8; e -= e > 24 ? 6 : 2) edges.push_back(e);
     std::sort(edges.begin(), edges.end());
     std::vector<std::vector<double>> rates(2);
-    std::printf("\n| tag edge (px) | ChromaTag | AprilTag |\n| --- | --- | --- |\n");
+    std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- |\n");
     for (double e : edges) {
         Capture c;
         c.name = "edge";
         c.edge_px = e;
-        for (int s = 0; s < 2; ++s) rates[static_cast<std::size_t>(s)].push_back(rate(systems[s], specs, c, 77));
-        std::printf("| %.0f | %.0f%% | %.0f%% |\n", e, 100 * rates[0].back(), 100 * rates[1].back());
+        const Rate rc = rate(systems[0], specs, c, 77), ra = rate(systems[1], specs, c, 77);
+        rates[0].push_back(rc.found), rates[1].push_back(ra.found);
+        std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * rc.found, 100 * rc.pair, 100 * ra.found);
     }
     for (int s = 0; s < 2; ++s) {
         double smallest = 0;
@@ -194,6 +215,20 @@ int main(int argc, char** argv) {
         std::printf("\n%s: smallest edge decoded in at least 90%% of tags: %.0f px", systems[s].name, smallest);
     }
     std::printf("\n");
+
+    // Small tags through JPEG 4:2:0, with and without a pixel of blur: where
+    // webcams (MJPEG) and phones live, and where the codec halves chroma.
+    std::printf("\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n");
+    for (double blur : {0.0, 1.0})
+        for (int q : {60, 75, 90})
+            for (double e : {12.0, 16.0, 20.0, 24.0, 28.0, 32.0, 40.0, 48.0}) {
+                Capture c;
+                c.name = "jpeg sweep";
+                c.edge_px = e, c.jpeg_quality = q, c.blur_sigma_px = blur;
+                const Rate rc = rate(systems[0], specs, c, 500), ra = rate(systems[1], specs, c, 500);
+                std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair, 100 * ra.found,
+                            rc.found < ra.found ? " worse" : "");
+            }
     plot(edges, rates, plot_file.c_str());
     plot_hard(hard_names, hard_rates, hard_file.c_str());
     std::printf("plots: %s, %s\n", plot_file.c_str(), hard_file.c_str());

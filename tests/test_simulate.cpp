@@ -298,7 +298,7 @@ TEST(Simulate, PresetsByName) {
     for (const char* name : {"clean", "illuminants", "exposure", "tilt", "distance", "blur", "noise", "bayer", "jpeg", "phone", "default"})
         EXPECT_TRUE(presets.count(name)) << name;
     EXPECT_EQ(simulation_preset("illuminants").captures.size(), 6u);
-    EXPECT_EQ(simulation_preset("exposure").captures.size(), 6u);
+    EXPECT_EQ(simulation_preset("exposure").captures.size(), 8u);
     EXPECT_EQ(simulation_preset("distance").captures.size(), 10u);
     const auto& ci = simulation_preset("default").captures;
     EXPECT_GE(ci.size(), 2u);

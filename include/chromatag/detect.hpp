@@ -55,6 +55,10 @@ struct DetectorOptions {
     // mode; in chroma mode kChromaMinWhiteBlackDiff, since the palette's
     // contrast on the channel is known (docs/method.md).
     std::optional<int> min_white_black_diff;
+    // The contrast a region must have to be searched at all (search_regions):
+    // unset, min_white_black_diff. Above it, libapriltag sees less of a
+    // natural scene while still thresholding a tag's own tiles at its floor.
+    std::optional<int> region_min_diff;
     int threads = 1;
     float quad_decimate = 2.0f;
     float quad_sigma = 0.0f;
@@ -69,6 +73,16 @@ struct DetectorOptions {
     bool search_regions = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel
+    // Chroma mode: a tag whose code A decodes but whose code B cannot be read
+    // (JPEG's 4:2:0 chroma leaves too few samples a cell below about 32 px
+    // for tag36h11) is still reported, without `b`, provided its b* rings
+    // show a ChromaTag's (the quiet zone above the border). True: complete
+    // pairs only.
+    bool pairs_only = false;
+    // libapriltag searches each region at this many times its size (1 or 2):
+    // 2, with quad_decimate 1, finds tags down to about a pixel a cell,
+    // at four times the search's cost (the "far" setting: docs/method.md).
+    int upsample = 1;
     // Both set: every detection gets its pose (estimate_tag_pose). The size
     // is the edge where the black and white borders meet, in metres.
     std::optional<CameraIntrinsics> camera;
@@ -85,7 +99,7 @@ struct CodeRead {
 struct Detection {
     std::string family;
     CodeRead a;                 // in april mode: the grey code
-    std::optional<CodeRead> b;  // absent in april mode
+    std::optional<CodeRead> b;  // absent in april mode, and where code B could not be read (pairs_only off)
     std::array<cv::Point2d, 4> corners;  // libapriltag's order, for code A
     cv::Point2d centre;
     std::optional<Pose> pose;            // when the options give a camera and a size
@@ -94,7 +108,8 @@ struct Detection {
 // What the detector saw besides its detections, for diagnostics.
 struct DetectStats {
     int quads_a = 0;          // codes libapriltag decoded on the a* (or opponent) channel
-    int rejected_b = 0;       // of those, how many had no valid b* code
+    int rejected_b = 0;       // of those, how many had no valid b* code and were dropped
+    int a_only = 0;           // or were reported with code A alone
     int rejected_rotation = 0;  // or a b* code not 180 degrees from a*
     double searched = 0;        // share of the frame handed to libapriltag
 };

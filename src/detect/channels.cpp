@@ -108,16 +108,27 @@ cv::Mat per_row(const cv::Mat& bgr, int threads, Row row) {
     return out;
 }
 
+void a_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
+    const Tables& t = tables();
+    for (int x = 0; x < n; ++x) dst[x] = chroma_pixel(t, src + 3 * x, kX, kY, 500);
+}
+
 }  // namespace
+
+ChannelRow opponent_row_fn() { return opponent_row; }
+ChannelRow a_row_fn() { return a_row; }
+
+cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads) { return per_row(bgr, threads, row); }
+
+void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out) {
+    CV_Assert(bgr.type() == CV_8UC3 && out.type() == CV_8UC1 && out.size() == bgr.size());
+    const cv::Rect r = rect & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    for (int y = r.y; y < r.y + r.height; ++y) row(bgr.ptr<std::uint8_t>(y) + 3 * r.x, out.ptr<std::uint8_t>(y) + r.x, r.width);
+}
 
 cv::Mat opponent_channel(const cv::Mat& bgr, int threads) { return per_row(bgr, threads, opponent_row); }
 
-cv::Mat a_channel(const cv::Mat& bgr, int threads) {
-    const Tables& t = tables();
-    return per_row(bgr, threads, [&](const std::uint8_t* src, std::uint8_t* dst, int n) {
-        for (int x = 0; x < n; ++x) dst[x] = chroma_pixel(t, src + 3 * x, kX, kY, 500);
-    });
-}
+cv::Mat a_channel(const cv::Mat& bgr, int threads) { return per_row(bgr, threads, a_row); }
 
 int b_at(const cv::Mat& bgr, int x, int y) { return chroma_pixel(tables(), bgr.ptr<std::uint8_t>(y) + 3 * x, kY, kZ, 200); }
 

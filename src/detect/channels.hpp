@@ -1,6 +1,8 @@
 #pragma once
 // The colour channels the detector looks at, in OpenCV's 8-bit Lab encoding
 // (a* + 128, b* + 128).
+#include <cstdint>
+
 #include <opencv2/core.hpp>
 
 namespace chromatag::detect {
@@ -12,6 +14,14 @@ namespace chromatag::detect {
 cv::Mat opponent_channel(const cv::Mat& bgr, int threads = 1);
 // On `threads` threads (the detector's own count, so comparisons are fair).
 cv::Mat a_channel(const cv::Mat& bgr, int threads = 1);
+// One row of a channel: n BGR pixels in, n levels out.
+using ChannelRow = void (*)(const std::uint8_t* bgr, std::uint8_t* out, int n);
+ChannelRow opponent_row_fn();
+ChannelRow a_row_fn();
+cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads = 1);
+// The channel inside `rect` only, into `out` (the frame's size): the
+// full-resolution pixels libapriltag, the corner refit and decoding read.
+void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out);
 // b* of one pixel: the detector reads b* only where it decodes, a few
 // thousand pixels a tag.
 int b_at(const cv::Mat& bgr, int x, int y);

@@ -115,7 +115,8 @@ cv::Point2d cell_centre(const Family& family, int x, int y) {
 }
 
 std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
-                                            int max_hamming, int quarter_turns, const CellGrid* other) {
+                                            int max_hamming, int quarter_turns, const CellGrid* other, double* contrast) {
+    if (contrast) *contrast = std::numeric_limits<double>::quiet_NaN();
     const int w = family.total_width();
     const int off = family.border_offset();
     // Mean of a 3x3 patch in the middle half of each cell: robust to blur
@@ -154,6 +155,7 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
     if (light.empty() || dark.empty()) return std::nullopt;
     const Plane lp = fit(light_at, light), dp = fit(dark_at, dark);
     constexpr double kMinContrast = 8;  // Lab units; below this the channel carries no code
+    if (contrast) *contrast = lp.at({0, 0}) - dp.at({0, 0});
     if (lp.at({0, 0}) - dp.at({0, 0}) < kMinContrast) return std::nullopt;
 
     // Each cell's value against its threshold. With the other code's cells

@@ -36,8 +36,11 @@ struct PixelChannel {
 // The family's fixed cells are looked for where `quarter_turns` puts them.
 // `other`, when given: the other code's cells, in H's frame (for code B,
 // code A as decoded); each of its two groups of cells is then thresholded
-// on its own.
+// on its own. `contrast`, when given, receives the light fixed cells'
+// level less the dark ones' at the tag centre (NaN off the frame), whether
+// or not a code is read.
 std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
-                                            int max_hamming, int quarter_turns, const CellGrid* other = nullptr);
+                                            int max_hamming, int quarter_turns, const CellGrid* other = nullptr,
+                                            double* contrast = nullptr);
 
 }  // namespace chromatag::detect

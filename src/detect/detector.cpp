@@ -59,6 +59,9 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
         throw std::invalid_argument("max hamming must be 0..3 (libapriltag corrects at most 3 bits)");
     if (options_.min_white_black_diff && (*options_.min_white_black_diff < 0 || *options_.min_white_black_diff > 255))
         throw std::invalid_argument("min white-black difference must be 0..255 levels");
+    if (options_.region_min_diff && (*options_.region_min_diff < 0 || *options_.region_min_diff > 255))
+        throw std::invalid_argument("region contrast floor must be 0..255 levels");
+    if (options_.upsample != 1 && options_.upsample != 2) throw std::invalid_argument("upsample must be 1 or 2");
     if (options_.camera) {
         const CameraIntrinsics& k = *options_.camera;
         if (!(k.fx > 0) || !(k.fy > 0) || !(k.cx > 0) || !(k.cy > 0))
@@ -66,8 +69,7 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
         if (!(options_.tag_size_m > 0)) throw std::invalid_argument("a pose needs the tag size (positive)");
     }
     impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, options_.threads));
-    const bool regions = options_.mode == DetectMode::chroma && options_.search_regions;
-    if (regions && options_.threads > 1)
+    if (options_.search_regions && options_.threads > 1)
         for (int i = 0; i < options_.threads; ++i) impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, 1));
 }
 
@@ -76,6 +78,10 @@ Detector::~Detector() = default;
 namespace {
 
 constexpr int kMinFrame = 16;  // pixels a side; libapriltag crashes on frames of a few
+// b* levels (Lab units) by which a tag reported on code A alone must show
+// its quiet zone above its border: a ChromaTag's rings, not a pattern of
+// the scene that happens to decode on the a* channel.
+constexpr double kMinRingContrast = 4;
 
 // libapriltag allocates each matrix in one block (a flexible array), and
 // does not export matd_destroy.
@@ -156,12 +162,23 @@ struct Found {
 // libapriltag on one region, a view into the channel, its results moved
 // back into frame coordinates. (`channel` by value: a header, whose pixels
 // libapriltag reads through a non-const pointer.)
-zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r) {
-    image_u8_t im{r.width, r.height, static_cast<std::int32_t>(channel.step[0]), channel.ptr<std::uint8_t>(r.y) + r.x};
+// Scales a detection made on an image `k` times the frame's size back to it
+// (pixel i spanning [i, i+1) in both).
+void scale_down(apriltag_detection_t* det, double k) {
+    for (auto& p : det->p) p[0] /= k, p[1] /= k;
+    det->c[0] /= k, det->c[1] /= k;
+    for (int c = 0; c < 3; ++c) MATD_EL(det->H, 0, c) /= k, MATD_EL(det->H, 1, c) /= k;
+}
+
+zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample) {
+    cv::Mat view = channel(r);
+    if (upsample > 1) cv::resize(channel(r), view, {}, upsample, upsample, cv::INTER_LINEAR);
+    image_u8_t im{view.cols, view.rows, static_cast<std::int32_t>(view.step[0]), view.data};
     zarray_t* z = apriltag_detector_detect(td, &im);
     for (int i = 0; i < zarray_size(z); ++i) {
         apriltag_detection_t* det = nullptr;
         zarray_get(z, i, &det);
+        if (upsample > 1) scale_down(det, upsample);
         shift(det, r.tl());  // by nothing for the whole frame
     }
     return z;
@@ -171,14 +188,14 @@ zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r
 // among the others, largest first to the least loaded, and searched side by
 // side.
 Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const cv::Mat& channel, std::vector<cv::Rect> regions,
-             DetectStats& stats) {
+             int upsample, DetectStats& stats) {
     const cv::Rect whole(0, 0, channel.cols, channel.rows);
     std::erase_if(regions, [](const cv::Rect& r) { return r.width < kMinFrame || r.height < kMinFrame; });
     for (const cv::Rect& r : regions) stats.searched += static_cast<double>(r.area()) / whole.area();
     Found found;
     const bool side_by_side = engines.size() > 1 && !(regions.size() == 1 && regions[0] == whole);
     if (!side_by_side) {
-        for (const cv::Rect& r : regions) found.lists.push_back(search_one(engines[0]->td, channel, r));
+        for (const cv::Rect& r : regions) found.lists.push_back(search_one(engines[0]->td, channel, r, upsample));
     } else {
         const std::size_t n = std::min(engines.size() - 1, regions.size());
         std::sort(regions.begin(), regions.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
@@ -193,7 +210,8 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
         cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
             for (int k = range.start; k < range.end; ++k)
                 for (const cv::Rect& r : share[static_cast<std::size_t>(k)])
-                    lists[static_cast<std::size_t>(k)].push_back(search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r));
+                    lists[static_cast<std::size_t>(k)].push_back(
+                        search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r, upsample));
         }, static_cast<double>(n));
         for (const auto& l : lists) found.lists.insert(found.lists.end(), l.begin(), l.end());
     }
@@ -221,18 +239,33 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         return {};
     }
 
+    const int min_diff = options_.region_min_diff.value_or(impl_->engines[0]->td->qtp.min_white_black_diff);
+    const bool regions_on = options_.search_regions && options_.quad_decimate == std::floor(options_.quad_decimate);
+    const int step = static_cast<int>(options_.quad_decimate);
+    const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
+    std::vector<cv::Rect> regions{whole};
     cv::Mat channel;
-    if (!chroma) channel = detect::grey(bgr);
-    else if (options_.channel == ChromaChannel::lab_a) channel = detect::a_channel(bgr, options_.threads);
-    else channel = detect::opponent_channel(bgr, options_.threads);
-    if (!channel.isContinuous()) channel = channel.clone();
-    std::vector<cv::Rect> regions{cv::Rect(0, 0, channel.cols, channel.rows)};
-    if (chroma && options_.search_regions && options_.quad_decimate == std::floor(options_.quad_decimate))
-        regions = detect::search_regions(channel, {impl_->engines[0]->td->qtp.min_white_black_diff,
-                                                   static_cast<int>(options_.quad_decimate)});
-
+    if (!chroma) {
+        channel = detect::grey(bgr);
+        if (!channel.isContinuous()) channel = channel.clone();
+        if (regions_on) regions = detect::search_regions(channel, {min_diff, step});
+    } else {
+        const detect::ChannelRow row = options_.channel == ChromaChannel::lab_a ? detect::a_row_fn() : detect::opponent_row_fn();
+        // The regions from a first pass over every other row libapriltag's
+        // decimation keeps (a tag has contrast throughout); the channel then
+        // in full only inside them.
+        channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
+        if (regions_on) {
+            const int row_step = 2 * step;
+            for (int y = 0; y < bgr.rows; y += row_step) row(bgr.ptr<std::uint8_t>(y), channel.ptr<std::uint8_t>(y), bgr.cols);
+            regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
+        }
+        if (regions.size() == 1 && regions[0] == whole) channel = detect::whole_channel(bgr, row, options_.threads);
+        else
+            for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel);
+    }
     DetectStats local;
-    const Found found = search(impl_->engines, channel, std::move(regions), local);
+    const Found found = search(impl_->engines, channel, std::move(regions), options_.upsample, local);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
@@ -246,17 +279,20 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         if (chroma) {
             // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
             const CellGrid a_cells = family_.a().render(static_cast<std::uint32_t>(det->id));
+            double b_contrast = 0;
             const std::optional<detect::ChannelDecode> b = detect::decode_channel(
-                family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells);
-            if (!b) {
-                ++local.rejected_b;
-                continue;
-            }
-            if (b->rotation != family_.b_quarter_turns()) {
+                family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells, &b_contrast);
+            if (b && b->rotation != family_.b_quarter_turns()) {
                 ++local.rejected_rotation;
                 continue;
             }
-            d.b = b->read;
+            if (b) d.b = b->read;
+            else if (options_.pairs_only || !(b_contrast >= kMinRingContrast)) {
+                ++local.rejected_b;
+                continue;
+            } else {
+                ++local.a_only;
+            }
             if (options_.refine_corners) refine(det, channel, d);
         }
         if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);

@@ -48,13 +48,11 @@ void merge(std::vector<cv::Rect>& rects) {
 
 }  // namespace
 
-std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options) {
-    CV_Assert(channel.type() == CV_8UC1 && options.decimate >= 1);
-    const cv::Rect whole(0, 0, channel.cols, channel.rows);
-    const int d = options.decimate, tile = kTile * d;  // a tile, in frame pixels
-    // libapriltag thresholds the decimated image, every d-th row and column.
-    // Its rows here, but every column: a tile's span can only come out
-    // larger, so the regions hold at least what libapriltag would search.
+cv::Mat tile_spans(const cv::Mat& channel, int decimate, int row_step) {
+    CV_Assert(channel.type() == CV_8UC1 && decimate >= 1 && row_step >= 1);
+    const int d = row_step, tile = kTile * decimate;  // a tile, in frame pixels
+    // libapriltag thresholds the decimated image, every decimate-th row and
+    // column. Every row_step-th row here, but every column.
     const int tw = (channel.cols + tile - 1) / tile, th = (channel.rows + tile - 1) / tile;
     cv::Mat lo(th, tw, CV_8UC1), hi(th, tw, CV_8UC1);
     std::vector<std::uint8_t> col_lo(static_cast<std::size_t>(channel.cols)), col_hi(col_lo.size());
@@ -71,15 +69,20 @@ std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions
             h[tx] = *std::max_element(col_hi.begin() + x0, col_hi.begin() + x1);
         }
     }
-    // A tile is searched when its 3x3 neighbourhood of tiles has the contrast.
+    // A tile's threshold looks at its 3x3 neighbourhood of tiles.
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
     cv::erode(lo, lo, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
     cv::dilate(hi, hi, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
     cv::Mat span;
     cv::subtract(hi, lo, span);
-    const cv::Mat known = span >= options.min_contrast;
+    return span;
+}
+
+std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int decimate, double whole_frame_at) {
+    const cv::Rect whole(0, 0, frame.width, frame.height);
+    const int tile = kTile * decimate;
     cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(known, labels, stats, centroids, 8, CV_32S);
+    const int n = cv::connectedComponentsWithStats(searched, labels, stats, centroids, 8, CV_32S);
     std::vector<cv::Rect> rects;
     for (int i = 1; i < n; ++i) {
         const cv::Rect t(stats.at<int>(i, cv::CC_STAT_LEFT) - kMargin, stats.at<int>(i, cv::CC_STAT_TOP) - kMargin,
@@ -89,8 +92,13 @@ std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions
     merge(rects);
     double area = 0;
     for (const cv::Rect& r : rects) area += r.area();
-    if (area >= options.whole_frame_at * whole.area()) return {whole};
+    if (area >= whole_frame_at * whole.area()) return {whole};
     return rects;
+}
+
+std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options) {
+    const cv::Mat known = tile_spans(channel, options.decimate, options.decimate) >= options.min_contrast;
+    return regions_of(known, channel.size(), options.decimate, options.whole_frame_at);
 }
 
 }  // namespace chromatag::detect

@@ -22,4 +22,14 @@ struct RegionOptions {
 // hold the same tag.
 std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options);
 
+// Its two steps. The span of levels in each threshold tile's 3x3
+// neighbourhood of tiles (one pixel a tile), from every `row_step`-th row
+// and every column: with row_step = decimate, a span at least libapriltag's,
+// so the regions hold all it would search; coarser, a faster estimate that
+// only the channel's rows at that step need hold:
+cv::Mat tile_spans(const cv::Mat& channel, int decimate, int row_step);
+// and rectangles around the connected groups of tiles set in `searched`
+// (one pixel a tile), in pixels of a frame of `frame`'s size.
+std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int decimate, double whole_frame_at);
+
 }  // namespace chromatag::detect

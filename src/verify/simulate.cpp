@@ -442,8 +442,8 @@ std::vector<SimPreset> make_presets() {
         }
     out.push_back(il);
 
-    SimPreset ex{"exposure", "D65, frontal, 120 px, exposure -1.5 to +1.5 EV in linear light, clipped", {}};
-    for (double ev : {-1.5, -1.0, -0.5, 0.5, 1.0, 1.5}) {
+    SimPreset ex{"exposure", "D65, frontal, 120 px, exposure -2 to +2 EV in linear light, clipped", {}};
+    for (double ev : {-2.0, -1.5, -1.0, -0.5, 0.5, 1.0, 1.5, 2.0}) {
         Capture c = base;
         c.exposure_ev = ev;
         ex.captures.push_back(named(ev_name(ev), c));
