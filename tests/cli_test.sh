@@ -256,6 +256,17 @@ check "detect --channel b_star names the option" stderr_has "--channel"
 run "$DET" --min-diff 300 "$SHEET"
 check "detect --min-diff 300 exits 2" rc_is 2
 
+run "$DET" --far --pairs-only --region-diff 40 "$SHEET"
+check "detect --far --pairs-only --region-diff 40 exits 0" rc_is 0
+check "detect --far finds 12:12 and 40:40" \
+    sh -c 'grep -Eq "(^|[[:space:]])12:12([[:space:]]|$)" "$1" && grep -Eq "(^|[[:space:]])40:40([[:space:]]|$)" "$1"' _ "$TMP/stdout"
+run "$DET" --far --decimate 2 "$SHEET"
+check "detect --far --decimate 2 exits 2" rc_is 2
+check "detect --far --decimate 2 says why" stderr_has "--far"
+run "$DET" --region-diff 256 "$SHEET"
+check "detect --region-diff 256 exits 2" rc_is 2
+check "detect --region-diff 256 names the option" stderr_has "--region-diff"
+
 # --- chromatag-detect on bad inputs -----------------------------------------------
 MISSING="$TMP/no-such-image.png"
 run "$DET" "$MISSING"

@@ -93,6 +93,55 @@ TEST(Detect, NoBCodeNoDetection) {
     EXPECT_EQ(stats.rejected_b, 1);
 }
 
+// Code B's data cells scrambled past correction, its fixed cells (the
+// rings) intact: code A is still reported, without b, as when JPEG leaves
+// too few chroma samples a cell; with pairs_only it is dropped.
+TEST(Detect, CodeAAloneWhenCodeBCannotBeRead) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    CellGrid g = compose(f, {12, 40});
+    const CellGrid& fixed = f.b().layout();
+    cv::RNG rng(3);
+    for (int y = 0; y < g.width; ++y)
+        for (int x = 0; x < g.width; ++x)
+            if (fixed.at(x, y) == Family::kDataCell && rng.uniform(0, 2))
+                g.at(x, y) = static_cast<std::uint8_t>(g.at(x, y) ^ kBitB);
+    const cv::Mat img = draw_grid(g, palette(), 16, 32);
+    DetectStats stats;
+    const auto found = Detector(f).detect(img, &stats);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 12);
+    EXPECT_FALSE(found[0].b.has_value());
+    EXPECT_EQ(stats.a_only, 1);
+    EXPECT_EQ(stats.rejected_b, 0);
+    DetectorOptions pairs;
+    pairs.pairs_only = true;
+    EXPECT_TRUE(Detector(f, pairs).detect(img, &stats).empty());
+    EXPECT_EQ(stats.rejected_b, 1);
+    EXPECT_EQ(stats.a_only, 0);
+}
+
+// A tag of 1.25 px a cell: below what libapriltag's quad search finds at
+// quad_decimate 2; searched at full resolution and twice its size, found.
+TEST(Detect, UpsampledSearchFindsTinyTags) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    cv::Mat big = draw_grid(compose(f, {12, 40}), palette(), 12, 96), img;
+    cv::resize(big, img, {}, 1.25 / 12, 1.25 / 12, cv::INTER_AREA);
+    DetectorOptions far;
+    far.quad_decimate = 1;
+    far.upsample = 2;
+    const auto found = Detector(f, far).detect(img);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 12);
+    EXPECT_TRUE(Detector(f).detect(img).empty());
+    // Corners in the frame's own pixels: the border square spans 11.25..21.25.
+    for (const auto& c : found[0].corners) {
+        EXPECT_NEAR(std::min(std::abs(c.x - 11.25), std::abs(c.x - 21.25)), 0, 0.5) << c;
+        EXPECT_NEAR(std::min(std::abs(c.y - 11.25), std::abs(c.y - 21.25)), 0, 0.5) << c;
+    }
+    far.upsample = 3;
+    EXPECT_THROW(Detector(f, far), std::invalid_argument);
+}
+
 // A cast can move the colours of one a-bit along b* more than the other's:
 // here (a 1, b 0) is a pink whose b* lies above the midpoint between the
 // border's and the ring's, so one threshold would read those cells as b 1.

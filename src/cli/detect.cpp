@@ -30,7 +30,7 @@ nlohmann::ordered_json detection_json(const Detection& d) {
     nlohmann::ordered_json j;
     j["family"] = d.family;
     j["a"] = read_json(d.a);
-    j["b"] = d.b ? read_json(*d.b) : nlohmann::ordered_json(nullptr);
+    j["b"] = d.b ? read_json(*d.b) : nlohmann::ordered_json(nullptr);  // null: code B not read, or april mode
     for (const auto& c : d.corners) j["corners"].push_back({c.x, c.y});
     j["centre"] = {d.centre.x, d.centre.y};
     if (d.pose) {
@@ -41,10 +41,12 @@ nlohmann::ordered_json detection_json(const Detection& d) {
     return j;
 }
 
-void print_detection(const Detection& d) {
-    const std::string ids = d.b ? std::to_string(d.a.id) + ":" + std::to_string(d.b->id) : std::to_string(d.a.id);
+void print_detection(const Detection& d, bool chroma) {
+    const std::string ids = d.b ? std::to_string(d.a.id) + ":" + std::to_string(d.b->id)
+                                : std::to_string(d.a.id) + (chroma ? ":?" : "");
     std::printf("  %-9s a: id %d, hamming %d, margin %.1f", ids.c_str(), d.a.id, d.a.hamming, d.a.margin);
     if (d.b) std::printf("   b: id %d, hamming %d, margin %.1f", d.b->id, d.b->hamming, d.b->margin);
+    else if (chroma) std::printf("   b: not read");
     std::printf("\n            corners");
     for (const auto& c : d.corners) std::printf(" (%.2f, %.2f)", c.x, c.y);
     std::printf("\n");
@@ -73,8 +75,12 @@ int main(int argc, char** argv) {
                "  chromatag-detect --mode april --family tag36h11 bw.png   plain AprilTags, same output\n"
                "  chromatag-detect --size 3cm --fx 920 --fy 920 --cx 640 --cy 360 frame.png   with each tag's pose\n"
                "  chromatag-detect capture.avi frames/                   per frame, and the frame rate achieved\n"
+               "  chromatag-detect --far distant.jpg                     small tags: regions searched at twice their size\n"
+               "  chromatag-detect --pairs-only webcam.jpg               only tags whose code B was read too\n"
                "\nPrints per tag the id pair (A:B), per channel the hamming distance and decision\n"
-               "margin, and the four corners in pixels (libapriltag's order).\n"
+               "margin, and the four corners in pixels (libapriltag's order). A tag whose code B\n"
+               "could not be read (too small under JPEG's 4:2:0 chroma, say) prints as A:? and\n"
+               "has \"b\": null in --json, unless --pairs-only.\n"
                "Exit codes: 0 done, 2 bad usage, 3 an image could not be read.");
     std::vector<std::string> images;
     std::string family_name = "tag36h11", mode = "chroma";
@@ -108,6 +114,14 @@ int main(int argc, char** argv) {
                    "libapriltag min_white_black_diff (default: " + std::to_string(kChromaMinWhiteBlackDiff) +
                        " in chroma mode, 5 in april mode)")
         ->check(CLI::Range(0, 255));
+    int region_diff = -1;
+    app.add_option("--region-diff", region_diff,
+                   "Contrast a part of the frame needs to be searched at all (default: the --min-diff floor)")
+        ->check(CLI::Range(0, 255));
+    bool pairs_only = false, far = false;
+    app.add_flag("--pairs-only", pairs_only, "Report only tags whose code B was read too");
+    app.add_flag("--far", far,
+                                  "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
     bool whole_frame = false, libapriltag_corners = false;
     app.add_flag("--whole-frame", whole_frame, "Search the whole frame, not only the regions with contrast");
     app.add_flag("--libapriltag-corners", libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
@@ -117,6 +131,16 @@ int main(int argc, char** argv) {
     options.mode = mode == "april" ? DetectMode::april : DetectMode::chroma;
     options.channel = channel == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
     if (min_diff >= 0) options.min_white_black_diff = min_diff;
+    if (region_diff >= 0) options.region_min_diff = region_diff;
+    options.pairs_only = pairs_only;
+    if (far) {
+        if (app.count("--decimate") && options.quad_decimate != 1.0f) {
+            cli::error(kProgram, "--far searches at quad_decimate 1; leave out --decimate or give --decimate 1");
+            return cli::kUsage;
+        }
+        options.quad_decimate = 1.0f;
+        options.upsample = 2;
+    }
     options.search_regions = !whole_frame;
     options.refine_corners = !libapriltag_corners;
 
@@ -179,12 +203,12 @@ int main(int argc, char** argv) {
                 j["height"] = frame.rows;
                 j["detections"] = nlohmann::ordered_json::array();
                 for (const Detection& d : found) j["detections"].push_back(detection_json(d));
-                j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b},
+                j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b}, {"a_only", stats.a_only},
                               {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched}};
                 frames.push_back(j);
             } else {
                 std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
-                for (const Detection& d : found) print_detection(d);
+                for (const Detection& d : found) print_detection(d, options.mode == DetectMode::chroma);
             }
         }
         const double fps = seconds > 0 ? static_cast<double>(count) / seconds : 0;
