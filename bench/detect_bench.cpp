@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
     int threads = 1;  // the same count for both systems
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     std::vector<int> floors = {30, 60, 90, 120};  // AprilTag's tuned floors tried
-    bool lab = true;
+    bool lab = true, far = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
         else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (a == "--no-lab") lab = false;
+        else if (a == "--far") far = true;
         else if (a == "--april-floors" && i + 1 < argc) {
             floors.clear();
             for (std::string list = argv[++i]; !list.empty();) {
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,F,...] [--no-lab] [--plot FILE.png] [--threads N]\n");
+                                 "                              [--april-floors F,F,...] [--no-lab] [--far] [--plot FILE.png] [--threads N]\n");
             return 2;
         }
     }
@@ -260,6 +261,16 @@ int main(int argc, char** argv) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
         systems.push_back(make("Chroma a*", co, false));
     }
+    if (far) {
+        DetectorOptions fo = co;
+        fo.channel = ChromaChannel::opponent;
+        fo.quad_decimate = 1, fo.upsample = 2;  // chromatag-detect --far
+        systems.push_back(make("Chroma far", fo, false));
+        DetectorOptions afo;
+        afo.mode = DetectMode::april;
+        afo.quad_decimate = 1, afo.upsample = 2;  // the same pass, for AprilTag (the whole frame)
+        systems.push_back(make("April far", afo, true));
+    }
     DetectorOptions ao;
     ao.mode = DetectMode::april;
     ao.search_regions = false;
@@ -276,7 +287,9 @@ int main(int argc, char** argv) {
                 photos.size(), data.c_str(), tags_per_frame, repeats, threads);
     std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d%s.\n"
                 "AprilTag: libapriltag on the grey twin (grey conversion timed apart): 'April def' with its defaults\n"
-                "(min_white_black_diff 5, the whole frame); 'April F' tuned alike: floor F and the same search regions.\n\n",
+                "(min_white_black_diff 5, the whole frame); 'April F' tuned alike: floor F and the same search regions.\n"
+                "With --far: 'Chroma far' is chromatag-detect --far (quad_decimate 1, regions at twice their size),\n"
+                "'April far' libapriltag given the same pass (quad_decimate 1, the frame at twice its size).\n\n",
                 chroma_decimate, min_diff, lab ? "; 'Chroma a*' the same on Lab a*, as the seed paper has it" : "");
     std::vector<Bar> bars;
     std::vector<std::string> plotted;
@@ -369,7 +382,7 @@ int main(int argc, char** argv) {
         plotted.clear();
         for (std::size_t i = 0; i < first_tuned; ++i) {
             bar.ms.push_back(1000 * systems[i].tally.seconds / systems[i].tally.frames);
-            plotted.push_back(systems[i].april ? std::string("AprilTag, defaults") : systems[i].name);
+            plotted.push_back(i == first_tuned - 1 ? std::string("AprilTag, defaults") : systems[i].name);
         }
         bar.ms.push_back(1000 * best / systems[tuned].tally.frames);
         plotted.push_back("AprilTag, tuned (fastest floor)");

@@ -72,17 +72,27 @@ struct Rate {
     double found = 0, pair = 0;
 };
 
-Rate rate(System& s, const std::vector<TagSpec>& specs, const Capture& c, std::uint64_t seed) {
+// With `jitter`, each tag turned and moved by its own random amount: small
+// tags at every phase against the pixel grid, not only the one the tag
+// centre on a pixel corner gives.
+Rate rate(System& s, const std::vector<TagSpec>& specs, const Capture& c, std::uint64_t seed, bool jitter = false) {
     int found = 0, pair = 0;
     for (std::size_t i = 0; i < specs.size(); ++i) {
-        const Outcome o = decoded(s, simulate_capture(s.prints[i].img, s.prints[i].corners, c, seed + i), specs[i]);
+        Capture ci = c;
+        if (jitter) {
+            cv::RNG rng(seed + i);
+            ci.roll_deg = rng.uniform(-180.0, 180.0);
+            ci.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        }
+        const Outcome o = decoded(s, simulate_capture(s.prints[i].img, s.prints[i].corners, ci, seed + i), specs[i]);
         found += o.found, pair += o.pair;
     }
     const double n = static_cast<double>(specs.size());
     return {found / n, pair / n};
 }
 
-void plot(const std::vector<double>& edges, const std::vector<std::vector<double>>& rates, const char* file) {
+void plot(const std::vector<double>& edges, const std::vector<std::vector<double>>& rates, const std::vector<std::string>& names,
+          const char* file) {
     const int W = 900, H = 560, L = 80, R = 30, T = 50, B = 70;
     cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
     const double emax = *std::max_element(edges.begin(), edges.end());
@@ -94,19 +104,20 @@ void plot(const std::vector<double>& edges, const std::vector<std::vector<double
     }
     for (double e : edges) {
         cv::line(img, {X(e), H - B}, {X(e), H - B + 6}, cv::Scalar(60, 60, 60), 1);
+        if (static_cast<int>(e) % 2 == 1) continue;  // room for the labels
         char t[16];
         std::snprintf(t, sizeof t, "%.0f", e);
         cv::putText(img, t, {X(e) - 8, H - B + 24}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
     }
-    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30)};
-    const char* names[] = {"ChromaTag", "AprilTag"};
+    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30), cv::Scalar(120, 170, 250), cv::Scalar(150, 150, 150)};
     for (std::size_t s = 0; s < rates.size(); ++s) {
         for (std::size_t i = 0; i + 1 < edges.size(); ++i)
-            cv::line(img, {X(edges[i]), Y(rates[s][i])}, {X(edges[i + 1]), Y(rates[s][i + 1])}, colours[s], 2, cv::LINE_AA);
-        for (std::size_t i = 0; i < edges.size(); ++i) cv::circle(img, {X(edges[i]), Y(rates[s][i])}, 4, colours[s], -1, cv::LINE_AA);
-        cv::putText(img, names[s], {W - 220, H - B - 90 + 26 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.7, colours[s], 2, cv::LINE_AA);
+            cv::line(img, {X(edges[i]), Y(rates[s][i])}, {X(edges[i + 1]), Y(rates[s][i + 1])}, colours[s % 4], 2, cv::LINE_AA);
+        for (std::size_t i = 0; i < edges.size(); ++i) cv::circle(img, {X(edges[i]), Y(rates[s][i])}, 4, colours[s % 4], -1, cv::LINE_AA);
+        cv::putText(img, names[s], {W - 330, H - B - 140 + 26 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.6, colours[s % 4], 2,
+                    cv::LINE_AA);
     }
-    cv::putText(img, "detection rate against tag edge (px), D65, frontal, clean capture", {L, 30}, cv::FONT_HERSHEY_SIMPLEX,
+    cv::putText(img, "share of tags found against tag edge (px): D65, frontal, any roll and phase, clean", {L, 30}, cv::FONT_HERSHEY_SIMPLEX,
                 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(img, "tag edge in pixels (the size square)", {W / 2 - 150, H - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -191,45 +202,68 @@ int main(int argc, char** argv) {
         }
     }
 
-    // Distance: a fine sweep of the edge, clean capture otherwise.
+    // Distance: a fine sweep of the edge, clean capture otherwise, each tag
+    // at its own roll and sub-pixel phase; the default detectors, and both
+    // given the full-resolution pass at twice the size (chromatag-detect --far).
+    DetectorOptions cfar = co, afar = ao;
+    cfar.quad_decimate = afar.quad_decimate = 1;
+    cfar.upsample = afar.upsample = 2;
+    Detector chroma_far(family, cfar), april_far(family, afar);
+    System far_systems[2] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints}, {"AprilTag, same pass", true, &april_far, systems[1].prints}};
+    System* sweep[4] = {&systems[0], &systems[1], &far_systems[0], &far_systems[1]};
     std::vector<double> edges;
-    for (double e = 60; e >= 8; e -= e > 24 ? 6 : 2) edges.push_back(e);
-    std::sort(edges.begin(), edges.end());
-    std::vector<std::vector<double>> rates(2);
-    std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- |\n");
+    for (double e = 6; e <= 24; ++e) edges.push_back(e);
+    for (double e : {28.0, 32.0, 40.0, 48.0, 60.0}) edges.push_back(e);
+    std::vector<std::vector<double>> rates(4);
+    std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag | ChromaTag --far found | --far pair | AprilTag, same pass |\n"
+                "| --- | --- | --- | --- | --- | --- | --- |\n");
+    std::vector<double> far_pair;
     for (double e : edges) {
         Capture c;
         c.name = "edge";
         c.edge_px = e;
-        const Rate rc = rate(systems[0], specs, c, 77), ra = rate(systems[1], specs, c, 77);
-        rates[0].push_back(rc.found), rates[1].push_back(ra.found);
-        std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * rc.found, 100 * rc.pair, 100 * ra.found);
+        Rate r[4];
+        for (int k = 0; k < 4; ++k) r[k] = rate(*sweep[k], specs, c, 77, true), rates[static_cast<std::size_t>(k)].push_back(r[k].found);
+        far_pair.push_back(r[2].pair);
+        std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * r[0].found, 100 * r[0].pair,
+                    100 * r[1].found, 100 * r[2].found, 100 * r[2].pair, 100 * r[3].found);
     }
-    for (int s = 0; s < 2; ++s) {
-        double smallest = 0;
+    // The smallest edge found in 90% of tags, and the one from which every
+    // larger edge is (a dip above it would otherwise hide).
+    double smallest[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+        double first = 0, from = 0;
         for (std::size_t i = 0; i < edges.size(); ++i)
-            if (rates[static_cast<std::size_t>(s)][i] >= 0.9) {
-                smallest = edges[i];
-                break;
-            }
-        std::printf("\n%s: smallest edge decoded in at least 90%% of tags: %.0f px", systems[s].name, smallest);
+            if (rates[static_cast<std::size_t>(k)][i] >= 0.9 && first == 0) first = edges[i];
+        for (std::size_t i = edges.size(); i-- > 0 && rates[static_cast<std::size_t>(k)][i] >= 0.9;) from = edges[i];
+        smallest[k] = first;
+        std::printf("\n%-20s smallest edge found in at least 90%% of tags: %.0f px; at least 90%% at every edge from %.0f px",
+                    sweep[k]->name, first, from);
     }
+    std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6)", smallest[2] / smallest[1]);
+    for (std::size_t i = 0; i < edges.size(); ++i)
+        if (edges[i] == smallest[2]) std::printf("; the pair read there in %.0f%% of tags", 100 * far_pair[i]);
     std::printf("\n");
 
     // Small tags through JPEG 4:2:0, with and without a pixel of blur: where
     // webcams (MJPEG) and phones live, and where the codec halves chroma.
-    std::printf("\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n");
-    for (double blur : {0.0, 1.0})
-        for (int q : {60, 75, 90})
-            for (double e : {12.0, 16.0, 20.0, 24.0, 28.0, 32.0, 40.0, 48.0}) {
-                Capture c;
-                c.name = "jpeg sweep";
-                c.edge_px = e, c.jpeg_quality = q, c.blur_sigma_px = blur;
-                const Rate rc = rate(systems[0], specs, c, 500), ra = rate(systems[1], specs, c, 500);
-                std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair, 100 * ra.found,
-                            rc.found < ra.found ? " worse" : "");
-            }
-    plot(edges, rates, plot_file.c_str());
+    // Each tag at its own roll and phase, then all of them axis-aligned with
+    // the centre on a pixel corner (the presets' placement, kind to small tags).
+    for (bool jitter : {true, false}) {
+        std::printf("\n%s\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n",
+                    jitter ? "JPEG 4:2:0 sweep, any roll and phase:" : "JPEG 4:2:0 sweep, axis-aligned, centre on a pixel corner:");
+        for (double blur : {0.0, 1.0})
+            for (int q : {60, 75, 90})
+                for (double e : {12.0, 16.0, 20.0, 24.0, 28.0, 32.0, 40.0, 48.0}) {
+                    Capture c;
+                    c.name = "jpeg sweep";
+                    c.edge_px = e, c.jpeg_quality = q, c.blur_sigma_px = blur;
+                    const Rate rc = rate(systems[0], specs, c, 500, jitter), ra = rate(systems[1], specs, c, 500, jitter);
+                    std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair,
+                                100 * ra.found, rc.found < ra.found ? " worse" : "");
+                }
+    }
+    plot(edges, rates, {"ChromaTag", "AprilTag", "ChromaTag --far", "AprilTag, same pass"}, plot_file.c_str());
     plot_hard(hard_names, hard_rates, hard_file.c_str());
     std::printf("plots: %s, %s\n", plot_file.c_str(), hard_file.c_str());
     return 0;
