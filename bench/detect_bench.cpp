@@ -197,7 +197,8 @@ int main(int argc, char** argv) {
     std::string plot_file;
     int threads = 1;  // the same count for both systems
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
-    std::vector<int> floors = {30, 60, 90, 120};  // AprilTag's tuned floors tried
+    std::vector<int> floors = {90, 120, 150, 180, 210};  // AprilTag's floors tried for its fastest
+    std::vector<int> chroma_floors;                      // ChromaTag's, likewise (none unless asked)
     bool lab = true, far = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -211,16 +212,18 @@ int main(int argc, char** argv) {
         else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (a == "--no-lab") lab = false;
         else if (a == "--far") far = true;
-        else if (a == "--april-floors" && i + 1 < argc) {
-            floors.clear();
+        else if ((a == "--april-floors" || a == "--chroma-floors") && i + 1 < argc) {
+            std::vector<int>& list_of = a == "--april-floors" ? floors : chroma_floors;
+            list_of.clear();
             for (std::string list = argv[++i]; !list.empty();) {
                 const std::size_t comma = list.find(',');
-                floors.push_back(std::clamp(std::atoi(list.substr(0, comma).c_str()), 0, 255));
+                list_of.push_back(std::clamp(std::atoi(list.substr(0, comma).c_str()), 0, 255));
                 list = comma == std::string::npos ? "" : list.substr(comma + 1);
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,F,...] [--no-lab] [--far] [--plot FILE.png] [--threads N]\n");
+                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far]\n"
+                                 "                              [--plot FILE.png] [--threads N]\n");
             return 2;
         }
     }
@@ -257,6 +260,12 @@ int main(int argc, char** argv) {
     co.min_white_black_diff = min_diff;
     co.region_min_diff = region_diff;
     systems.push_back(make("ChromaTag", co, false));
+    const std::size_t chroma_default = 0;
+    for (int f : chroma_floors) {
+        DetectorOptions o = co;
+        o.min_white_black_diff = f;
+        systems.push_back(make("Chroma " + std::to_string(f), o, false));
+    }
     if (lab) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
         systems.push_back(make("Chroma a*", co, false));
@@ -275,9 +284,25 @@ int main(int argc, char** argv) {
     ao.mode = DetectMode::april;
     ao.search_regions = false;
     systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
+    // Tuned alike: the floor that is the same share of the black-and-white
+    // print's 255 levels as ChromaTag's floor is of its palette's gap on the
+    // opponent channel.
+    cv::Mat swatches(1, 4, CV_8UC3);
+    for (int bits = 0; bits < 4; ++bits) {
+        const auto& c = colour.swatches[static_cast<std::size_t>(bits)].srgb;
+        swatches.at<cv::Vec3b>(0, bits) = cv::Vec3b(static_cast<uchar>(std::lround(c[2] * 255)), static_cast<uchar>(std::lround(c[1] * 255)),
+                                                    static_cast<uchar>(std::lround(c[0] * 255)));
+    }
+    const cv::Mat levels = opponent_channel(swatches);
+    const int gap = std::min(levels.at<uchar>(0, kBitA), levels.at<uchar>(0, kBitA | kBitB)) -
+                    std::max(levels.at<uchar>(0, 0), levels.at<uchar>(0, kBitB));
+    const int alike_floor = static_cast<int>(std::lround(255.0 * min_diff / gap));
     const std::size_t first_tuned = systems.size();
+    ao.search_regions = true;
+    ao.min_white_black_diff = alike_floor;
+    systems.push_back(make("April =" + std::to_string(alike_floor), ao, true));
     for (int f : floors) {
-        ao.search_regions = true;
+        if (f == alike_floor) continue;
         ao.min_white_black_diff = f;
         systems.push_back(make("April " + std::to_string(f), ao, true));
     }
@@ -287,10 +312,12 @@ int main(int argc, char** argv) {
                 photos.size(), data.c_str(), tags_per_frame, repeats, threads);
     std::printf("ChromaTag: BGR frame in, id pairs out, quad_decimate %.1f, min_white_black_diff %d%s.\n"
                 "AprilTag: libapriltag on the grey twin (grey conversion timed apart): 'April def' with its defaults\n"
-                "(min_white_black_diff 5, the whole frame); 'April F' tuned alike: floor F and the same search regions.\n"
+                "(min_white_black_diff 5, the whole frame); 'April =F' tuned alike: the same search regions and floor F, the\n"
+                "same share of 255 levels as ChromaTag's floor of its palette's gap (%d levels); 'April F': other floors,\n"
+                "the fastest of them that keeps recall at 100%% reported as the fastest AprilTag.\n"
                 "With --far: 'Chroma far' is chromatag-detect --far (quad_decimate 1, regions at twice their size),\n"
                 "'April far' libapriltag given the same pass (quad_decimate 1, the frame at twice its size).\n\n",
-                chroma_decimate, min_diff, lab ? "; 'Chroma a*' the same on Lab a*, as the seed paper has it" : "");
+                chroma_decimate, min_diff, lab ? "; 'Chroma a*' the same on Lab a*, as the seed paper has it" : "", gap);
     std::vector<Bar> bars;
     std::vector<std::string> plotted;
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
@@ -343,33 +370,43 @@ int main(int argc, char** argv) {
             time_frame(jobs, repeats);
             for (std::size_t i = 0; i < systems.size(); ++i) per_frame[i].push_back(systems[i].tally.seconds - before[i]);
         }
-        // The tuned baseline: the fastest floor that keeps recall at 100% with no false detection.
-        std::size_t tuned = first_tuned - 1;  // the default, if no floor keeps it
-        for (std::size_t i = first_tuned; i < systems.size(); ++i) {
+        // The baselines: tuned alike, and the fastest floor that keeps recall
+        // at 100% with no false detection; ChromaTag's fastest likewise.
+        const auto perfect = [&](std::size_t i) {
             const Tally& t = systems[i].tally;
-            if (t.found == t.expected && t.false_detections == 0 && t.seconds < systems[tuned].tally.seconds) tuned = i;
-        }
-        const double untuned = systems[first_tuned - 1].tally.seconds, best = systems[tuned].tally.seconds;
+            return t.found == t.expected && t.false_detections == 0;
+        };
+        std::size_t tuned = first_tuned - 1, fastest_chroma = chroma_default;  // the defaults, if no floor keeps it
+        for (std::size_t i = first_tuned; i < systems.size(); ++i)
+            if (perfect(i) && systems[i].tally.seconds < systems[tuned].tally.seconds) tuned = i;
+        for (std::size_t i = 0; i <= chroma_floors.size(); ++i)
+            if (perfect(i) && systems[i].tally.seconds < systems[fastest_chroma].tally.seconds) fastest_chroma = i;
+        const double untuned = systems[first_tuned - 1].tally.seconds, alike = systems[first_tuned].tally.seconds,
+                     best = systems[tuned].tally.seconds;
         for (std::size_t i = 0; i < systems.size(); ++i) {
             System& s = systems[i];
             for (std::size_t f = 0; f < per_frame[i].size(); ++f) {
-                const double r = per_frame[i][f] / per_frame[tuned][f];
+                const double r = per_frame[i][f] / per_frame[first_tuned][f];
                 if (!s.april && r > s.worst) s.worst = r, s.worst_photo = photos[f].filename().string();
             }
         }
-        std::printf("%-10s %-10s %9s %7s %11s %9s %9s %9s\n", "frame", "system", "ms/frame", "recall", "false dets", "searched",
-                    "/tuned", "/default");
+        std::printf("%-10s %-10s %9s %7s %11s %9s %8s %8s %8s\n", "frame", "system", "ms/frame", "recall", "false dets", "searched",
+                    "/alike", "/fastest", "/default");
         for (std::size_t i = 0; i < systems.size(); ++i) {
             const System& s = systems[i];
             const Tally& t = s.tally;
-            std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d %8.0f%% %9.2f %9.2f%s\n", size.width, size.height, s.name.c_str(),
+            std::printf("%4dx%-5d %-10s %9.2f %6.1f%% %11d %8.0f%% %8.2f %8.2f %8.2f%s\n", size.width, size.height, s.name.c_str(),
                         1000 * t.seconds / t.frames, 100.0 * t.found / t.expected, t.false_detections,
-                        100 * s.searched / std::max(1, t.frames), t.seconds / best, t.seconds / untuned,
-                        i == tuned ? "   <- tuned AprilTag: the fastest floor with 100% recall" : "");
+                        100 * s.searched / std::max(1, t.frames), t.seconds / alike, t.seconds / best, t.seconds / untuned,
+                        i == tuned ? "   <- the fastest AprilTag with 100% recall" : i == first_tuned ? "   <- AprilTag tuned alike" : "");
         }
+        if (!chroma_floors.empty())
+            std::printf("%4dx%-5d %-10s %9.2f   fastest ChromaTag with 100%% recall (%s) over the fastest AprilTag (%s)\n", size.width,
+                        size.height, "both tuned", systems[fastest_chroma].tally.seconds / best, systems[fastest_chroma].name.c_str(),
+                        systems[tuned].name.c_str());
         for (const System& s : systems)
             if (!s.april)
-                std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio to the tuned AprilTag (%s)\n", size.width, size.height,
+                std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio to AprilTag tuned alike (%s)\n", size.width, size.height,
                             s.name.c_str(), s.worst, s.worst_photo.c_str());
         std::printf("%4dx%-5d %-10s %9.2f   the opponent channel alone\n", size.width, size.height, "opponent",
                     1000 * ts.seconds / std::max(1, ts.frames));
@@ -384,15 +421,17 @@ int main(int argc, char** argv) {
             bar.ms.push_back(1000 * systems[i].tally.seconds / systems[i].tally.frames);
             plotted.push_back(i == first_tuned - 1 ? std::string("AprilTag, defaults") : systems[i].name);
         }
+        bar.ms.push_back(1000 * alike / systems[first_tuned].tally.frames);
+        plotted.push_back("AprilTag, tuned alike");
         bar.ms.push_back(1000 * best / systems[tuned].tally.frames);
-        plotted.push_back("AprilTag, tuned (fastest floor)");
+        plotted.push_back("AprilTag, fastest floor");
         bars.push_back(bar);
     }
     if (!plot_file.empty()) {
         plot(bars, plotted, threads, plot_file.c_str());
         std::printf("plot: %s\n", plot_file.c_str());
     }
-    std::printf("/tuned: time over the tuned AprilTag's (target for ChromaTag: at most 0.33, with 100%% recall and no false\n"
-                "detection); /default: over libapriltag's defaults\n");
+    std::printf("/alike: time over AprilTag tuned alike (target for ChromaTag: at most 0.33, with 100%% recall and no false\n"
+                "detection); /fastest: over the fastest AprilTag floor with 100%% recall; /default: over libapriltag's defaults\n");
     return 0;
 }
