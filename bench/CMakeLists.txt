@@ -30,3 +30,8 @@ target_compile_options(chromatag-bench-detect PRIVATE ${CHROMATAG_WARNINGS})
 add_executable(chromatag-bench-robustness robustness_bench.cpp)
 target_link_libraries(chromatag-bench-robustness PRIVATE chromatag)
 target_compile_options(chromatag-bench-robustness PRIVATE ${CHROMATAG_WARNINGS})
+
+# chromatag-bench-false: both systems on the photographs without tags.
+add_executable(chromatag-bench-false false_bench.cpp)
+target_link_libraries(chromatag-bench-false PRIVATE chromatag)
+target_compile_options(chromatag-bench-false PRIVATE ${CHROMATAG_WARNINGS})

@@ -350,3 +350,126 @@ TEST(Simulate, SurvivalPerPreset) {
     }
     EXPECT_EQ(clean, 1);
 }
+
+// Roll and shift move the image of the tag, and the corners returned with it.
+TEST(Simulate, RollAndShiftMoveTheTagAndItsCorners) {
+    const Capture plain = capture(100);
+    const SimFrame f0 = simulate_capture(print().img, print().corners, plain, 3);
+    const auto d0 = find_tag(f0.bgr);
+    ASSERT_TRUE(d0);
+    const cv::Point2d mid(f0.bgr.cols / 2.0, f0.bgr.rows / 2.0);  // the tag centre, unmoved
+    struct Case { double roll, tilt; cv::Point2d shift; };
+    for (const Case k : {Case{0, 0, {0.37, -0.81}}, Case{0, 0, {-3.5, 1.25}}, Case{30, 0, {2.25, -1.5}}, Case{180, 0, {0.5, 0.5}},
+                         Case{-120, 40, {-2.6, 2.0}}}) {
+        Capture c = plain;
+        c.roll_deg = k.roll, c.tilt_deg = k.tilt, c.shift_px = k.shift;
+        const SimFrame f = simulate_capture(print().img, print().corners, c, 3);
+        const std::string what = "roll " + std::to_string(static_cast<int>(k.roll)) + ", tilt " + std::to_string(static_cast<int>(k.tilt));
+        ASSERT_EQ(f.bgr.size(), f0.bgr.size()) << what;
+        const auto d = find_tag(f.bgr);
+        ASSERT_TRUE(d) << what;
+        EXPECT_LT(corner_error(*d, f), 1.5) << what;
+        if (k.tilt != 0) continue;
+        // Face on: the corners turned about the centre and moved, exactly...
+        const double r = k.roll * CV_PI / 180;
+        for (std::size_t i = 0; i < 4; ++i) {
+            const cv::Point2d v = f0.corners[i] - mid;
+            const cv::Point2d want = mid + k.shift + cv::Point2d(v.x * std::cos(r) - v.y * std::sin(r), v.x * std::sin(r) + v.y * std::cos(r));
+            EXPECT_LT(cv::norm(f.corners[i] - want), 1e-6) << what << ", corner " << i;
+        }
+        // ...and the tag with them, to a fraction of a pixel.
+        EXPECT_LT(cv::norm(d->centre - d0->centre - k.shift), 0.15) << what << ": detected centre moved by " << d->centre - d0->centre;
+    }
+    // Turned half round, the tag's top-left corner is at the bottom right.
+    Capture c = plain;
+    c.roll_deg = 180;
+    const SimFrame f = simulate_capture(print().img, print().corners, c, 3);
+    EXPECT_GT(f.corners[0].x, mid.x);
+    EXPECT_GT(f.corners[0].y, mid.y);
+}
+
+TEST(Simulate, RejectsRollAndShiftOutOfRange) {
+    const Print& p = print();
+    Capture c = capture();
+    c.roll_deg = 181;
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    c = capture();
+    c.shift_px = {3, 3};  // 4.2 px long
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    c.shift_px = {std::nan(""), 0};
+    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    c.shift_px = {-4, 0};
+    c.roll_deg = -180;
+    EXPECT_NO_THROW(simulate_capture(p.img, p.corners, c, 1));
+}
+
+// The camera alone, on a frame that already holds a scene: here the clean
+// capture of the print, so the paper is its brightest neutral.
+TEST(Simulate, CameraOnAFrame) {
+    const Print& p = print();
+    const SimFrame scene = simulate_capture(p.img, p.corners, simulation_preset("clean").captures.at(0), 1);
+    const Capture phone = simulation_preset("phone").captures.at(0);  // noise, Bayer and JPEG
+    const cv::Mat a = simulate_camera(scene.bgr, phone, 5), b = simulate_camera(scene.bgr, phone, 5);
+    const cv::Mat other = simulate_camera(scene.bgr, phone, 6);
+    ASSERT_EQ(a.size(), scene.bgr.size());
+    ASSERT_EQ(a.type(), CV_8UC3);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0) << "same seed, same bytes";
+    EXPECT_GT(cv::norm(a, other, cv::NORM_INF), 0) << "another seed, other noise";
+    const auto d = find_tag(a);
+    ASSERT_TRUE(d) << "the phone's camera lost the tag of a clean 120 px frame";
+    EXPECT_LT(corner_error(*d, scene), 1.5);
+
+    // D65, white balanced, nothing else: the frame as it is; geometry ignored.
+    Capture c = capture();
+    c.edge_px = 2, c.tilt_deg = 85, c.roll_deg = 400, c.shift_px = {9, 9};
+    EXPECT_EQ(cv::norm(simulate_camera(scene.bgr, c, 1), scene.bgr, cv::NORM_INF), 0);
+
+    // JPEG: other bytes, exactly the codec's.
+    c = capture();
+    c.blur_sigma_px = 0.5;
+    const cv::Mat raw = simulate_camera(scene.bgr, c, 1);
+    c.jpeg_quality = 80;
+    const cv::Mat jpeg = simulate_camera(scene.bgr, c, 1);
+    EXPECT_GT(cv::norm(jpeg, raw, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(jpeg, cv::imdecode(encode_jpeg(raw, 80), cv::IMREAD_COLOR), cv::NORM_INF), 0);
+
+    // Tungsten tints the paper unless white balanced on it.
+    const cv::Point2d paper = to_frame(p, scene, paper_point(p));
+    for (bool wb : {false, true}) {
+        c = capture();
+        c.illuminant = Illuminant::a;
+        c.white_balance = wb;
+        const cv::Vec3f lab = lab_at(simulate_camera(scene.bgr, c, 1), paper);
+        std::printf("camera on a frame, paper under A, %s white balance: L* %.1f a* %.1f b* %.1f\n", wb ? "with" : "no", lab[0], lab[1],
+                    lab[2]);
+        if (wb) {
+            EXPECT_LT(std::abs(lab[1]), 3);
+            EXPECT_LT(std::abs(lab[2]), 3);
+        } else {
+            EXPECT_GT(lab[2], 15);
+        }
+    }
+}
+
+TEST(Simulate, CameraRejectsWhatItCannotSimulate) {
+    const cv::Mat frame(64, 80, CV_8UC3, cv::Scalar(90, 120, 150));
+    EXPECT_THROW(simulate_camera(cv::Mat(), capture(), 1), std::invalid_argument);
+    cv::Mat grey;
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    EXPECT_THROW(simulate_camera(grey, capture(), 1), std::invalid_argument);
+    cv::Mat wide;
+    frame.convertTo(wide, CV_16UC3);
+    EXPECT_THROW(simulate_camera(wide, capture(), 1), std::invalid_argument);
+    Capture c = capture();
+    c.noise = 2;
+    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    c = capture();
+    c.jpeg_quality = 101;
+    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    c = capture();
+    c.exposure_ev = 11;
+    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    c = capture();
+    c.blur_sigma_px = -1;
+    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+}

@@ -22,6 +22,8 @@ struct Capture {
     double exposure_ev = 0;                 // applied in linear light, then clipped
     double tilt_deg = 0;                    // tag plane turned about its horizontal axis
     double edge_px = 120;                   // tag size-square edge in the frame (its frontal width)
+    double roll_deg = 0;                    // the tag turned in the image about its centre, clockwise on screen
+    cv::Point2d shift_px;                   // the tag centre moved in the frame (a phase against the pixel grid)
     double blur_sigma_px = 0;               // defocus, Gaussian, in frame pixels
     double noise = 0;                       // sensor noise sigma at full scale (linear), plus shot noise
     bool bayer = false;                     // RGGB mosaic, then OpenCV demosaic
@@ -44,10 +46,25 @@ struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit 
 // white balance measures the paper there. Throws std::invalid_argument for
 // an empty or non-8-bit-BGR print, corners that are not a convex
 // quadrilateral in that order, or capture values out of range (edge_px
-// outside 4..4000, |tilt_deg| >= 80, blur outside 0..50, noise outside 0..1,
-// |exposure_ev| > 10, JPEG quality outside 0..100). docs/simulation.md
-// describes the model and the presets.
+// outside 4..4000, |tilt_deg| >= 80, |roll_deg| > 180, shift_px longer than
+// 4 px, blur outside 0..50, noise outside 0..1, |exposure_ev| > 10, JPEG
+// quality outside 0..100). docs/simulation.md describes the model and the
+// presets.
 SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture, std::uint64_t seed);
+
+// The camera without the geometry: `bgr`, an 8-bit BGR sRGB frame of a scene
+// as a D65 white-balanced camera recorded it, as the capture's camera would
+// record it instead: illuminant, white balance, exposure, blur, noise, Bayer
+// and JPEG, in simulate_capture's order. edge_px, tilt_deg, roll_deg and
+// shift_px are ignored (and not checked). With no paper to measure, white
+// balance is measured on the frame's brightest neutral pixels (linear
+// channels within 10% of each other, the brightest 1% of them): diagonal
+// gains that bring that patch under the illuminant back to its colour as
+// given, scaled so that white's strongest channel is at full scale; under
+// D65 they are 1, and with no neutral pixel the patch is white. Returns a
+// frame of the same size; same inputs and seed, same bytes. Throws std::invalid_argument for an empty or non-8-bit-BGR
+// frame, or blur, noise, exposure or JPEG quality out of the ranges above.
+cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed);
 
 // The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`
 // (1..100), 4:2:0 chroma subsampling. simulate_capture decodes exactly these bytes.

@@ -190,92 +190,149 @@ std::uint64_t splitmix64(std::uint64_t x) {
     return x ^ (x >> 31);
 }
 
-void check_capture(const Capture& c) {
-    const auto bad = [&](const std::string& what) {
-        throw std::invalid_argument("capture '" + c.name + "': " + what);
-    };
-    if (!(c.edge_px >= 4 && c.edge_px <= 4000)) bad("edge_px must be 4..4000");
-    if (!(std::abs(c.tilt_deg) < 80)) bad("tilt_deg must be within (-80, 80)");
-    if (!(c.blur_sigma_px >= 0 && c.blur_sigma_px <= 50)) bad("blur_sigma_px must be 0..50");
-    if (!(c.noise >= 0 && c.noise <= 1)) bad("noise must be 0..1");
-    if (!std::isfinite(c.exposure_ev) || std::abs(c.exposure_ev) > 10) bad("exposure_ev must be within +-10");
-    if (c.jpeg_quality < 0 || c.jpeg_quality > 100) bad("jpeg_quality must be 0..100");
+void fail(const Capture& c, const std::string& what) { throw std::invalid_argument("capture '" + c.name + "': " + what); }
+
+void check_geometry(const Capture& c) {
+    if (!(c.edge_px >= 4 && c.edge_px <= 4000)) fail(c, "edge_px must be 4..4000");
+    if (!(std::abs(c.tilt_deg) < 80)) fail(c, "tilt_deg must be within (-80, 80)");
+    if (!(std::abs(c.roll_deg) <= 180)) fail(c, "roll_deg must be within +-180");
+    if (!(std::hypot(c.shift_px.x, c.shift_px.y) <= 4)) fail(c, "shift_px must be finite and at most 4 px long");
 }
 
-}  // namespace
-
-std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality) {
-    if (quality < 1 || quality > 100) throw std::invalid_argument("JPEG quality must be 1..100");
-    // OpenCV 4.6 cannot choose the sampling; its libjpeg defaults to 4:2:0
-    // (tests/test_simulate.cpp reads it back from the SOF0 marker).
-    std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
-        throw std::runtime_error("OpenCV could not encode a JPEG");
-    return bytes;
+void check_camera(const Capture& c) {
+    if (!(c.blur_sigma_px >= 0 && c.blur_sigma_px <= 50)) fail(c, "blur_sigma_px must be 0..50");
+    if (!(c.noise >= 0 && c.noise <= 1)) fail(c, "noise must be 0..1");
+    if (!std::isfinite(c.exposure_ev) || std::abs(c.exposure_ev) > 10) fail(c, "exposure_ev must be within +-10");
+    if (c.jpeg_quality < 0 || c.jpeg_quality > 100) fail(c, "jpeg_quality must be 0..100");
 }
 
-SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture,
-                          std::uint64_t seed) {
-    if (print.empty() || print.type() != CV_8UC3) throw std::invalid_argument("the print must be a non-empty 8-bit BGR image");
-    check_capture(capture);
-    cv::RNG rng(splitmix64(seed));
+// Where the print lands in the square frame, as homographies on OpenCV's
+// pixel centres.
+struct Placement {
+    std::array<cv::Point2d, 4> at;  // the print's corners, OpenCV's way
+    cv::Matx33d print_to_plane, print_to_frame;
+    int n = 0;  // the frame's side
+};
 
-    // Geometry first, as numbers only: every later stage needs the scale.
+Placement place(const std::array<cv::Point2d, 4>& corners, const Capture& capture) {
     // OpenCV puts pixel centres on integers, libapriltag on half-integers.
-    std::array<cv::Point2d, 4> at;  // the corners, OpenCV's way
+    Placement g;
     std::array<cv::Point2f, 4> src, plane;
     for (std::size_t i = 0; i < 4; ++i) {
-        at[i] = corners[i] - cv::Point2d(0.5, 0.5);
-        if (!std::isfinite(at[i].x) || !std::isfinite(at[i].y)) throw std::invalid_argument("the tag corners must be finite");
-        src[i] = cv::Point2f(static_cast<float>(at[i].x), static_cast<float>(at[i].y));
+        g.at[i] = corners[i] - cv::Point2d(0.5, 0.5);
+        if (!std::isfinite(g.at[i].x) || !std::isfinite(g.at[i].y)) throw std::invalid_argument("the tag corners must be finite");
+        src[i] = cv::Point2f(static_cast<float>(g.at[i].x), static_cast<float>(g.at[i].y));
     }
     plane = {cv::Point2f(-0.5f, -0.5f), {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
     // Top-left, top-right, bottom-right, bottom-left turn clockwise on screen.
     for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Point2d u = at[(i + 1) % 4] - at[i], v = at[(i + 2) % 4] - at[(i + 1) % 4];
+        const cv::Point2d u = g.at[(i + 1) % 4] - g.at[i], v = g.at[(i + 2) % 4] - g.at[(i + 1) % 4];
         if (u.cross(v) < 1)
             throw std::invalid_argument("the tag corners must be a convex quadrilateral: top-left, top-right, bottom-right, bottom-left");
     }
-    const cv::Matx33d print_to_plane(cv::getPerspectiveTransform(src.data(), plane.data()));
+    g.print_to_plane = cv::Matx33d(cv::getPerspectiveTransform(src.data(), plane.data()));
     // Pinhole camera kCameraDistance edges away, looking at the tag centre;
     // the plane turned about its horizontal axis, top edge away from the camera.
-    const int n = std::max(64, 2 * static_cast<int>(std::ceil(1.5 * capture.edge_px)));
-    const double c0 = (n - 1) / 2.0, e = capture.edge_px, d = kCameraDistance;
+    g.n = std::max(64, 2 * static_cast<int>(std::ceil(1.5 * capture.edge_px)));
+    const double c0 = (g.n - 1) / 2.0, e = capture.edge_px, d = kCameraDistance;
     const double t = capture.tilt_deg * CV_PI / 180, st = std::sin(t), ct = std::cos(t);
-    const cv::Matx33d plane_to_frame(e, -c0 * st / d, c0,
-                                     0, e * ct - c0 * st / d, c0,
-                                     0, -st / d, 1);
-    const cv::Matx33d print_to_frame = plane_to_frame * print_to_plane;
-
-    // Decode sRGB: light adds in linear values, so everything below does too.
-    const cv::Mat linear = decode_to_linear(print);
-
-    // Illuminant: the surface's colour under the other light, by Bradford,
-    // recorded by a camera that still assumes D65 (no spectra: see the doc).
-    const cv::Matx33d illum = illuminant_matrix(capture.illuminant);
-    // White balance: diagonal gains in camera RGB, as a camera applies them,
-    // so the paper is neutral again but saturated colours keep an error.
-    cv::Matx33d gains = cv::Matx33d::eye();
-    if (capture.white_balance) {
-        const cv::Vec3d paper = paper_colour(linear, to_bgr_order(illum));  // B, G, R
-        const double top = std::max({paper[0], paper[1], paper[2]});
-        for (int c = 0; c < 3; ++c) gains(2 - c, 2 - c) = top / std::max(paper[c], 1e-6);
+    cv::Matx33d plane_to_frame(e, -c0 * st / d, c0,
+                               0, e * ct - c0 * st / d, c0,
+                               0, -st / d, 1);
+    // Roll and shift act on the image, as a camera turned about its axis and
+    // moved a little; skipped when zero so that the default frames keep
+    // their bytes.
+    if (capture.roll_deg != 0 || capture.shift_px != cv::Point2d()) {
+        const double r = capture.roll_deg * CV_PI / 180, sr = std::sin(r), cr = std::cos(r);
+        const cv::Point2d to = cv::Point2d(c0, c0) + capture.shift_px;
+        const cv::Matx33d turn(cr, -sr, to.x - (cr * c0 - sr * c0),
+                               sr, cr, to.y - (sr * c0 + cr * c0),
+                               0, 0, 1);
+        plane_to_frame = turn * plane_to_frame;
     }
-    // Exposure: more or less light on the sensor, which saturates.
-    const cv::Matx33f colour = to_bgr_order(std::pow(2.0, capture.exposure_ev) * gains * illum);
+    g.print_to_frame = plane_to_frame * g.print_to_plane;
+    return g;
+}
 
+// Illuminant: the surface's colour under the other light, by Bradford,
+// recorded by a camera that still assumes D65 (no spectra: see the doc).
+// White balance: diagonal `gains` in camera RGB, as a camera applies them,
+// so the reference is neutral again but saturated colours keep an error.
+// Exposure: more or less light on the sensor, which saturates (clipped by
+// the caller). One matrix, for pixels stored B, G, R.
+cv::Matx33f camera_colour(const Capture& capture, const cv::Matx33d& illum, const cv::Matx33d& gains) {
+    return to_bgr_order(std::pow(2.0, capture.exposure_ev) * gains * illum);
+}
+
+// Gains that make the paper neutral, relative to its strongest channel so
+// that it returns to full scale.
+cv::Matx33d paper_gains(const cv::Mat& linear_print, const cv::Matx33d& illum) {
+    cv::Matx33d gains = cv::Matx33d::eye();
+    const cv::Vec3d paper = paper_colour(linear_print, to_bgr_order(illum));  // B, G, R
+    const double top = std::max({paper[0], paper[1], paper[2]});
+    for (int c = 0; c < 3; ++c) gains(2 - c, 2 - c) = top / std::max(paper[c], 1e-6);
+    return gains;
+}
+
+// Gains from the frame's brightest neutral pixels (a grey world is no
+// good: Bradford is not diagonal in RGB, so a coloured mean can lose a
+// channel under A). They bring that patch under the illuminant back to its
+// colour as given (seen under D65), scaled so that white's strongest
+// channel is at full scale again; under D65 they are 1. With no neutral
+// pixel the patch is white itself.
+cv::Matx33d neutral_gains(const cv::Mat& linear_bgr, const cv::Matx33d& illum) {
+    std::vector<cv::Vec3f> grey;
+    for (int y = 0; y < linear_bgr.rows; ++y) {
+        const cv::Vec3f* row = linear_bgr.ptr<cv::Vec3f>(y);
+        for (int x = 0; x < linear_bgr.cols; ++x) {
+            const cv::Vec3f& p = row[x];
+            const float hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+            if (hi > 0 && hi - lo <= 0.1f * hi) grey.push_back(p);  // within 10% of grey
+        }
+    }
+    cv::Vec3d patch(1, 1, 1);  // B, G, R
+    if (!grey.empty()) {
+        // The brightest 1%, by the per-channel median like the paper.
+        const auto brighter = [](const cv::Vec3f& a, const cv::Vec3f& b) { return a[0] + a[1] + a[2] > b[0] + b[1] + b[2]; };
+        const std::size_t k = std::max<std::size_t>(1, grey.size() / 100);
+        std::nth_element(grey.begin(), grey.begin() + static_cast<std::ptrdiff_t>(k - 1), grey.end(), brighter);
+        for (int c = 0; c < 3; ++c) {
+            std::vector<float> v(k);
+            for (std::size_t i = 0; i < k; ++i) v[i] = grey[i][c];
+            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k / 2), v.end());
+            patch[c] = v[k / 2];
+        }
+    }
+    const cv::Vec3d given(patch[2], patch[1], patch[0]);  // R, G, B
+    const cv::Vec3d lit = illum * given, white = illum * cv::Vec3d(1, 1, 1);
+    cv::Vec3d ratio;
+    double top = 0;
+    for (int c = 0; c < 3; ++c) {
+        ratio[c] = given[c] / std::max(lit[c], 1e-6);
+        top = std::max(top, ratio[c] * white[c]);
+    }
+    cv::Matx33d gains = cv::Matx33d::eye();
+    for (int c = 0; c < 3; ++c) gains(c, c) = ratio[c] / top;
+    return gains;
+}
+
+// The print resampled into the frame over a background, in linear camera
+// values, `colour` applied and clipped.
+cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx33f& colour, const Capture& capture, cv::RNG& rng) {
+    const int n = g.n;
+    const cv::Matx33d& print_to_frame = g.print_to_frame;
     // Resample: area-average the print down to the scale at the tag centre
     // first (a sensor pixel integrates its footprint; bilinear warping alone
     // would alias small tags), then let the perspective warp do the rest.
-    const cv::Point2d centre = apply(print_to_plane.inv(), {0, 0});
+    const cv::Point2d centre = apply(g.print_to_plane.inv(), {0, 0});
     const auto [sx_need, sy_need] = local_scale(print_to_frame, centre);
     cv::Mat small = linear;
     cv::Matx33d print_to_small = cv::Matx33d::eye();
-    const int sw = std::max(1, static_cast<int>(std::lround(print.cols * std::min(1.0, sx_need))));
-    const int sh = std::max(1, static_cast<int>(std::lround(print.rows * std::min(1.0, sy_need))));
-    if (sw < print.cols || sh < print.rows) {
+    const int sw = std::max(1, static_cast<int>(std::lround(linear.cols * std::min(1.0, sx_need))));
+    const int sh = std::max(1, static_cast<int>(std::lround(linear.rows * std::min(1.0, sy_need))));
+    if (sw < linear.cols || sh < linear.rows) {
         cv::resize(linear, small, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
-        const double fx = static_cast<double>(sw) / print.cols, fy = static_cast<double>(sh) / print.rows;
+        const double fx = static_cast<double>(sw) / linear.cols, fy = static_cast<double>(sh) / linear.rows;
         print_to_small = cv::Matx33d(fx, 0, 0.5 * fx - 0.5, 0, fy, 0.5 * fy - 0.5, 0, 0, 1);
     }
     // The colour step is linear, so applying it after averaging is the same;
@@ -342,53 +399,111 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
             }
         }
     }
+    return frame;
+}
 
-    // Optics: defocus spreads light, so it blurs linear values.
+// Optics: defocus spreads light, so it blurs linear values.
+void optics(cv::Mat& frame, const Capture& capture) {
     if (capture.blur_sigma_px > 0) cv::GaussianBlur(frame, frame, cv::Size(), capture.blur_sigma_px);
+}
 
-    // Sensor: read noise plus shot noise, whose variance grows with the signal.
-    if (capture.noise > 0) {
-        cv::Mat z(frame.size(), CV_32FC3);
-        rng.fill(z, cv::RNG::NORMAL, 0.0, 1.0);
-        const float k = static_cast<float>(capture.noise);
-        for (int y = 0; y < n; ++y) {
-            float* f = frame.ptr<float>(y);
-            const float* g = z.ptr<float>(y);
-            for (int i = 0; i < n * 3; ++i) f[i] += k * std::sqrt(1 + std::max(f[i], 0.0f)) * g[i];
+// Sensor: read noise plus shot noise, whose variance grows with the signal.
+void sensor_noise(cv::Mat& frame, const Capture& capture, cv::RNG& rng) {
+    if (capture.noise <= 0) return;
+    cv::Mat z(frame.size(), CV_32FC3);
+    rng.fill(z, cv::RNG::NORMAL, 0.0, 1.0);
+    const float k = static_cast<float>(capture.noise);
+    for (int y = 0; y < frame.rows; ++y) {
+        float* f = frame.ptr<float>(y);
+        const float* g = z.ptr<float>(y);
+        for (int i = 0; i < frame.cols * 3; ++i) f[i] += k * std::sqrt(1 + std::max(f[i], 0.0f)) * g[i];
+    }
+}
+
+// Bayer: one colour per pixel, the other two interpolated back, which
+// smears colour at edges, the very thing b* decoding reads.
+cv::Mat mosaic(const cv::Mat& bgr8) {
+    cv::Mat raw(bgr8.size(), CV_8UC1), out;
+    for (int y = 0; y < bgr8.rows; ++y) {
+        const cv::Vec3b* in = bgr8.ptr<cv::Vec3b>(y);
+        std::uint8_t* r = raw.ptr<std::uint8_t>(y);
+        for (int x = 0; x < bgr8.cols; ++x) {
+            const int channel = (y % 2 == 0) ? (x % 2 == 0 ? 2 : 1) : (x % 2 == 0 ? 1 : 0);  // R G / G B
+            r[x] = in[x][channel];
         }
     }
+    cv::cvtColor(raw, out, cv::COLOR_BayerRGGB2BGR_EA);
+    return out;
+}
 
+// JPEG: the codec halves chroma resolution and quantises it hardest.
+cv::Mat jpeg(const cv::Mat& bgr8, int quality) {
+    cv::Mat out = cv::imdecode(encode_jpeg(bgr8, quality), cv::IMREAD_COLOR);
+    if (out.empty()) throw std::runtime_error("OpenCV could not decode its own JPEG");
+    return out;
+}
+
+// Everything after the light reaches the sensor: blur, noise, the 8-bit
+// sRGB encode, mosaic and codec. `frame` is linear camera values.
+cv::Mat develop(cv::Mat& frame, const Capture& capture, cv::RNG& rng) {
+    optics(frame, capture);
+    sensor_noise(frame, capture, rng);
     // Encode: the camera writes 8-bit sRGB.
     cv::Mat out = encode_to_srgb8(frame);
+    if (capture.bayer) out = mosaic(out);
+    if (capture.jpeg_quality > 0) out = jpeg(out, capture.jpeg_quality);
+    return out;
+}
 
-    // Bayer: one colour per pixel, the other two interpolated back, which
-    // smears colour at edges, the very thing b* decoding reads.
-    if (capture.bayer) {
-        cv::Mat raw(out.size(), CV_8UC1);
-        for (int y = 0; y < n; ++y) {
-            const cv::Vec3b* in = out.ptr<cv::Vec3b>(y);
-            std::uint8_t* r = raw.ptr<std::uint8_t>(y);
-            for (int x = 0; x < n; ++x) {
-                const int channel = (y % 2 == 0) ? (x % 2 == 0 ? 2 : 1) : (x % 2 == 0 ? 1 : 0);  // R G / G B
-                r[x] = in[x][channel];
-            }
-        }
-        cv::cvtColor(raw, out, cv::COLOR_BayerRGGB2BGR_EA);
-    }
+}  // namespace
 
-    // JPEG: the codec halves chroma resolution and quantises it hardest.
-    if (capture.jpeg_quality > 0) {
-        out = cv::imdecode(encode_jpeg(out, capture.jpeg_quality), cv::IMREAD_COLOR);
-        if (out.empty()) throw std::runtime_error("OpenCV could not decode its own JPEG");
-    }
+std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality) {
+    if (quality < 1 || quality > 100) throw std::invalid_argument("JPEG quality must be 1..100");
+    // OpenCV 4.6 cannot choose the sampling; its libjpeg defaults to 4:2:0
+    // (tests/test_simulate.cpp reads it back from the SOF0 marker).
+    std::vector<std::uint8_t> bytes;
+    if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality}))
+        throw std::runtime_error("OpenCV could not encode a JPEG");
+    return bytes;
+}
+
+SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture,
+                          std::uint64_t seed) {
+    if (print.empty() || print.type() != CV_8UC3) throw std::invalid_argument("the print must be a non-empty 8-bit BGR image");
+    check_geometry(capture);
+    check_camera(capture);
+    cv::RNG rng(splitmix64(seed));
+
+    // Geometry first, as numbers only: every later stage needs the scale.
+    const Placement g = place(corners, capture);
+
+    // Decode sRGB: light adds in linear values, so everything below does too.
+    const cv::Mat linear = decode_to_linear(print);
+    const cv::Matx33d illum = illuminant_matrix(capture.illuminant);
+    // White balance on the paper, as a camera told where the paper is would.
+    const cv::Matx33d gains = capture.white_balance ? paper_gains(linear, illum) : cv::Matx33d::eye();
+    cv::Mat frame = compose_scene(linear, g, camera_colour(capture, illum, gains), capture, rng);
 
     SimFrame result;
-    result.bgr = out;
+    result.bgr = develop(frame, capture, rng);
     for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Point2d p = apply(print_to_frame, at[i]);
+        const cv::Point2d p = apply(g.print_to_frame, g.at[i]);
         result.corners[i] = {p.x + 0.5, p.y + 0.5};
     }
     return result;
+}
+
+cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("the frame must be a non-empty 8-bit BGR image");
+    check_camera(capture);
+    cv::RNG rng(splitmix64(seed));
+    cv::Mat frame = decode_to_linear(bgr);
+    const cv::Matx33d illum = illuminant_matrix(capture.illuminant);
+    // No paper to measure: white balance on what is grey in the frame.
+    const cv::Matx33d gains = capture.white_balance ? neutral_gains(frame, illum) : cv::Matx33d::eye();
+    cv::transform(frame, frame, camera_colour(capture, illum, gains));
+    clip01(frame);
+    return develop(frame, capture, rng);
 }
 
 namespace {

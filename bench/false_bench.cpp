@@ -1,0 +1,199 @@
+// chromatag-bench-false: false detections on scenes without tags. The real
+// photographs Debian's opencv-doc ships, at 1280x720 and 1920x1080, each as
+// it is and through the camera of every capture of the simulation presets
+// (simulate_camera: light, white balance, exposure, blur, noise, Bayer,
+// JPEG), go to both detectors: ChromaTag on the colour frame, AprilTag on
+// its grey twin, tag36h11 at max_hamming 2. There is no tag in any of
+// them, so everything reported is false.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/detect.hpp"
+#include "chromatag/simulate.hpp"
+
+using namespace chromatag;
+namespace fs = std::filesystem;
+
+namespace {
+
+cv::Mat cover(const cv::Mat& photo, cv::Size size) {
+    const double s = std::max(static_cast<double>(size.width) / photo.cols, static_cast<double>(size.height) / photo.rows);
+    cv::Mat scaled;
+    cv::resize(photo, scaled, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
+    const cv::Rect crop((scaled.cols - size.width) / 2, (scaled.rows - size.height) / 2, size.width, size.height);
+    return scaled(crop).clone();
+}
+
+// A row of the table: the photographs as they are, or one preset.
+struct Row {
+    std::string name;
+    int frames = 0, chroma = 0, a_only = 0, april = 0;
+};
+
+// One frame to make of each photograph: as it is (no capture), or a
+// preset's capture through the camera.
+struct Job {
+    std::size_t row;
+    const Capture* capture;  // null: as it is
+};
+
+// What simulate_camera reads of a capture without noise: two such captures
+// that agree on it make the same frame.
+using Camera = std::tuple<int, bool, double, double, bool, int>;
+
+Camera camera_of(const Capture& c) {
+    return {static_cast<int>(c.illuminant), c.white_balance, c.exposure_ev, c.blur_sigma_px, c.bayer, c.jpeg_quality};
+}
+
+struct Found {
+    std::vector<Detection> chroma, april;
+};
+
+bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
+    sizes.clear();
+    while (!list.empty()) {
+        const std::size_t comma = list.find(',');
+        const std::string s = list.substr(0, comma);
+        if (s == "720") sizes.emplace_back(1280, 720);
+        else if (s == "1080") sizes.emplace_back(1920, 1080);
+        else return false;
+        list = comma == std::string::npos ? "" : list.substr(comma + 1);
+    }
+    return !sizes.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string data = "/usr/share/doc/opencv-doc/examples/data";
+    std::vector<cv::Size> sizes = {cv::Size(1280, 720), cv::Size(1920, 1080)};
+    bool quick = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--data" && i + 1 < argc) data = argv[++i];
+        else if (a == "--sizes" && i + 1 < argc && parse_sizes(argv[++i], sizes)) continue;
+        else if (a == "--quick") quick = true;
+        else {
+            std::fprintf(stderr, "usage: chromatag-bench-false [--data DIR] [--sizes 720,1080] [--quick]\n");
+            return 2;
+        }
+    }
+    std::vector<fs::path> photos;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(data, ec))
+        if (e.path().extension() == ".jpg") photos.push_back(e.path());
+    std::sort(photos.begin(), photos.end());
+    if (photos.empty()) {
+        std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
+        return 1;
+    }
+    // One thread, OpenCV's own pool included, as the other benches run.
+    cv::setNumThreads(1);
+#if defined(__GLIBC__)
+    // Each capture allocates and frees float frames of up to 25 MB: keep the
+    // freed memory, else page faults take most of the run.
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+    const ChromaFamily& family = ChromaFamily::get("tag36h11");
+    DetectorOptions co;  // the defaults: chroma mode, code-A-only tags reported
+    co.max_hamming = 2;
+    DetectorOptions ao;
+    ao.mode = DetectMode::april;
+    ao.max_hamming = 2;
+    Detector chroma(family, co), april(family, ao);
+
+    std::vector<Row> rows = {{"as is", 0, 0, 0, 0}};
+    std::vector<Job> jobs = {{0, nullptr}};
+    if (!quick)
+        for (const SimPreset& p : simulation_presets()) {
+            if (p.name == "distance" || p.name == "default") continue;  // geometry only, or repeats
+            rows.push_back({p.name, 0, 0, 0, 0});
+            for (const Capture& c : p.captures) jobs.push_back({rows.size() - 1, &c});
+        }
+
+    std::printf("chromatag-bench-false: %zu photographs from %s without tags, %s; tag36h11, max_hamming 2.\n"
+                "ChromaTag: the detector's defaults on the BGR frame (tags with code A alone count too);\n"
+                "AprilTag: april mode on the grey frame. Every detection is false.\n\n",
+                photos.size(), data.c_str(),
+                quick ? "as they are" : "as they are and through every capture of the presets but distance and default");
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::string> found;
+    std::vector<Row> totals;
+    int detected = 0;  // frames made and detected, not reused
+    for (cv::Size size : sizes) {
+        Row total{std::to_string(size.width) + "x" + std::to_string(size.height), 0, 0, 0, 0};
+        for (std::size_t p = 0; p < photos.size(); ++p) {
+            const cv::Mat photo = cv::imread(photos[p].string(), cv::IMREAD_COLOR);
+            if (photo.empty()) continue;
+            const cv::Mat scene = cover(photo, size);
+            std::map<Camera, Found> seen;  // this photograph's noiseless frames, by camera
+            for (std::size_t j = 0; j < jobs.size(); ++j) {
+                const Job& job = jobs[j];
+                const bool same = job.capture && job.capture->noise == 0 && seen.count(camera_of(*job.capture));
+                Found out;
+                if (same) {
+                    out = seen[camera_of(*job.capture)];
+                } else {
+                    const cv::Mat frame = job.capture ? simulate_camera(scene, *job.capture, 1000 * p + j) : scene;
+                    cv::Mat grey;
+                    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+                    out = {chroma.detect(frame), april.detect(grey)};
+                    ++detected;
+                    if (job.capture && job.capture->noise == 0) seen[camera_of(*job.capture)] = out;
+                }
+                Row& row = rows[job.row];
+                ++row.frames, ++total.frames;
+                const std::string where = photos[p].filename().string() + " " + total.name + " " + rows[job.row].name +
+                                          (job.capture ? " / " + job.capture->name : "");
+                char line[160];
+                for (const Detection& d : out.chroma) {
+                    ++row.chroma, ++total.chroma;
+                    if (!d.b) ++row.a_only, ++total.a_only;
+                    if (d.b)
+                        std::snprintf(line, sizeof line, "id %d:%d, hamming %d+%d", d.a.id, d.b->id, d.a.hamming, d.b->hamming);
+                    else
+                        std::snprintf(line, sizeof line, "id %d (code A only), hamming %d", d.a.id, d.a.hamming);
+                    found.push_back("ChromaTag | " + where + " | " + line);
+                }
+                for (const Detection& d : out.april) {
+                    ++row.april, ++total.april;
+                    std::snprintf(line, sizeof line, "id %d, hamming %d", d.a.id, d.a.hamming);
+                    found.push_back("AprilTag | " + where + " | " + line);
+                }
+            }
+        }
+        totals.push_back(total);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    std::printf("| preset | frames | ChromaTag false | of them code A only | AprilTag false |\n| --- | --- | --- | --- | --- |\n");
+    Row all{"total", 0, 0, 0, 0};
+    for (const Row& r : rows) {
+        std::printf("| %s | %d | %d | %d | %d |\n", r.name.c_str(), r.frames, r.chroma, r.a_only, r.april);
+        all.frames += r.frames, all.chroma += r.chroma, all.a_only += r.a_only, all.april += r.april;
+    }
+    if (totals.size() > 1)
+        for (const Row& r : totals)
+            std::printf("| total %s | %d | %d | %d | %d |\n", r.name.c_str(), r.frames, r.chroma, r.a_only, r.april);
+    std::printf("| **total** | %d | %d | %d | %d |\n", all.frames, all.chroma, all.a_only, all.april);
+    std::printf("\n%zu false detections%s\n", found.size(), found.empty() ? "." : " (system | photo, frame, preset / capture | ids):");
+    for (const std::string& f : found) std::printf("- %s\n", f.c_str());
+    std::printf("\n%d frames, %d of them made and detected (the rest repeat a noiseless camera already run on the same\n"
+                "photograph: simulate_camera ignores the geometry), in %.0f s, one thread\n", all.frames, detected, seconds);
+    return 0;
+}
