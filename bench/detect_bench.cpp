@@ -150,8 +150,13 @@ void plot(const std::vector<Bar>& bars, const std::vector<std::string>& names, i
     const int W = 900, bar_h = 20, row = 20 + (bar_h + 6) * n, T = 60 + 22 * ((n + 2) / 3), L = 120, R = 110;
     const int H = T + row * static_cast<int>(bars.size()) + 20;
     cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Scalar palette[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 160, 240), cv::Scalar(30, 30, 30),
-                                  cv::Scalar(110, 110, 110), cv::Scalar(30, 140, 60), cv::Scalar(170, 170, 170)};
+    // ChromaTag in orange, AprilTag in greys, as in the other plots.
+    const cv::Scalar palette[] = {cv::Scalar(40, 90, 220), cv::Scalar(120, 170, 250), cv::Scalar(30, 30, 30),
+                                  cv::Scalar(110, 110, 110), cv::Scalar(170, 170, 170), cv::Scalar(30, 140, 60)};
+    const auto colour = [&](int s) {
+        const std::string& name = names[static_cast<std::size_t>(s)];
+        return palette[name == "ChromaTag" ? 0 : name == "ChromaTag --far" ? 1 : name == "AprilTag, defaults" ? 2 : name == "AprilTag, tuned alike" ? 3 : 4];
+    };
     double most = 0;
     for (const Bar& b : bars)
         for (double m : b.ms) most = std::max(most, m);
@@ -160,17 +165,17 @@ void plot(const std::vector<Bar>& bars, const std::vector<std::string>& names, i
     cv::putText(img, title, {20, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     for (int s = 0; s < n; ++s)
         cv::putText(img, names[static_cast<std::size_t>(s)], {20 + 290 * (s % 3), 55 + 22 * (s / 3)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                    palette[s % 6], 2, cv::LINE_AA);
+                    colour(s), 2, cv::LINE_AA);
     for (std::size_t i = 0; i < bars.size(); ++i) {
         const int y = T + row * static_cast<int>(i);
         cv::putText(img, bars[i].label, {20, y + row / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
         for (int s = 0; s < n; ++s) {
             const double ms = bars[i].ms[static_cast<std::size_t>(s)];
             const int top = y + 8 + (bar_h + 6) * s, len = static_cast<int>(ms / most * (W - L - R));
-            cv::rectangle(img, {L, top}, {L + std::max(1, len), top + bar_h}, palette[s % 6], cv::FILLED);
+            cv::rectangle(img, {L, top}, {L + std::max(1, len), top + bar_h}, colour(s), cv::FILLED);
             char t[32];
             std::snprintf(t, sizeof t, "%.2f", ms);
-            cv::putText(img, t, {L + len + 8, top + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, palette[s % 6], 1, cv::LINE_AA);
+            cv::putText(img, t, {L + len + 8, top + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour(s), 1, cv::LINE_AA);
         }
     }
     cv::imwrite(file, img);
@@ -416,10 +421,15 @@ int main(int argc, char** argv) {
         std::printf("%4dx%-5d %-10s %9.2f   (BGR to grey for AprilTag, not counted above)\n\n", size.width, size.height, "grey",
                     1000 * tg.seconds / std::max(1, tg.frames));
         Bar bar{std::to_string(size.width) + "x" + std::to_string(size.height), {}};
+        // ChromaTag as it ships (and --far), AprilTag with its defaults, tuned
+        // alike and at its fastest floor; libapriltag given --far's pass is
+        // off this scale (the table has it).
         plotted.clear();
         for (std::size_t i = 0; i < first_tuned; ++i) {
+            const std::string& n = systems[i].name;
+            if (i != chroma_default && n != "Chroma far" && i != first_tuned - 1) continue;
             bar.ms.push_back(1000 * systems[i].tally.seconds / systems[i].tally.frames);
-            plotted.push_back(i == first_tuned - 1 ? std::string("AprilTag, defaults") : systems[i].name);
+            plotted.push_back(i == first_tuned - 1 ? std::string("AprilTag, defaults") : n == "Chroma far" ? "ChromaTag --far" : "ChromaTag");
         }
         bar.ms.push_back(1000 * alike / systems[first_tuned].tally.frames);
         plotted.push_back("AprilTag, tuned alike");
