@@ -3,7 +3,8 @@
 // default an opponent channel that is a* to first order, searched only where
 // it has contrast) goes to libapriltag; inside each quad found there the b*
 // code is decoded, and its rotation must be 180 degrees from the a* code's.
-// docs/method.md describes each stage.
+// A tag whose b* code cannot be read is reported on code A alone unless
+// complete pairs are asked for. docs/method.md describes each stage.
 #include <array>
 #include <memory>
 #include <optional>

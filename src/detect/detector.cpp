@@ -159,9 +159,6 @@ struct Found {
     }
 };
 
-// libapriltag on one region, a view into the channel, its results moved
-// back into frame coordinates. (`channel` by value: a header, whose pixels
-// libapriltag reads through a non-const pointer.)
 // Scales a detection made on an image `k` times the frame's size back to it
 // (pixel i spanning [i, i+1) in both).
 void scale_down(apriltag_detection_t* det, double k) {
@@ -170,6 +167,10 @@ void scale_down(apriltag_detection_t* det, double k) {
     for (int c = 0; c < 3; ++c) MATD_EL(det->H, 0, c) /= k, MATD_EL(det->H, 1, c) /= k;
 }
 
+// libapriltag on one region, a view into the channel (or the region scaled
+// `upsample` times, bilinear), its results moved back into frame
+// coordinates. (`channel` by value: a header, whose pixels libapriltag
+// reads through a non-const pointer.)
 zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample) {
     cv::Mat view = channel(r);
     if (upsample > 1) cv::resize(channel(r), view, {}, upsample, upsample, cv::INTER_LINEAR);
@@ -254,8 +255,8 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         // The regions from a first pass over every other row libapriltag's
         // decimation keeps (a tag has contrast throughout); the channel then
         // in full only inside them.
-        channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
         if (regions_on) {
+            channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
             const int row_step = 2 * step;
             for (int y = 0; y < bgr.rows; y += row_step) row(bgr.ptr<std::uint8_t>(y), channel.ptr<std::uint8_t>(y), bgr.cols);
             regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
