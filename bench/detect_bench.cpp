@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     std::vector<int> floors = {90, 120, 150, 180, 210};  // AprilTag's floors tried for its fastest
     std::vector<int> chroma_floors;                      // ChromaTag's, likewise (none unless asked)
-    bool lab = true, far = false;
+    bool lab = true, far = false, lightness = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -217,6 +217,7 @@ int main(int argc, char** argv) {
         else if (a == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (a == "--no-lab") lab = false;
         else if (a == "--far") far = true;
+        else if (a == "--lightness") lightness = true;
         else if ((a == "--april-floors" || a == "--chroma-floors") && i + 1 < argc) {
             std::vector<int>& list_of = a == "--april-floors" ? floors : chroma_floors;
             list_of.clear();
@@ -227,7 +228,7 @@ int main(int argc, char** argv) {
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far]\n"
+                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness]\n"
                                  "                              [--plot FILE.png] [--threads N]\n");
             return 2;
         }
@@ -274,6 +275,11 @@ int main(int argc, char** argv) {
     if (lab) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
         systems.push_back(make("Chroma a*", co, false));
+    }
+    if (lightness) {
+        DetectorOptions lo = co;
+        lo.channel = ChromaChannel::opponent_and_lightness;  // chromatag-detect --channel opponent+lightness
+        systems.push_back(make("Chroma +L", lo, false));
     }
     if (far) {
         DetectorOptions fo = co;

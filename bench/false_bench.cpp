@@ -81,14 +81,15 @@ bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
 int main(int argc, char** argv) {
     std::string data = "/usr/share/doc/opencv-doc/examples/data";
     std::vector<cv::Size> sizes = {cv::Size(1280, 720), cv::Size(1920, 1080)};
-    bool quick = false;
+    bool quick = false, lightness = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
         else if (a == "--sizes" && i + 1 < argc && parse_sizes(argv[++i], sizes)) continue;
         else if (a == "--quick") quick = true;
+        else if (a == "--lightness") lightness = true;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-false [--data DIR] [--sizes 720,1080] [--quick]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-false [--data DIR] [--sizes 720,1080] [--quick] [--lightness]\n");
             return 2;
         }
     }
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
 #endif
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     DetectorOptions co;  // the defaults: chroma mode, code-A-only tags reported
+    if (lightness) co.channel = ChromaChannel::opponent_and_lightness;  // --channel opponent+lightness
     co.max_hamming = 2;
     DetectorOptions ao;
     ao.mode = DetectMode::april;
@@ -127,10 +129,11 @@ int main(int argc, char** argv) {
         }
 
     std::printf("chromatag-bench-false: %zu photographs from %s without tags, %s; tag36h11, max_hamming 2.\n"
-                "ChromaTag: the detector's defaults on the BGR frame (tags with code A alone count too);\n"
+                "ChromaTag: the detector's defaults%s on the BGR frame (tags with code A alone count too);\n"
                 "AprilTag: april mode on the grey frame. Every detection is false.\n\n",
                 photos.size(), data.c_str(),
-                quick ? "as they are" : "as they are and through every capture of the presets but distance and default");
+                quick ? "as they are" : "as they are and through every capture of the presets but distance and default",
+                lightness ? " but the channel, opponent+lightness" : "");
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> found;
     std::vector<Row> totals;

@@ -160,14 +160,22 @@ int main(int argc, char** argv) {
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
         else if (a == "--plot-hard" && i + 1 < argc) hard_file = argv[++i];
-        else if (a == "--channel" && i + 1 < argc && (std::string(argv[i + 1]) == "lab_a" || std::string(argv[i + 1]) == "opponent"))
-            co.channel = std::string(argv[++i]) == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
+        else if (a == "--channel" && i + 1 < argc) {
+            const std::string c = argv[++i];
+            if (c == "lab_a") co.channel = ChromaChannel::lab_a;
+            else if (c == "opponent") co.channel = ChromaChannel::opponent;
+            else if (c == "opponent+lightness") co.channel = ChromaChannel::opponent_and_lightness;
+            else {
+                std::fprintf(stderr, "chromatag-bench-robustness: unknown --channel '%s' (opponent, lab_a, opponent+lightness)\n", c.c_str());
+                return 2;
+            }
+        }
         else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--profile P]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--profile P]\n");
             return 2;
         }
     }

@@ -260,6 +260,13 @@ run "$DET" --far --pairs-only --region-diff 40 "$SHEET"
 check "detect --far --pairs-only --region-diff 40 exits 0" rc_is 0
 check "detect --far finds 12:12 and 40:40" \
     sh -c 'grep -Eq "(^|[[:space:]])12:12([[:space:]]|$)" "$1" && grep -Eq "(^|[[:space:]])40:40([[:space:]]|$)" "$1"' _ "$TMP/stdout"
+run "$DET" --channel opponent+lightness --json "$SHEET"
+check "detect --channel opponent+lightness reports 12:12 and 40:40 once each" python3 -c '
+import json, sys
+dets = json.load(sys.stdin)[0]["detections"]
+pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)
+sys.exit(0 if pairs == [(12, 12), (40, 40)] else 1)
+' <"$TMP/stdout" 2>/dev/null
 run "$DET" --far --decimate 2 "$SHEET"
 check "detect --far --decimate 2 exits 2" rc_is 2
 check "detect --far --decimate 2 says why" stderr_has "--far"

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/detect.hpp"
+#include "chromatag/simulate.hpp"
 #include "tag_image.hpp"
 
 using namespace chromatag;
@@ -140,6 +141,44 @@ TEST(Detect, UpsampledSearchFindsTinyTags) {
     }
     far.upsample = 3;
     EXPECT_THROW(Detector(f, far), std::invalid_argument);
+}
+
+// Overexposed, the SWOP palette's light inks clip and the opponent
+// channel's gap between (a 1, b 1) and (a 0, b 1) closes; code A is still
+// on L*, which the second search of opponent_and_lightness reads.
+TEST(Detect, LightnessSearchFindsOverexposedTags) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette swop = choose_palette(Profile::load("swop"));
+    const int px = 24, margin = 2 * px;
+    Capture c;
+    c.edge_px = 120;
+    c.exposure_ev = 2;
+    DetectorOptions both;
+    both.channel = ChromaChannel::opponent_and_lightness;
+    int opponent = 0, lightness = 0;
+    for (std::uint32_t id = 0; id < 6; ++id) {
+        // As a white-balanced camera sees the print: the swatches' sRGB, not their CMYK.
+        const CellGrid g = compose(f, {id * 50, id * 50 + 7});
+        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
+        for (int y = 0; y < g.width; ++y)
+            for (int x = 0; x < g.width; ++x) {
+                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
+                print(cv::Rect(margin + x * px, margin + y * px, px, px))
+                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
+            }
+        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const SimFrame frame = simulate_capture(print, {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}}, c, id);
+        const auto found_by = [&](const DetectorOptions& o) {
+            for (const Detection& d : Detector(f, o).detect(frame.bgr))
+                if (d.a.id == static_cast<int>(id * 50)) return 1;
+            return 0;
+        };
+        opponent += found_by({});
+        lightness += found_by(both);
+    }
+    std::printf("overexposed SWOP tags found: opponent %d of 6, opponent+lightness %d of 6\n", opponent, lightness);
+    EXPECT_LT(opponent, 6);
+    EXPECT_EQ(lightness, 6);
 }
 
 // A cast can move the colours of one a-bit along b* more than the other's:

@@ -45,6 +45,11 @@ struct Pose {
 enum class ChromaChannel {
     opponent,  // 0.60 R - G + 0.40 B: a* to first order, a multiply-add a pixel (the default)
     lab_a,     // CIELab a* itself, as the seed paper has it
+    // The opponent channel, then the same regions again on it less the luma:
+    // the palettes put code A on L* too (its colours are the darker), and
+    // luma keeps its resolution under JPEG 4:2:0 and its contrast when the
+    // light inks clip. About twice the search's time (docs/benchmarks.md).
+    opponent_and_lightness,
 };
 
 // The knobs, named as libapriltag names them.

@@ -106,8 +106,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 3))
         ->capture_default_str();
     std::string channel = "opponent";
-    app.add_option("--channel", channel, "opponent: 0.60 R - G + 0.40 B, fast; lab_a: CIELab a*, as the seed paper")
-        ->check(CLI::IsMember({"opponent", "lab_a"}))
+    app.add_option("--channel", channel,
+                   "opponent: 0.60 R - G + 0.40 B, fast; lab_a: CIELab a*, as the seed paper; opponent+lightness: the\n"
+                   "regions searched again on the opponent channel less the luma (JPEG, overexposure; about twice the time)")
+        ->check(CLI::IsMember({"opponent", "lab_a", "opponent+lightness"}))
         ->capture_default_str();
     int min_diff = -1;
     app.add_option("--min-diff", min_diff,
@@ -129,7 +131,9 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     options.mode = mode == "april" ? DetectMode::april : DetectMode::chroma;
-    options.channel = channel == "lab_a" ? ChromaChannel::lab_a : ChromaChannel::opponent;
+    options.channel = channel == "lab_a"                ? ChromaChannel::lab_a
+                      : channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
+                                                        : ChromaChannel::opponent;
     if (min_diff >= 0) options.min_white_black_diff = min_diff;
     if (region_diff >= 0) options.region_min_diff = region_diff;
     options.pairs_only = pairs_only;

@@ -113,8 +113,21 @@ void a_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
     for (int x = 0; x < n; ++x) dst[x] = chroma_pixel(t, src + 3 * x, kX, kY, 500);
 }
 
+// The opponent channel less the luma (0.299 R + 0.587 G + 0.114 B), scaled
+// so that the RGB cube spans 0..255: 0.139 R - 0.730 G + 0.132 B + 186, in
+// Q8. Only the search regions are computed, so plain integer arithmetic.
+constexpr int kLightR = 35, kLightG = 187, kLightB = 34, kLightBias = 186 * 256 + 128;
+
+void lightness_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
+    for (int x = 0; x < n; ++x) {
+        const int v = (kLightR * src[3 * x + 2] + kLightB * src[3 * x] + kLightBias - kLightG * src[3 * x + 1]) >> 8;
+        dst[x] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+    }
+}
+
 }  // namespace
 
+ChannelRow lightness_row_fn() { return lightness_row; }
 ChannelRow opponent_row_fn() { return opponent_row; }
 ChannelRow a_row_fn() { return a_row; }
 

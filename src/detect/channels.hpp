@@ -17,6 +17,9 @@ cv::Mat a_channel(const cv::Mat& bgr, int threads = 1);
 // One row of a channel: n BGR pixels in, n levels out.
 using ChannelRow = void (*)(const std::uint8_t* bgr, std::uint8_t* out, int n);
 ChannelRow opponent_row_fn();
+// The opponent channel less the luma: the second search of
+// ChromaChannel::opponent_and_lightness.
+ChannelRow lightness_row_fn();
 ChannelRow a_row_fn();
 cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads = 1);
 // The channel inside `rect` only, into `out` (the frame's size): the

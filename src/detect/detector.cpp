@@ -266,39 +266,61 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
             for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel);
     }
     DetectStats local;
+    // The second search of opponent_and_lightness, on the same regions.
+    const bool lightness = chroma && options_.channel == ChromaChannel::opponent_and_lightness;
+    cv::Mat second;
+    if (lightness) {
+        second = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));
+        for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
+    }
+    const std::vector<cv::Rect> searched = lightness ? regions : std::vector<cv::Rect>{};
     const Found found = search(impl_->engines, channel, std::move(regions), options_.upsample, local);
+    DetectStats ignored;  // the same regions: searched once in the stats
+    const Found found_second = lightness ? search(impl_->engines, second, searched, options_.upsample, ignored) : Found();
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
-    for (apriltag_detection_t* det : found.all) {
-        ++local.quads_a;
-        Detection d;
-        d.family = family_.name();
-        d.a = {det->id, det->hamming, det->decision_margin};
-        for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
-        d.centre = {det->c[0], det->c[1]};
-        if (chroma) {
-            // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
-            const CellGrid a_cells = family_.a().render(static_cast<std::uint32_t>(det->id));
-            double b_contrast = 0;
-            const std::optional<detect::ChannelDecode> b = detect::decode_channel(
-                family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells, &b_contrast);
-            if (b && b->rotation != family_.b_quarter_turns()) {
-                ++local.rejected_rotation;
-                continue;
+    // A tag already reported: the second search finds most of the first's again.
+    const auto seen = [&](const apriltag_detection_t* det) {
+        return std::any_of(out.begin(), out.end(), [&](const Detection& o) {
+            const double edge = cv::norm(o.corners[0] - o.corners[1]);
+            return std::hypot(o.centre.x - det->c[0], o.centre.y - det->c[1]) < std::max(2.0, 0.25 * edge);
+        });
+    };
+    const auto take = [&](const Found& from, const cv::Mat& on) {
+        for (apriltag_detection_t* det : from.all) {
+            if (&from == &found_second && seen(det)) continue;
+            ++local.quads_a;
+            Detection d;
+            d.family = family_.name();
+            d.a = {det->id, det->hamming, det->decision_margin};
+            for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
+            d.centre = {det->c[0], det->c[1]};
+            if (chroma) {
+                // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
+                const CellGrid a_cells = family_.a().render(static_cast<std::uint32_t>(det->id));
+                double b_contrast = 0;
+                const std::optional<detect::ChannelDecode> b = detect::decode_channel(
+                    family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells, &b_contrast);
+                if (b && b->rotation != family_.b_quarter_turns()) {
+                    ++local.rejected_rotation;
+                    continue;
+                }
+                if (b) d.b = b->read;
+                else if (options_.pairs_only || !(b_contrast >= kMinRingContrast)) {
+                    ++local.rejected_b;
+                    continue;
+                } else {
+                    ++local.a_only;
+                }
+                if (options_.refine_corners) refine(det, on, d);
             }
-            if (b) d.b = b->read;
-            else if (options_.pairs_only || !(b_contrast >= kMinRingContrast)) {
-                ++local.rejected_b;
-                continue;
-            } else {
-                ++local.a_only;
-            }
-            if (options_.refine_corners) refine(det, channel, d);
+            if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
+            out.push_back(d);
         }
-        if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
-        out.push_back(d);
-    }
+    };
+    take(found, channel);
+    if (lightness) take(found_second, second);
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);
