@@ -24,6 +24,8 @@
 #include "chromatag/tag.hpp"
 #include "detect/channels.hpp"
 
+#include "scenes.hpp"
+
 using namespace chromatag;
 using chromatag::detect::a_channel;
 using chromatag::detect::opponent_channel;
@@ -93,14 +95,6 @@ cv::Matx33d placement(cv::Point2d centre, double edge, double roll, double tilt_
     const cv::Matx33d A(k, 0, -k * half, 0, k, -k * half, 0, 0, 1);
     const cv::Matx33d Rt(R(0, 0), R(0, 1), 0, R(1, 0), R(1, 1), 0, R(2, 0), R(2, 1), dist);
     return K * Rt * A;
-}
-
-cv::Mat cover(const cv::Mat& photo, cv::Size size) {
-    const double s = std::max(static_cast<double>(size.width) / photo.cols, static_cast<double>(size.height) / photo.rows);
-    cv::Mat scaled;
-    cv::resize(photo, scaled, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
-    const cv::Rect crop((scaled.cols - size.width) / 2, (scaled.rows - size.height) / 2, size.width, size.height);
-    return scaled(crop).clone();
 }
 
 struct Tally {
@@ -195,7 +189,7 @@ struct System {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string data = "/usr/share/doc/opencv-doc/examples/data";
+    std::string data = bench::kPhotoFolder;
     int repeats = 5, tags_per_frame = 3;
     int min_diff = kChromaMinWhiteBlackDiff;
     std::optional<int> region_diff;
@@ -233,11 +227,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    std::vector<fs::path> photos;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(data, ec))
-        if (e.path().extension() == ".jpg") photos.push_back(e.path());
-    std::sort(photos.begin(), photos.end());
+    const std::vector<fs::path> photos = bench::photographs(data);
     if (photos.empty()) {
         std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
         return 1;
@@ -340,7 +330,7 @@ int main(int argc, char** argv) {
         for (const fs::path& path : photos) {
             const cv::Mat photo = cv::imread(path.string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
-            cv::Mat scene = cover(photo, size), twin = scene.clone();
+            cv::Mat scene = bench::cover(photo, size), twin = scene.clone();
             std::vector<Placement> tags;
             const double scale = size.height / 720.0;
             for (int n = 0, tries = 0; n < tags_per_frame && tries < 200; ++tries) {

@@ -25,18 +25,12 @@
 #include "chromatag/detect.hpp"
 #include "chromatag/simulate.hpp"
 
+#include "scenes.hpp"
+
 using namespace chromatag;
 namespace fs = std::filesystem;
 
 namespace {
-
-cv::Mat cover(const cv::Mat& photo, cv::Size size) {
-    const double s = std::max(static_cast<double>(size.width) / photo.cols, static_cast<double>(size.height) / photo.rows);
-    cv::Mat scaled;
-    cv::resize(photo, scaled, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_CUBIC);
-    const cv::Rect crop((scaled.cols - size.width) / 2, (scaled.rows - size.height) / 2, size.width, size.height);
-    return scaled(crop).clone();
-}
 
 // A row of the table: the photographs as they are, or one preset.
 struct Row {
@@ -79,7 +73,7 @@ bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string data = "/usr/share/doc/opencv-doc/examples/data";
+    std::string data = bench::kPhotoFolder;
     std::vector<cv::Size> sizes = {cv::Size(1280, 720), cv::Size(1920, 1080)};
     bool quick = false, lightness = false;
     for (int i = 1; i < argc; ++i) {
@@ -93,11 +87,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    std::vector<fs::path> photos;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(data, ec))
-        if (e.path().extension() == ".jpg") photos.push_back(e.path());
-    std::sort(photos.begin(), photos.end());
+    const std::vector<fs::path> photos = bench::photographs(data);
     if (photos.empty()) {
         std::fprintf(stderr, "no photographs in %s (Debian package opencv-doc)\n", data.c_str());
         return 1;
@@ -143,7 +133,7 @@ int main(int argc, char** argv) {
         for (std::size_t p = 0; p < photos.size(); ++p) {
             const cv::Mat photo = cv::imread(photos[p].string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
-            const cv::Mat scene = cover(photo, size);
+            const cv::Mat scene = bench::cover(photo, size);
             std::map<Camera, Found> seen;  // this photograph's noiseless frames, by camera
             for (std::size_t j = 0; j < jobs.size(); ++j) {
                 const Job& job = jobs[j];
