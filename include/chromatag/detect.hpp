@@ -18,9 +18,10 @@
 namespace chromatag {
 
 // Chroma mode's tile contrast floor, in channel levels. The palettes' gap on
-// the opponent channel is about 120 levels (sRGB) and 70 (SWOP); every
-// simulated capture decodes alike from 5 to 40 (docs/benchmarks.md), and a
-// higher floor leaves more of a natural scene out of the quad search.
+// the opponent channel is about 120 levels (sRGB) and 70 (SWOP); on sRGB
+// every simulated capture finds the same tags from 5 to 40 but for one tag
+// in two rows (docs/benchmarks.md), and a higher floor leaves more of a
+// natural scene out of the quad search.
 inline constexpr int kChromaMinWhiteBlackDiff = 30;
 
 enum class DetectMode {
