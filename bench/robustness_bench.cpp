@@ -188,6 +188,7 @@ int main(int argc, char** argv) {
     Detector chroma(family, co);
     DetectorOptions ao;
     ao.mode = DetectMode::april;
+    ao.search_regions = false;  // libapriltag as it comes: the whole frame
     Detector april(family, ao);
     System systems[2] = {{"ChromaTag", false, &chroma, {}}, {"AprilTag", true, &april, {}}};
     for (const TagSpec& s : specs) {
