@@ -13,6 +13,22 @@ using namespace chromatag;
 
 namespace {
 
+// The same tags, in the same order, their corners within `tolerance` px.
+void expect_same(const std::vector<Detection>& a, const std::vector<Detection>& b, double tolerance) {
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].a.id, b[i].a.id);
+        EXPECT_EQ(a[i].b.has_value(), b[i].b.has_value());
+        if (a[i].b && b[i].b) {
+            EXPECT_EQ(a[i].b->id, b[i].b->id);
+        }
+        for (std::size_t k = 0; k < 4; ++k) {
+            EXPECT_NEAR(a[i].corners[k].x, b[i].corners[k].x, tolerance) << i << " corner " << k;
+            EXPECT_NEAR(a[i].corners[k].y, b[i].corners[k].y, tolerance) << i << " corner " << k;
+        }
+    }
+}
+
 detect::RegionOptions options(int min_contrast) {
     detect::RegionOptions o;
     o.min_contrast = min_contrast;
@@ -95,15 +111,8 @@ TEST(Regions, DetectionsMatchTheWholeFrameSearch) {
     EXPECT_LT(by_region.searched, 0.5);
     EXPECT_EQ(by_frame.searched, 1.0);
     ASSERT_EQ(a.size(), 3u);
-    ASSERT_EQ(b.size(), a.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        EXPECT_EQ(a[i].a.id, b[i].a.id);
-        EXPECT_EQ(a[i].b->id, b[i].b->id);
-        for (std::size_t k = 0; k < 4; ++k) {
-            EXPECT_NEAR(a[i].corners[k].x, b[i].corners[k].x, 0.1) << i << " corner " << k;
-            EXPECT_NEAR(a[i].corners[k].y, b[i].corners[k].y, 0.1) << i << " corner " << k;
-        }
-    }
+    for (const Detection& d : a) EXPECT_TRUE(d.b.has_value());
+    expect_same(a, b, 0.01);
 }
 
 // April mode takes the same region step on grey, so that AprilTag can be
@@ -133,12 +142,5 @@ TEST(Regions, AprilModeMatchesTheWholeFrameSearch) {
     EXPECT_LT(sr.searched, 0.5);
     EXPECT_EQ(sf.searched, 1.0);
     ASSERT_EQ(a.size(), 2u);
-    ASSERT_EQ(b.size(), a.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        EXPECT_EQ(a[i].a.id, b[i].a.id);
-        for (std::size_t k = 0; k < 4; ++k) {
-            EXPECT_NEAR(a[i].corners[k].x, b[i].corners[k].x, 0.1) << i << " corner " << k;
-            EXPECT_NEAR(a[i].corners[k].y, b[i].corners[k].y, 0.1) << i << " corner " << k;
-        }
-    }
+    expect_same(a, b, 0.1);
 }
