@@ -271,20 +271,6 @@ int main(int argc, char** argv) {
         lo.channel = ChromaChannel::opponent_and_lightness;  // chromatag-detect --channel opponent+lightness
         systems.push_back(make("Chroma +L", lo, false));
     }
-    if (far) {
-        DetectorOptions fo = co;
-        fo.channel = ChromaChannel::opponent;
-        fo.quad_decimate = 1, fo.upsample = 2;  // chromatag-detect --far
-        systems.push_back(make("Chroma far", fo, false));
-        DetectorOptions afo;
-        afo.mode = DetectMode::april;
-        afo.quad_decimate = 1, afo.upsample = 2;  // the same pass, for AprilTag (the whole frame)
-        systems.push_back(make("April far", afo, true));
-    }
-    DetectorOptions ao;
-    ao.mode = DetectMode::april;
-    ao.search_regions = false;
-    systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
     // Tuned alike: the floor that is the same share of the black-and-white
     // print's 255 levels as ChromaTag's floor is of its palette's gap on the
     // opponent channel.
@@ -298,6 +284,23 @@ int main(int argc, char** argv) {
     const int gap = std::min(levels.at<uchar>(0, kBitA), levels.at<uchar>(0, kBitA | kBitB)) -
                     std::max(levels.at<uchar>(0, 0), levels.at<uchar>(0, kBitB));
     const int alike_floor = static_cast<int>(std::lround(255.0 * min_diff / gap));
+    if (far) {
+        DetectorOptions fo = co;
+        fo.channel = ChromaChannel::opponent;
+        fo.quad_decimate = 1, fo.upsample = 2;  // chromatag-detect --far
+        systems.push_back(make("Chroma far", fo, false));
+        // The same pass for AprilTag, tuned alike as well: the search regions
+        // and its floor scaled like ChromaTag's.
+        DetectorOptions afo;
+        afo.mode = DetectMode::april;
+        afo.min_white_black_diff = alike_floor;
+        afo.quad_decimate = 1, afo.upsample = 2;
+        systems.push_back(make("April far", afo, true));
+    }
+    DetectorOptions ao;
+    ao.mode = DetectMode::april;
+    ao.search_regions = false;
+    systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
     const std::size_t first_tuned = systems.size();
     ao.search_regions = true;
     ao.min_white_black_diff = alike_floor;
@@ -317,7 +320,7 @@ int main(int argc, char** argv) {
                 "same share of 255 levels as ChromaTag's floor of its palette's gap (%d levels); 'April F': other floors,\n"
                 "the fastest of them that keeps recall at 100%% reported as the fastest AprilTag.\n"
                 "With --far: 'Chroma far' is chromatag-detect --far (quad_decimate 1, regions at twice their size),\n"
-                "'April far' libapriltag given the same pass (quad_decimate 1, the frame at twice its size).\n\n",
+                "'April far' libapriltag given the same pass, tuned alike (quad_decimate 1, its regions at twice their size).\n\n",
                 chroma_decimate, min_diff, lab ? "; 'Chroma a*' the same on Lab a*, as the seed paper has it" : "", gap);
     std::vector<Bar> bars;
     std::vector<std::string> plotted;

@@ -62,23 +62,17 @@ inline std::uint8_t chroma_pixel(const Tables& t, const std::uint8_t* bgr, const
     return static_cast<std::uint8_t>(std::clamp(v + 128, 0, 255));
 }
 
-// The opponent channel's weights in Q8 on 8-bit sRGB: 0.60 R - G + 0.40 B,
-// halved into 0..255. They sum to zero, so brightness alone never moves it.
-constexpr int kOppR = 77, kOppB = 51, kOppG = 128;
-static_assert(kOppR + kOppB == kOppG, "brightness must cancel");
-static_assert(kOppG == 1 << 7, "the SIMD path shifts G by 7");
-constexpr int kOppBias = 128 * 256 + 127;  // mid-grey at 128; keeps every sum in 16 bits unsigned
-
-inline std::uint8_t opponent_pixel(int b, int g, int r) {
-    return static_cast<std::uint8_t>((kOppR * r + kOppB * b + kOppBias - kOppG * g) >> 8);
-}
-
-void opponent_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
+// A channel R and B raise and G lowers, in Q8 on 8-bit sRGB:
+// (wr R + wb B + bias - wg G) >> 8. Every sum must stay within 16 bits
+// unsigned, so OpenCV's saturating arithmetic never saturates.
+template <int kR, int kG, int kB, int kBias>
+void weighted_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
+    static_assert(255 * (kR + kB) + kBias < 65536 && 255 * kG <= kBias, "16-bit sums without saturation");
+    static_assert((255 * (kR + kB) + kBias) >> 8 <= 255, "levels within 0..255");
     int x = 0;
 #if CV_SIMD
-    // 77 R + 51 B + bias stays below 65536 and 128 G below that sum, so
-    // OpenCV's saturating 16-bit arithmetic never saturates here.
-    const cv::v_uint16 wr = cv::vx_setall_u16(kOppR), wb = cv::vx_setall_u16(kOppB), bias = cv::vx_setall_u16(kOppBias);
+    const cv::v_uint16 wr = cv::vx_setall_u16(kR), wg = cv::vx_setall_u16(kG), wb = cv::vx_setall_u16(kB),
+                       bias = cv::vx_setall_u16(kBias);
     constexpr int lanes = cv::v_uint8::nlanes;
     for (; x + lanes <= n; x += lanes) {
         cv::v_uint8 b, g, r;
@@ -87,13 +81,24 @@ void opponent_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
         cv::v_expand(b, b0, b1);
         cv::v_expand(g, g0, g1);
         cv::v_expand(r, r0, r1);
-        const cv::v_uint16 lo = cv::v_shr<8>(cv::v_mul_wrap(r0, wr) + cv::v_mul_wrap(b0, wb) + bias - cv::v_shl<7>(g0));
-        const cv::v_uint16 hi = cv::v_shr<8>(cv::v_mul_wrap(r1, wr) + cv::v_mul_wrap(b1, wb) + bias - cv::v_shl<7>(g1));
+        const cv::v_uint16 lo = cv::v_shr<8>(cv::v_mul_wrap(r0, wr) + cv::v_mul_wrap(b0, wb) + bias - cv::v_mul_wrap(g0, wg));
+        const cv::v_uint16 hi = cv::v_shr<8>(cv::v_mul_wrap(r1, wr) + cv::v_mul_wrap(b1, wb) + bias - cv::v_mul_wrap(g1, wg));
         cv::v_store(dst + x, cv::v_pack(lo, hi));
     }
 #endif
-    for (; x < n; ++x) dst[x] = opponent_pixel(src[3 * x], src[3 * x + 1], src[3 * x + 2]);
+    for (; x < n; ++x)
+        dst[x] = static_cast<std::uint8_t>((kR * src[3 * x + 2] + kB * src[3 * x] + kBias - kG * src[3 * x + 1]) >> 8);
 }
+
+// The opponent channel: 0.60 R - G + 0.40 B, halved into 0..255, mid-grey
+// at 128. The weights sum to zero, so brightness alone never moves it.
+constexpr int kOppR = 77, kOppB = 51, kOppG = 128, kOppBias = 128 * 256 + 127;
+static_assert(kOppR + kOppB == kOppG, "brightness must cancel");
+constexpr auto opponent_row = weighted_row<kOppR, kOppG, kOppB, kOppBias>;
+
+// The opponent channel less the luma (0.299 R + 0.587 G + 0.114 B), scaled
+// so that the RGB cube spans 0..255: 0.139 R - 0.730 G + 0.132 B + 186.
+constexpr auto lightness_row = weighted_row<35, 187, 34, 186 * 256 + 128>;
 
 // One output row per input row, on `threads` threads.
 template <typename Row>
@@ -111,18 +116,6 @@ cv::Mat per_row(const cv::Mat& bgr, int threads, Row row) {
 void a_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
     const Tables& t = tables();
     for (int x = 0; x < n; ++x) dst[x] = chroma_pixel(t, src + 3 * x, kX, kY, 500);
-}
-
-// The opponent channel less the luma (0.299 R + 0.587 G + 0.114 B), scaled
-// so that the RGB cube spans 0..255: 0.139 R - 0.730 G + 0.132 B + 186, in
-// Q8. Only the search regions are computed, so plain integer arithmetic.
-constexpr int kLightR = 35, kLightG = 187, kLightB = 34, kLightBias = 186 * 256 + 128;
-
-void lightness_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
-    for (int x = 0; x < n; ++x) {
-        const int v = (kLightR * src[3 * x + 2] + kLightB * src[3 * x] + kLightBias - kLightG * src[3 * x + 1]) >> 8;
-        dst[x] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
-    }
 }
 
 }  // namespace

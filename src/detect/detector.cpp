@@ -225,6 +225,60 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
     return found;
 }
 
+// Chroma mode's channel and the regions to search. The region test reads
+// every other row libapriltag's decimation at `step` keeps (a tag has
+// contrast throughout); the channel is then computed in full only inside
+// the regions. `step` 0: the whole frame, no test.
+cv::Mat chroma_channel(const cv::Mat& bgr, detect::ChannelRow row, int step, int min_diff, int threads, std::vector<cv::Rect>& regions) {
+    const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
+    regions = {whole};
+    cv::Mat channel;
+    if (step > 0) {
+        channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
+        const int row_step = 2 * step;
+        for (int y = 0; y < bgr.rows; y += row_step) row(bgr.ptr<std::uint8_t>(y), channel.ptr<std::uint8_t>(y), bgr.cols);
+        regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
+    }
+    if (regions.size() == 1 && regions[0] == whole) return detect::whole_channel(bgr, row, threads);
+    for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel);
+    return channel;
+}
+
+// What one of libapriltag's detections becomes: a Detection, or nothing
+// (counted in `stats`). In chroma mode (`b_star` given) code B is read,
+// its turn checked, and the corners refitted on `channel`.
+std::optional<Detection> accept(apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
+                                const detect::PixelChannel* b_star, const cv::Mat& channel, DetectStats& stats) {
+    ++stats.quads_a;
+    Detection d;
+    d.family = family.name();
+    d.a = {det->id, det->hamming, det->decision_margin};
+    for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
+    d.centre = {det->c[0], det->c[1]};
+    if (b_star) {
+        // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
+        const CellGrid a_cells = family.a().render(static_cast<std::uint32_t>(det->id));
+        double b_contrast = 0;
+        const std::optional<detect::ChannelDecode> b = detect::decode_channel(
+            family.b(), *b_star, homography(det), o.max_hamming, family.b_quarter_turns(), &a_cells, &b_contrast);
+        if (b && b->rotation != family.b_quarter_turns()) {
+            ++stats.rejected_rotation;
+            return std::nullopt;
+        }
+        if (b) {
+            d.b = b->read;
+        } else if (o.pairs_only || !(b_contrast >= kMinRingContrast)) {
+            ++stats.rejected_b;
+            return std::nullopt;
+        } else {
+            ++stats.a_only;
+        }
+        if (o.refine_corners) refine(det, channel, d);
+    }
+    if (o.camera) d.pose = pose_of(det, *o.camera, o.tag_size_m);
+    return d;
+}
+
 }  // namespace
 
 std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) {
@@ -252,18 +306,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         if (regions_on) regions = detect::search_regions(channel, {min_diff, step});
     } else {
         const detect::ChannelRow row = options_.channel == ChromaChannel::lab_a ? detect::a_row_fn() : detect::opponent_row_fn();
-        // The regions from a first pass over every other row libapriltag's
-        // decimation keeps (a tag has contrast throughout); the channel then
-        // in full only inside them.
-        if (regions_on) {
-            channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
-            const int row_step = 2 * step;
-            for (int y = 0; y < bgr.rows; y += row_step) row(bgr.ptr<std::uint8_t>(y), channel.ptr<std::uint8_t>(y), bgr.cols);
-            regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
-        }
-        if (regions.size() == 1 && regions[0] == whole) channel = detect::whole_channel(bgr, row, options_.threads);
-        else
-            for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel);
+        channel = chroma_channel(bgr, row, regions_on ? step : 0, min_diff, options_.threads, regions);
     }
     DetectStats local;
     // The second search of opponent_and_lightness, on the same regions.
@@ -273,54 +316,24 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         second = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));
         for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
     }
-    const std::vector<cv::Rect> searched = lightness ? regions : std::vector<cv::Rect>{};
-    const Found found = search(impl_->engines, channel, std::move(regions), options_.upsample, local);
+    const Found found = search(impl_->engines, channel, regions, options_.upsample, local);
     DetectStats ignored;  // the same regions: searched once in the stats
-    const Found found_second = lightness ? search(impl_->engines, second, searched, options_.upsample, ignored) : Found();
+    const Found found_second = lightness ? search(impl_->engines, second, regions, options_.upsample, ignored) : Found();
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
-    // A tag already reported: the second search finds most of the first's again.
+    for (apriltag_detection_t* det : found.all)
+        if (auto d = accept(det, family_, options_, chroma ? &b_star : nullptr, channel, local)) out.push_back(std::move(*d));
+    // The second search finds most of the first's tags again: only the others.
     const auto seen = [&](const apriltag_detection_t* det) {
         return std::any_of(out.begin(), out.end(), [&](const Detection& o) {
             const double edge = cv::norm(o.corners[0] - o.corners[1]);
             return std::hypot(o.centre.x - det->c[0], o.centre.y - det->c[1]) < std::max(2.0, 0.25 * edge);
         });
     };
-    const auto take = [&](const Found& from, const cv::Mat& on) {
-        for (apriltag_detection_t* det : from.all) {
-            if (&from == &found_second && seen(det)) continue;
-            ++local.quads_a;
-            Detection d;
-            d.family = family_.name();
-            d.a = {det->id, det->hamming, det->decision_margin};
-            for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
-            d.centre = {det->c[0], det->c[1]};
-            if (chroma) {
-                // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
-                const CellGrid a_cells = family_.a().render(static_cast<std::uint32_t>(det->id));
-                double b_contrast = 0;
-                const std::optional<detect::ChannelDecode> b = detect::decode_channel(
-                    family_.b(), b_star, homography(det), options_.max_hamming, family_.b_quarter_turns(), &a_cells, &b_contrast);
-                if (b && b->rotation != family_.b_quarter_turns()) {
-                    ++local.rejected_rotation;
-                    continue;
-                }
-                if (b) d.b = b->read;
-                else if (options_.pairs_only || !(b_contrast >= kMinRingContrast)) {
-                    ++local.rejected_b;
-                    continue;
-                } else {
-                    ++local.a_only;
-                }
-                if (options_.refine_corners) refine(det, on, d);
-            }
-            if (options_.camera) d.pose = pose_of(det, *options_.camera, options_.tag_size_m);
-            out.push_back(d);
-        }
-    };
-    take(found, channel);
-    if (lightness) take(found_second, second);
+    for (apriltag_detection_t* det : found_second.all)
+        if (!seen(det))
+            if (auto d = accept(det, family_, options_, &b_star, second, local)) out.push_back(std::move(*d));
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);
