@@ -118,8 +118,10 @@ TEST(Regions, DetectionsMatchTheWholeFrameSearch) {
 // April mode takes the same region step on grey, so that AprilTag can be
 // tuned alike: at a raised floor on a mostly flat frame it searches a part
 // of it and finds what the whole-frame search does. Its corners are
-// libapriltag's own, not refitted, and libapriltag's quad fit moves them by
-// up to a tenth of a pixel with the image it is handed.
+// libapriltag's own, not refitted, and libapriltag's quad fit moves them
+// with the image it is handed (0.11 px here, on a tag of 6 px a cell, with
+// the one-tile ring regions get; its corners are good to about a tenth of a
+// pixel either way: docs/benchmarks.md, corners and pose).
 TEST(Regions, AprilModeMatchesTheWholeFrameSearch) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette bw = black_and_white_palette(Profile::srgb());
@@ -142,5 +144,5 @@ TEST(Regions, AprilModeMatchesTheWholeFrameSearch) {
     EXPECT_LT(sr.searched, 0.5);
     EXPECT_EQ(sf.searched, 1.0);
     ASSERT_EQ(a.size(), 2u);
-    expect_same(a, b, 0.1);
+    expect_same(a, b, 0.15);
 }

@@ -126,10 +126,12 @@ ChannelRow a_row_fn() { return a_row; }
 
 cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads) { return per_row(bgr, threads, row); }
 
-void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out) {
-    CV_Assert(bgr.type() == CV_8UC3 && out.type() == CV_8UC1 && out.size() == bgr.size());
+void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out, int filled_every) {
+    CV_Assert(bgr.type() == CV_8UC3 && out.type() == CV_8UC1 && out.size() == bgr.size() && filled_every >= 0);
     const cv::Rect r = rect & cv::Rect(0, 0, bgr.cols, bgr.rows);
-    for (int y = r.y; y < r.y + r.height; ++y) row(bgr.ptr<std::uint8_t>(y) + 3 * r.x, out.ptr<std::uint8_t>(y) + r.x, r.width);
+    for (int y = r.y; y < r.y + r.height; ++y)
+        if (filled_every == 0 || y % filled_every != 0)
+            row(bgr.ptr<std::uint8_t>(y) + 3 * r.x, out.ptr<std::uint8_t>(y) + r.x, r.width);
 }
 
 cv::Mat opponent_channel(const cv::Mat& bgr, int threads) { return per_row(bgr, threads, opponent_row); }

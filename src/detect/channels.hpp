@@ -24,7 +24,9 @@ ChannelRow a_row_fn();
 cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads = 1);
 // The channel inside `rect` only, into `out` (the frame's size): the
 // full-resolution pixels libapriltag, the corner refit and decoding read.
-void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out);
+// Rows whose index `filled_every` divides are left as they are (already
+// computed by the same row function), when it is not 0.
+void fill_channel(const cv::Mat& bgr, const cv::Rect& rect, ChannelRow row, cv::Mat& out, int filled_every = 0);
 // b* of one pixel: the detector reads b* only where it decodes, a few
 // thousand pixels a tag.
 int b_at(const cv::Mat& bgr, int x, int y);

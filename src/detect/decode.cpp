@@ -16,9 +16,8 @@ namespace {
 // outside the frame. Nearest, not interpolated: a cell's value is already
 // the mean of nine, and the few thousand reads a tag are most of b*'s cost.
 double sample(const PixelChannel& ch, double x, double y) {
-    const int px = static_cast<int>(std::floor(x)), py = static_cast<int>(std::floor(y));
-    if (px < 0 || py < 0 || px >= ch.size.width || py >= ch.size.height) return std::numeric_limits<double>::quiet_NaN();
-    return ch.at(px, py);
+    if (!(x >= 0 && y >= 0 && x < ch.size.width && y < ch.size.height)) return std::numeric_limits<double>::quiet_NaN();
+    return ch.at(static_cast<int>(x), static_cast<int>(y));  // truncation is floor here
 }
 
 // A plane v = c0 + c1 u + c2 w fitted to samples, so lighting that varies

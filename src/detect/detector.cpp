@@ -240,7 +240,7 @@ cv::Mat chroma_channel(const cv::Mat& bgr, detect::ChannelRow row, int step, int
         regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
     }
     if (regions.size() == 1 && regions[0] == whole) return detect::whole_channel(bgr, row, threads);
-    for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel);
+    for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel, 2 * step);
     return channel;
 }
 

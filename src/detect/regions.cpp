@@ -11,7 +11,11 @@ namespace chromatag::detect {
 namespace {
 
 constexpr int kTile = 4;    // libapriltag's threshold tile, in decimated pixels
-constexpr int kMargin = 2;  // tiles around each region: their neighbourhoods then match the whole frame's
+// Tiles around each group: a tile's threshold reads its 3x3 neighbourhood
+// of tiles, so one ring gives every tile of the group the threshold the
+// whole frame would (a ring tile's own, from fewer neighbours, can only
+// span less and be left out, as it would be there).
+constexpr int kMargin = 1;
 
 // Folds one row into running column minima and maxima.
 void column_span(const std::uint8_t* row, std::uint8_t* lo, std::uint8_t* hi, int n) {
@@ -24,6 +28,25 @@ void column_span(const std::uint8_t* row, std::uint8_t* lo, std::uint8_t* hi, in
     }
 #endif
     for (; x < n; ++x) lo[x] = std::min(lo[x], row[x]), hi[x] = std::max(hi[x], row[x]);
+}
+
+// Makes each byte the minimum (in `lo`) and maximum (in `hi`) of the
+// `width` bytes from it (a power of two; fewer at the row's end), by
+// doubling: a tile's span is then two reads, not a scan of its columns.
+// Each pass reads ahead of where it writes, so it can run in place.
+void fold_windows(std::uint8_t* lo, std::uint8_t* hi, int n, int width) {
+    for (int w = 1; w < width; w *= 2) {
+        int x = 0;
+#if CV_SIMD
+        for (; x + w + cv::v_uint8::nlanes <= n; x += cv::v_uint8::nlanes) {
+            const cv::v_uint8 l = cv::v_min(cv::vx_load(lo + x), cv::vx_load(lo + x + w));
+            const cv::v_uint8 h = cv::v_max(cv::vx_load(hi + x), cv::vx_load(hi + x + w));
+            cv::v_store(lo + x, l);
+            cv::v_store(hi + x, h);
+        }
+#endif
+        for (; x + w < n; ++x) lo[x] = std::min(lo[x], lo[x + w]), hi[x] = std::max(hi[x], hi[x + w]);
+    }
 }
 
 // Unions overlapping rectangles where the union adds little area; merging
@@ -56,17 +79,22 @@ cv::Mat tile_spans(const cv::Mat& channel, int decimate, int row_step) {
     const int tw = (channel.cols + tile - 1) / tile, th = (channel.rows + tile - 1) / tile;
     cv::Mat lo(th, tw, CV_8UC1), hi(th, tw, CV_8UC1);
     std::vector<std::uint8_t> col_lo(static_cast<std::size_t>(channel.cols)), col_hi(col_lo.size());
+    int window = 1;  // the largest power of two in a tile
+    while (2 * window <= tile) window *= 2;
     for (int ty = 0; ty < th; ++ty) {
         std::fill(col_lo.begin(), col_lo.end(), std::uint8_t{255});
         std::fill(col_hi.begin(), col_hi.end(), std::uint8_t{0});
         for (int y = ty * tile; y < std::min(channel.rows, (ty + 1) * tile); y += d)
             column_span(channel.ptr<std::uint8_t>(y), col_lo.data(), col_hi.data(), channel.cols);
+        fold_windows(col_lo.data(), col_hi.data(), channel.cols, window);
         std::uint8_t* l = lo.ptr<std::uint8_t>(ty);
         std::uint8_t* h = hi.ptr<std::uint8_t>(ty);
         for (int tx = 0; tx < tw; ++tx) {
-            const std::ptrdiff_t x0 = tx * tile, x1 = std::min(channel.cols, (tx + 1) * tile);
-            l[tx] = *std::min_element(col_lo.begin() + x0, col_lo.begin() + x1);
-            h[tx] = *std::max_element(col_hi.begin() + x0, col_hi.begin() + x1);
+            // Two windows from the tile's ends cover it (the last tile may be short).
+            const std::size_t x0 = static_cast<std::size_t>(tx * tile);
+            const std::size_t x1 = static_cast<std::size_t>(std::max(tx * tile, std::min(channel.cols, (tx + 1) * tile) - window));
+            l[tx] = std::min(col_lo[x0], col_lo[x1]);
+            h[tx] = std::max(col_hi[x0], col_hi[x1]);
         }
     }
     // A tile's threshold looks at its 3x3 neighbourhood of tiles.
@@ -81,12 +109,15 @@ cv::Mat tile_spans(const cv::Mat& channel, int decimate, int row_step) {
 std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int decimate, double whole_frame_at) {
     const cv::Rect whole(0, 0, frame.width, frame.height);
     const int tile = kTile * decimate;
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(searched, labels, stats, centroids, 8, CV_32S);
+    // The outer contours' boxes are the 8-connected groups' boxes (a group
+    // in another's hole lies inside the other's box), and OpenCV finds them
+    // in a fifth of the time its labelling with statistics takes.
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(searched, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
     std::vector<cv::Rect> rects;
-    for (int i = 1; i < n; ++i) {
-        const cv::Rect t(stats.at<int>(i, cv::CC_STAT_LEFT) - kMargin, stats.at<int>(i, cv::CC_STAT_TOP) - kMargin,
-                         stats.at<int>(i, cv::CC_STAT_WIDTH) + 2 * kMargin, stats.at<int>(i, cv::CC_STAT_HEIGHT) + 2 * kMargin);
+    for (const auto& c : contours) {
+        const cv::Rect b = cv::boundingRect(c);
+        const cv::Rect t(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin);
         rects.push_back(cv::Rect(t.x * tile, t.y * tile, t.width * tile, t.height * tile) & whole);
     }
     merge(rects);
