@@ -169,10 +169,15 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
         }
     if (other) split_by(*other, fixed, quarter_turns, level, kMinContrast);
 
-    // Read the code in each of the four orientations of its own image.
+    // Read the code in each of the four orientations of its own image, the
+    // expected one first. A code within max_hamming is the only one when
+    // twice that is below the family's distance (rotations included), and
+    // the search stops there.
     ChannelDecode best;
     best.read.hamming = std::numeric_limits<int>::max();
-    for (int r = 0; r < 4; ++r) {
+    const bool unique = 2 * max_hamming < family.hamming();
+    for (int k = 0; k < 4 && !(unique && best.read.hamming <= max_hamming); ++k) {
+        const int r = (quarter_turns + k) % 4;
         std::uint64_t word = 0;
         for (int i = 0; i < family.bits(); ++i) {
             const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, r);
@@ -181,6 +186,7 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
         for (std::uint32_t id = 0; id < family.size(); ++id) {
             const int h = std::popcount(word ^ family.code(id));
             if (h < best.read.hamming) best = {{static_cast<int>(id), h, 0}, r};
+            if (unique && h <= max_hamming) break;
         }
     }
     if (best.read.hamming > max_hamming) return std::nullopt;
