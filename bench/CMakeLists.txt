@@ -1,6 +1,9 @@
+# The benchmarks (README.md here says what each measures and how to run it):
+# chromatag-bench-gen, chromatag-bench-detect, chromatag-bench-robustness and
+# chromatag-bench-false. Included from the top level with add_subdirectory(bench).
+
 # chromatag-bench-gen: chromatag-gen's speed against a plain OpenCV aruco loop,
-# and its peak memory against the number of pages. See README.md here.
-# Included from the top level with add_subdirectory(bench).
+# and its peak memory against the number of pages.
 
 # The top level asks only for core, imgproc and imgcodecs; the baseline
 # needs aruco (libopencv-contrib-dev on Debian).

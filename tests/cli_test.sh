@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# End-to-end test of the chromatag-gen and chromatag-detect command lines.
+# End-to-end test of the chromatag-gen, chromatag-detect and chromatag-verify
+# command lines.
 #
-#   bash tests/cli_test.sh <path-to-chromatag-gen> <path-to-chromatag-detect>
+#   bash tests/cli_test.sh <path-to-chromatag-gen> <path-to-chromatag-detect> <path-to-chromatag-verify>
 #
 # Prints one "ok - ..." / "not ok - ..." line per check, then "N passed, M failed".
 # Exits 0 only if every check passed (1 if any failed, 2 on bad usage of this script).

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "chromatag/tag.hpp"
+#include "tags/family_data.hpp"
 
 using namespace chromatag;
 
@@ -14,7 +15,7 @@ namespace {
 
 // libapriltag's rendering, taken directly (not through Family::render).
 std::vector<std::uint8_t> libapriltag_image(const Family& f, std::uint32_t id, int* width) {
-    image_u8_t* im = apriltag_to_image(f.raw(), static_cast<int>(id));
+    image_u8_t* im = apriltag_to_image(FamilyData::raw(f), static_cast<int>(id));
     *width = im->width;
     std::vector<std::uint8_t> px;
     for (int y = 0; y < im->height; ++y)
@@ -45,12 +46,12 @@ void expect_matches_libapriltag(const char* family_name, TagSpec spec) {
     // The same, from the code words: bit i of a code is (code >> (nbits-1-i)) & 1
     // at (bit_x[i], bit_y[i]) from the corner of the border square.
     const int off = (f.total_width() - f.width_at_border()) / 2;
-    const int n = static_cast<int>(f.raw()->nbits);
+    const int n = static_cast<int>(FamilyData::raw(f)->nbits);
     for (int i = 0; i < n; ++i) {
-        const int x = static_cast<std::int32_t>(f.raw()->bit_x[i]) + off;
-        const int y = static_cast<std::int32_t>(f.raw()->bit_y[i]) + off;
-        const bool abit = (f.raw()->codes[spec.a] >> (n - 1 - i)) & 1;
-        const bool bbit = (f.raw()->codes[spec.b] >> (n - 1 - i)) & 1;
+        const int x = static_cast<std::int32_t>(FamilyData::raw(f)->bit_x[i]) + off;
+        const int y = static_cast<std::int32_t>(FamilyData::raw(f)->bit_y[i]) + off;
+        const bool abit = (FamilyData::raw(f)->codes[spec.a] >> (n - 1 - i)) & 1;
+        const bool bbit = (FamilyData::raw(f)->codes[spec.b] >> (n - 1 - i)) & 1;
         EXPECT_EQ((g.at(x, y) & kBitA) != 0, abit) << "a* data bit " << i;
         EXPECT_EQ((g.at(w - 1 - x, w - 1 - y) & kBitB) != 0, bbit) << "b* data bit " << i;
     }

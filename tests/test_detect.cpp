@@ -4,6 +4,7 @@
 
 #include "chromatag/detect.hpp"
 #include "chromatag/simulate.hpp"
+#include "colour/surface.hpp"
 #include "tag_image.hpp"
 
 using namespace chromatag;

@@ -3,6 +3,7 @@
 #include <apriltag/apriltag.h>
 
 #include "chromatag/family.hpp"
+#include "tags/family_data.hpp"
 
 using chromatag::Family;
 
@@ -14,7 +15,7 @@ TEST(Family, EveryLibapriltagFamilyByName) {
     for (const std::string& name : expected) {
         const Family& f = Family::get(name);
         EXPECT_EQ(f.name(), name);
-        EXPECT_EQ(std::string(f.raw()->name), name);  // libapriltag's own struct
+        EXPECT_EQ(std::string(chromatag::FamilyData::raw(f)->name), name);  // libapriltag's own struct
         EXPECT_GT(f.size(), 0u);
         EXPECT_EQ(f.render(0).width, f.total_width());
     }

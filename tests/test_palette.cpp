@@ -10,6 +10,7 @@
 
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
+#include "colour/surface.hpp"
 
 using namespace chromatag;
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "chromatag/colour.hpp"
+#include "colour/profile_data.hpp"
 
 namespace fs = std::filesystem;
 using namespace chromatag;
@@ -115,7 +116,7 @@ TEST_F(ProfileTest, PresetsLoadWithTheirSpaceChannelsAndSource) {
         EXPECT_EQ(p.channels(), e.channels);
         EXPECT_EQ(p.source(), e.source);
         EXPECT_TRUE(has(p.description(), e.in_description)) << p.description();
-        EXPECT_NE(p.handle(), nullptr);
+        EXPECT_NE(ProfileData::lcms(p), nullptr);
     }
     // The preset's own description wins over the profile's tag.
     EXPECT_EQ(Profile::load("swop").description(),
@@ -342,7 +343,7 @@ TEST_F(ProfileTest, SeedPaletteThroughSwopKeepsItsContrast) {
     }};
     const Profile swop = Profile::load("swop");
     cmsHPROFILE srgb = cmsCreate_sRGBProfile();
-    cmsHTRANSFORM to_swop = cmsCreateTransform(srgb, TYPE_RGB_8, static_cast<cmsHPROFILE>(swop.handle()),
+    cmsHTRANSFORM to_swop = cmsCreateTransform(srgb, TYPE_RGB_8, ProfileData::lcms(swop),
                                                TYPE_CMYK_DBL, INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE);
     ASSERT_NE(to_swop, nullptr);
     std::vector<double> cmyk(16);

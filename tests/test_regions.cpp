@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/detect.hpp"
+#include "colour/surface.hpp"
 #include "detect/channels.hpp"
 #include "detect/regions.hpp"
 #include "tag_image.hpp"

@@ -10,6 +10,7 @@
 #include "chromatag/io.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/verify.hpp"
+#include "colour/surface.hpp"
 #include "temp_dir.hpp"
 
 using namespace chromatag;

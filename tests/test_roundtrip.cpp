@@ -6,6 +6,7 @@
 
 #include "chromatag/render.hpp"
 #include "chromatag/verify.hpp"
+#include "colour/surface.hpp"
 #include "temp_dir.hpp"
 
 using namespace chromatag;

@@ -51,9 +51,9 @@ public:
     // The serialised profile: a file's bytes exactly as read, or a built-in
     // profile serialised with a fixed creation date.
     std::vector<std::uint8_t> icc() const;
-    void* handle() const { return handle_.get(); }
 
 private:
+    friend struct ProfileData;  // the Little CMS profile, for colour code (src/colour/profile_data.hpp)
     Profile(std::string name, DeviceSpace space, std::shared_ptr<void> handle)
         : name_(std::move(name)), space_(space), handle_(std::move(handle)) {}
     std::string name_;

@@ -74,9 +74,10 @@ struct DetectorOptions {
     // full-resolution channel (detect/refine.hpp); libapriltag's own are
     // about a tenth of a pixel off, a degree or two of pose face on.
     bool refine_corners = true;
-    // Chroma mode: hand libapriltag only the parts of the frame where its
-    // threshold would find contrast, as rectangles aligned to its tiles
-    // (detect/regions.hpp); the same detections, for less of the frame.
+    // Hand libapriltag only the parts of the frame where its threshold would
+    // find contrast, as rectangles aligned to its tiles (detect/regions.hpp):
+    // the same detections, for less of the frame. Both modes (on grey in
+    // april mode, where a natural scene has contrast almost everywhere).
     bool search_regions = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel

@@ -1,7 +1,6 @@
 #pragma once
 // A family is libapriltag's own data: its codes and its cell layout.
 #include <cstdint>
-#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -52,19 +51,12 @@ public:
     static constexpr std::uint8_t kDataCell = 2;
     const CellGrid& layout() const;
 
-    apriltag_family* raw() const { return raw_; }
-
-    // A private copy of libapriltag's family struct for one detector:
-    // libapriltag keeps its decode table inside the struct and frees it when
-    // a detector is destroyed, so detectors must not share one.
-    using Instance = std::unique_ptr<apriltag_family, void (*)(apriltag_family*)>;
-    Instance instance() const { return {create_(), destroy_}; }
-
     Family(const Family&) = delete;
     Family& operator=(const Family&) = delete;
     ~Family();
 
 private:
+    friend struct FamilyData;  // libapriltag's struct, for the detector (src/tags/family_data.hpp)
     Family(std::string name, apriltag_family* (*create)(), void (*destroy)(apriltag_family*));
     std::string name_;
     apriltag_family* (*create_)();

@@ -38,10 +38,6 @@ struct GamutSample {
     Lab lab;
 };
 
-// Samples of the surface of the device cube, `levels` a channel (for RGB the
-// extremes of a* and b* lie on that surface).
-std::vector<GamutSample> sample_gamut_surface(const Profile& profile, int levels);
-
 struct GamutOptions {
     double ink_limit = 3.0;  // CMYK: largest total of the four inks (3.0 = 300%)
 };
@@ -55,7 +51,6 @@ std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions
 // The four samples that maximise the smaller of the a* and b* contrasts:
 // an exact sweep over the samples, O(n log n).
 Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& samples);
-Palette choose_palette(const Profile& profile, int levels);
 // The generator's choice: the sweep on sample_gamut(), then again with the
 // finer grid (8-bit steps for RGB, 1/64 for C, M, Y and K) around each of
 // the four colours found.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
+#include "colour/profile_data.hpp"
 
 #ifndef CHROMATAG_PROFILES_DIR
 #define CHROMATAG_PROFILES_DIR "profiles"
@@ -277,7 +278,7 @@ Profile Profile::srgb() {
     Profile p("srgb", DeviceSpace::rgb, own_profile(cmsCreate_sRGBProfile()));
     p.built_in_ = true;
     p.source_ = kBuiltinSrgb;
-    p.description_ = description_tag(static_cast<cmsHPROFILE>(p.handle()));
+    p.description_ = description_tag(ProfileData::lcms(p));
     return p;
 }
 
@@ -399,7 +400,7 @@ std::string icc_md5(std::span<const std::uint8_t> bytes) {
 CameraView::CameraView(const Profile& device) : channels_(device.channels()) {
     auto srgb = own_profile(cmsCreate_sRGBProfile());
     auto xyz = own_profile(cmsCreateXYZProfile());
-    auto* dev = static_cast<cmsHPROFILE>(device.handle());
+    auto* dev = ProfileData::lcms(device);
     to_srgb_ = own_transform(cmsCreateTransform(dev, double_format(device.space()), static_cast<cmsHPROFILE>(srgb.get()),
                                                 TYPE_RGB_DBL, INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
     to_xyz_ = own_transform(cmsCreateTransform(static_cast<cmsHPROFILE>(srgb.get()), TYPE_RGB_DBL,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "chromatag/tag.hpp"
+#include "colour/surface.hpp"
 
 namespace chromatag {
 

@@ -17,6 +17,7 @@
 #include "detect/decode.hpp"
 #include "detect/refine.hpp"
 #include "detect/regions.hpp"
+#include "tags/family_data.hpp"
 
 namespace chromatag {
 
@@ -25,9 +26,9 @@ namespace detect {
 // One libapriltag detector and the family copy it decodes with (each needs
 // its own: see Family::instance).
 struct Engine {
-    Family::Instance family;
+    FamilyData::Instance family;
     apriltag_detector_t* td = nullptr;
-    Engine(const Family& f, const DetectorOptions& o, int threads) : family(f.instance()), td(apriltag_detector_create()) {
+    Engine(const Family& f, const DetectorOptions& o, int threads) : family(FamilyData::instance(f)), td(apriltag_detector_create()) {
         apriltag_detector_add_family_bits(td, family.get(), o.max_hamming);
         td->nthreads = threads;
         td->quad_decimate = o.quad_decimate;

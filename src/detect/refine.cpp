@@ -68,9 +68,9 @@ struct Line {
 
 // The line minimising Huber's loss of the points' distances to it (knee at
 // 1.345 px, as cv::fitLine's DIST_HUBER): least squares, reweighted until
-// the weights settle. cv::fitLine restarts that from 20 random subsets,
-// which on two dozen accurate points took more than the rest of the refit;
-// started from the plain fit it ends after one pass unless a point is off.
+// the weights settle. Started from the plain fit, it ends after one pass
+// unless a point is off; cv::fitLine restarts from random subsets, which
+// two dozen accurate points do not need.
 Line fit_huber(const std::vector<cv::Point2d>& pts) {
     constexpr double kKnee = 1.345;
     std::vector<double> w(pts.size(), 1.0);

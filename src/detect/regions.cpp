@@ -110,8 +110,8 @@ std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int de
     const cv::Rect whole(0, 0, frame.width, frame.height);
     const int tile = kTile * decimate;
     // The outer contours' boxes are the 8-connected groups' boxes (a group
-    // in another's hole lies inside the other's box), and OpenCV finds them
-    // in a fifth of the time its labelling with statistics takes.
+    // in another's hole lies inside the other's box), and cost less than
+    // labelling every tile with statistics (docs/benchmarks.md).
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(searched, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
     std::vector<cv::Rect> rects;

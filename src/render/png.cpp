@@ -28,8 +28,8 @@ struct EncodeInput {
 };
 
 // libpng reports errors by longjmp, so nothing with a destructor lives here.
-// Four bits a pixel and the Up filter: a page is mostly rows equal to the
-// one above, which filter to zeros and deflate at memory speed.
+// Four bits a pixel, unfiltered: a page is mostly rows equal to the one
+// above, which deflate's fastest level turns into a few long matches.
 bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     if (!png) return false;
