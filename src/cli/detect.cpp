@@ -62,13 +62,17 @@ void print_detection(const Detection& d, bool chroma) {
     }
 }
 
-}  // namespace
+// What the command line asks for.
+struct Args {
+    std::vector<std::string> images;
+    std::string family_name = "tag36h11", mode = "chroma", channel = "opponent", size_text;
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    int min_diff = -1, region_diff = -1;
+    bool json = false, pairs_only = false, far = false, whole_frame = false, libapriltag_corners = false;
+    DetectorOptions options;
+};
 
-int main(int argc, char** argv) {
-    CLI::App app{"Find ChromaTags in images: libapriltag on the opponent channel (a* to first\n"
-                 "order), then the b* code read inside each quad found there, 180 degrees from\n"
-                 "the a* code. docs/method.md describes each stage.",
-                 kProgram};
+void add_options(CLI::App& app, Args& a) {
     app.footer("Examples:\n"
                "  chromatag-detect photo.jpg\n"
                "  chromatag-detect --json chromatag-out/sheet.png\n"
@@ -82,147 +86,158 @@ int main(int argc, char** argv) {
                "could not be read (too small under JPEG's 4:2:0 chroma, say) prints as A:? and\n"
                "has \"b\": null in --json, unless --pairs-only.\n"
                "Exit codes: 0 done, 2 bad usage, 3 an image could not be read.");
-    std::vector<std::string> images;
-    std::string family_name = "tag36h11", mode = "chroma";
-    DetectorOptions options;
-    bool json = false;
-    app.add_option("inputs", images, "Images, folders of images (in name order) or video files")->required();
-    std::string size_text;
-    double fx = 0, fy = 0, cx = 0, cy = 0;
-    app.add_option("--size", size_text, "Tag size with unit (e.g. 3cm): report each tag's pose (needs --fx --fy --cx --cy)");
-    app.add_option("--fx", fx, "Focal length in x, pixels");
-    app.add_option("--fy", fy, "Focal length in y, pixels");
-    app.add_option("--cx", cx, "Principal point x, pixels");
-    app.add_option("--cy", cy, "Principal point y, pixels");
-    app.add_option("--family", family_name, "AprilTag family")->capture_default_str();
-    app.add_option("--mode", mode, "chroma: ChromaTags; april: black-and-white AprilTags")
+    app.add_option("inputs", a.images, "Images, folders of images (in name order) or video files")->required();
+    app.add_option("--size", a.size_text, "Tag size with unit (e.g. 3cm): report each tag's pose (needs --fx --fy --cx --cy)");
+    app.add_option("--fx", a.fx, "Focal length in x, pixels");
+    app.add_option("--fy", a.fy, "Focal length in y, pixels");
+    app.add_option("--cx", a.cx, "Principal point x, pixels");
+    app.add_option("--cy", a.cy, "Principal point y, pixels");
+    app.add_option("--family", a.family_name, "AprilTag family")->capture_default_str();
+    app.add_option("--mode", a.mode, "chroma: ChromaTags; april: black-and-white AprilTags")
         ->check(CLI::IsMember({"chroma", "april"}))
         ->capture_default_str();
-    app.add_option("--threads", options.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
-    app.add_option("--decimate", options.quad_decimate, "libapriltag quad_decimate")
+    app.add_option("--threads", a.options.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
+    app.add_option("--decimate", a.options.quad_decimate, "libapriltag quad_decimate")
         ->check(CLI::Range(1.0, 8.0))
         ->capture_default_str();
-    app.add_option("--max-hamming", options.max_hamming, "Bits corrected per channel")
+    app.add_option("--max-hamming", a.options.max_hamming, "Bits corrected per channel")
         ->check(CLI::Range(0, 3))
         ->capture_default_str();
-    std::string channel = "opponent";
-    app.add_option("--channel", channel,
+    app.add_option("--channel", a.channel,
                    "opponent: 0.60 R - G + 0.40 B, fast; lab_a: CIELab a*, as the seed paper; opponent+lightness: the\n"
                    "regions searched again on the opponent channel less the luma (JPEG, overexposure; about twice the time)")
         ->check(CLI::IsMember({"opponent", "lab_a", "opponent+lightness"}))
         ->capture_default_str();
-    int min_diff = -1;
-    app.add_option("--min-diff", min_diff,
+    app.add_option("--min-diff", a.min_diff,
                    "libapriltag min_white_black_diff (default: " + std::to_string(kChromaMinWhiteBlackDiff) +
                        " in chroma mode, 5 in april mode)")
         ->check(CLI::Range(0, 255));
-    int region_diff = -1;
-    app.add_option("--region-diff", region_diff,
+    app.add_option("--region-diff", a.region_diff,
                    "Contrast a part of the frame needs to be searched at all (default: the --min-diff floor)")
         ->check(CLI::Range(0, 255));
-    bool pairs_only = false, far = false;
-    app.add_flag("--pairs-only", pairs_only, "Report only tags whose code B was read too");
-    app.add_flag("--far", far,
-                                  "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
-    bool whole_frame = false, libapriltag_corners = false;
-    app.add_flag("--whole-frame", whole_frame, "Search the whole frame, not only the regions with contrast");
-    app.add_flag("--libapriltag-corners", libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
-    app.add_flag("--json", json, "JSON on stdout");
+    app.add_flag("--pairs-only", a.pairs_only, "Report only tags whose code B was read too");
+    app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
+    app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast");
+    app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
+    app.add_flag("--json", a.json, "JSON on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
-    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
-    options.mode = mode == "april" ? DetectMode::april : DetectMode::chroma;
-    options.channel = channel == "lab_a"                ? ChromaChannel::lab_a
-                      : channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
-                                                        : ChromaChannel::opponent;
-    if (min_diff >= 0) options.min_white_black_diff = min_diff;
-    if (region_diff >= 0) options.region_min_diff = region_diff;
-    options.pairs_only = pairs_only;
-    if (far) {
-        if (app.count("--decimate") && options.quad_decimate != 1.0f) {
-            cli::error(kProgram, "--far searches at quad_decimate 1; leave out --decimate or give --decimate 1");
-            return cli::kUsage;
-        }
-        options.quad_decimate = 1.0f;
-        options.upsample = 2;
-    }
-    options.search_regions = !whole_frame;
-    options.refine_corners = !libapriltag_corners;
+}
 
+// The detector the arguments describe; std::invalid_argument names what
+// is wrong with them.
+std::unique_ptr<Detector> make_detector(const CLI::App& app, Args& a) {
+    DetectorOptions& o = a.options;
+    o.mode = a.mode == "april" ? DetectMode::april : DetectMode::chroma;
+    o.channel = a.channel == "lab_a"                ? ChromaChannel::lab_a
+                : a.channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
+                                                    : ChromaChannel::opponent;
+    if (a.min_diff >= 0) o.min_white_black_diff = a.min_diff;
+    if (a.region_diff >= 0) o.region_min_diff = a.region_diff;
+    o.pairs_only = a.pairs_only;
+    if (a.far) {
+        if (app.count("--decimate") && o.quad_decimate != 1.0f)
+            throw std::invalid_argument("--far searches at quad_decimate 1; leave out --decimate or give --decimate 1");
+        o.quad_decimate = 1.0f;
+        o.upsample = 2;
+    }
+    o.search_regions = !a.whole_frame;
+    o.refine_corners = !a.libapriltag_corners;
+    const bool any_intrinsic = a.fx != 0 || a.fy != 0 || a.cx != 0 || a.cy != 0;
+    if (!a.size_text.empty() || any_intrinsic) {
+        if (a.size_text.empty()) throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
+        if (!(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
+            throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
+        o.camera = CameraIntrinsics{a.fx, a.fy, a.cx, a.cy};
+        o.tag_size_m = parse_length_mm(a.size_text) / 1000;
+    }
+    return std::make_unique<Detector>(ChromaFamily::get(a.family_name), o);
+}
+
+nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const cv::Mat& frame,
+                                  const std::vector<Detection>& found, const DetectStats& stats) {
+    nlohmann::ordered_json j;
+    j[sequence ? "frame" : "file"] = name;
+    j["width"] = frame.cols;
+    j["height"] = frame.rows;
+    j["detections"] = nlohmann::ordered_json::array();
+    for (const Detection& d : found) j["detections"].push_back(detection_json(d));
+    j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b}, {"a_only", stats.a_only},
+                  {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched}};
+    return j;
+}
+
+// Every frame of one input: printed, or added to `report` (--json). A bad
+// frame is reported and the others go on; the exit code says so.
+void detect_input(Detector& detector, const Args& a, const std::string& path, nlohmann::ordered_json& report, int& exit_code) {
+    std::unique_ptr<FrameSource> source;
+    try {
+        source = FrameSource::open(path, a.options.mode == DetectMode::april);
+    } catch (const std::exception& e) {
+        cli::error(kProgram, e.what());
+        exit_code = cli::kInput;
+        return;
+    }
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    std::size_t count = 0;
+    double seconds = 0;
+    for (;;) {
+        cv::Mat frame;
+        std::string name;
+        DetectStats stats;
+        std::vector<Detection> found;
+        try {
+            if (!source->next(frame, name)) break;
+        } catch (const std::exception& e) {
+            cli::error(kProgram, e.what());  // the reader names the file or frame
+            exit_code = cli::kInput;
+            continue;
+        }
+        try {
+            const auto t0 = std::chrono::steady_clock::now();
+            found = detector.detect(frame, &stats);
+            seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        } catch (const std::exception& e) {
+            cli::error(kProgram, name + ": " + e.what());
+            exit_code = cli::kInput;
+            continue;
+        }
+        ++count;
+        if (a.json) {
+            frames.push_back(frame_json(name, source->is_sequence(), frame, found, stats));
+        } else {
+            std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
+            for (const Detection& d : found) print_detection(d, a.options.mode == DetectMode::chroma);
+        }
+    }
+    const double fps = seconds > 0 ? static_cast<double>(count) / seconds : 0;
+    if (a.json) {
+        if (source->is_sequence()) report.push_back({{"input", path}, {"frames", frames}, {"frames_per_second", fps}});
+        else if (!frames.empty()) report.push_back(frames.front());
+    } else if (source->is_sequence()) {
+        std::printf("%s: %zu frames, %.1f frames/s (detection time only)\n", path.c_str(), count, fps);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Find ChromaTags in images: libapriltag on the opponent channel (a* to first\n"
+                 "order), then the b* code read inside each quad found there, 180 degrees from\n"
+                 "the a* code. docs/method.md describes each stage.",
+                 kProgram};
+    Args args;
+    add_options(app, args);
+    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     std::unique_ptr<Detector> detector;
     try {
-        const bool any_intrinsic = fx != 0 || fy != 0 || cx != 0 || cy != 0;
-        if (!size_text.empty() || any_intrinsic) {
-            if (size_text.empty()) throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
-            if (!(fx > 0 && fy > 0 && cx > 0 && cy > 0))
-                throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
-            options.camera = CameraIntrinsics{fx, fy, cx, cy};
-            options.tag_size_m = parse_length_mm(size_text) / 1000;
-        }
-        detector = std::make_unique<Detector>(ChromaFamily::get(family_name), options);
+        detector = make_detector(app, args);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;
     }
-
     int exit_code = cli::kOk;
     nlohmann::ordered_json report = nlohmann::ordered_json::array();
-    for (const std::string& path : images) {
-        std::unique_ptr<FrameSource> source;
-        try {
-            source = FrameSource::open(path, options.mode == DetectMode::april);
-        } catch (const std::exception& e) {
-            cli::error(kProgram, e.what());
-            exit_code = cli::kInput;
-            continue;
-        }
-        nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-        std::size_t count = 0;
-        double seconds = 0;
-        for (;;) {
-            cv::Mat frame;
-            std::string name;
-            try {
-                if (!source->next(frame, name)) break;
-            } catch (const std::exception& e) {
-                cli::error(kProgram, e.what());  // one bad frame; the others go on
-                exit_code = cli::kInput;
-                continue;
-            }
-            DetectStats stats;
-            std::vector<Detection> found;
-            const auto t0 = std::chrono::steady_clock::now();
-            try {
-                found = detector->detect(frame, &stats);
-            } catch (const std::exception& e) {
-                cli::error(kProgram, name + ": " + e.what());
-                exit_code = cli::kInput;
-                continue;
-            }
-            seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            ++count;
-            if (json) {
-                nlohmann::ordered_json j;
-                j[source->is_sequence() ? "frame" : "file"] = name;
-                j["width"] = frame.cols;
-                j["height"] = frame.rows;
-                j["detections"] = nlohmann::ordered_json::array();
-                for (const Detection& d : found) j["detections"].push_back(detection_json(d));
-                j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b}, {"a_only", stats.a_only},
-                              {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched}};
-                frames.push_back(j);
-            } else {
-                std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
-                for (const Detection& d : found) print_detection(d, options.mode == DetectMode::chroma);
-            }
-        }
-        const double fps = seconds > 0 ? static_cast<double>(count) / seconds : 0;
-        if (json) {
-            if (source->is_sequence()) report.push_back({{"input", path}, {"frames", frames}, {"frames_per_second", fps}});
-            else if (!frames.empty()) report.push_back(frames.front());
-        } else if (source->is_sequence()) {
-            std::printf("%s: %zu frames, %.1f frames/s (detection time only)\n", path.c_str(), count, fps);
-        }
-    }
-    if (json) std::cout << cli::json_text(report) << "\n";
+    for (const std::string& path : args.images) detect_input(*detector, args, path, report, exit_code);
+    if (args.json) std::cout << cli::json_text(report) << "\n";
     return exit_code;
 }
