@@ -13,6 +13,7 @@
 
 #include "chromatag/colour.hpp"
 #include "colour/profile_data.hpp"
+#include "common/text.hpp"
 
 #ifndef CHROMATAG_PROFILES_DIR
 #define CHROMATAG_PROFILES_DIR "profiles"
@@ -84,12 +85,8 @@ struct TransformDeleter {
 using UniqueProfile = std::unique_ptr<void, ProfileCloser>;
 using UniqueTransform = std::unique_ptr<void, TransformDeleter>;
 
-std::string trim(std::string s) {
-    while (!s.empty() && (std::isspace(static_cast<unsigned char>(s.back())) || s.back() == '\0')) s.pop_back();
-    std::size_t i = 0;
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    return s.substr(i);
-}
+// ICC text may end in NULs as well as spaces.
+std::string trim(const std::string& s) { return std::string(text::trim(s, std::string_view(" \t\n\r\f\v\0", 7))); }
 
 void append_utf8(std::string& out, char32_t c) {
     if (c < 0x80) {
@@ -147,8 +144,7 @@ std::string class_problem(cmsProfileClassSignature cls) {
 
 bool ends_with_icc_extension(std::string_view s) {
     if (s.size() < 4) return false;
-    std::string ext(s.substr(s.size() - 4));
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = text::lower(s.substr(s.size() - 4));
     return ext == ".icc" || ext == ".icm";
 }
 

@@ -1,4 +1,5 @@
 #include "chromatag/frames.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -12,8 +13,7 @@ namespace chromatag {
 namespace {
 
 bool image_extension(const std::filesystem::path& p) {
-    std::string e = p.extension().string();
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string e = text::lower_extension(p);
     static const char* kImages[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm", ".pnm"};
     return std::any_of(std::begin(kImages), std::end(kImages), [&](const char* k) { return e == k; });
 }

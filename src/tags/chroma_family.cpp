@@ -1,4 +1,5 @@
 #include "chromatag/chroma_family.hpp"
+#include "common/text.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -114,9 +115,7 @@ const ChromaFamily& ChromaFamily::get(std::string_view name) {
     const bool plain = !name.empty() && name.find('/') == std::string_view::npos && name.find('.') == std::string_view::npos;
     const std::filesystem::path file = families_dir() / (std::string(name) + ".json");
     if (!plain || !std::filesystem::exists(file)) {
-        std::string known;
-        for (const std::string& n : names()) known += (known.empty() ? "" : ", ") + n;
-        throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + known + "; definitions in " +
+        throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + text::joined(names()) + "; definitions in " +
                                     families_dir().string() + ")");
     }
     auto f = std::make_unique<ChromaFamily>(load(file));

@@ -1,4 +1,5 @@
 #include "chromatag/family.hpp"
+#include "common/text.hpp"
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag16h5.h>
@@ -57,9 +58,7 @@ const Family& Family::get(std::string_view name) {
             return *loaded.emplace(e.name, std::move(family)).first->second;
         }
     }
-    std::string known;
-    for (const Entry& e : kFamilies) known += (known.empty() ? "" : ", ") + std::string(e.name);
-    throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + known + ")");
+    throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + text::joined(names()) + ")");
 }
 
 std::vector<std::string> Family::names() {

@@ -3,15 +3,12 @@
 #include <string>
 
 #include "chromatag/tag.hpp"
+#include "common/text.hpp"
 
 namespace chromatag {
 namespace {
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-}
+std::string_view trim(std::string_view s) { return text::trim(s, " \t"); }
 
 std::string id_range(const ChromaFamily& family) {
     const std::uint32_t a = family.a().size(), b = family.b().size();
