@@ -9,6 +9,8 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "colour/srgb.hpp"
+
 namespace chromatag::detect {
 namespace {
 
@@ -24,7 +26,7 @@ struct Tables {
     Tables() : f(65536) {
         for (int i = 0; i < 256; ++i) {
             const double v = i / 255.0;
-            const double lin = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+            const double lin = srgb::decode(v);
             linear[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(std::lround(lin * 65535));
         }
         for (int i = 0; i < 65536; ++i) {
