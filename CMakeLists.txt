@@ -48,10 +48,10 @@ add_library(chromatag
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
+  src/layout/manifest.cpp
   src/render/scene.cpp
   src/render/cairo_scene.cpp
   src/render/raster.cpp
-  src/render/manifest.cpp
   src/render/png.cpp
   src/render/svg.cpp
   src/render/pdf.cpp

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/verify.hpp"
 #include "pdf_reader.hpp"
@@ -57,7 +58,7 @@ void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std:
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
     png_text text{};
     text.compression = PNG_ITXT_COMPRESSION_zTXt;
-    text.key = const_cast<char*>("chromatag-manifest");
+    text.key = const_cast<char*>(kManifestKey);
     std::string m = manifest;
     text.text = m.data();
     text.itxt_length = m.size();
@@ -74,7 +75,7 @@ void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std:
 
 // The same SVG with another manifest in its metadata.
 std::string with_manifest(const std::string& svg, const std::string& manifest) {
-    const std::string open = "<metadata id=\"chromatag-manifest\">";
+    const std::string open = std::string("<metadata id=\"") + kManifestKey + "\">";
     const auto a = svg.find(open) + open.size(), b = svg.find("</metadata>");
     std::string escaped;
     for (char c : manifest) escaped += c == '&' ? "&amp;" : c == '<' ? "&lt;" : c == '>' ? "&gt;" : std::string(1, c);
@@ -140,7 +141,7 @@ TEST(Verify, AprilSheetsToo) {
     TempDir dir;
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     SheetOptions so;
-    so.april = true;
+    so.mode = TagMode::april;
     const Sheet s = layout_sheet(f, parse_tag_specs("12,40", f), black_and_white_palette(Profile::srgb()), so);
     for (const auto& path : write_all(s, dir, "april")) {
         const FileResult r = verify_file(path, options());
@@ -200,8 +201,8 @@ TEST(Mutation, WrongPaletteFails) {
     // And a PDF whose stated palette is another's.
     save(dir / "p.pdf", render_pdf(printed));
     edit_pdf(dir / "p.pdf", [&](QPDF& pdf) {
-        pdf.getTrailer().getKey("/Info").replaceKey("/ChromaTagManifest",
-                                                   QPDFObjectHandle::newUnicodeString(manifest_json(sheet_of("12,40"))));
+        pdf.getTrailer().getKey("/Info").replaceKey(kPdfManifestKey,
+                                                    QPDFObjectHandle::newUnicodeString(manifest_json(sheet_of("12,40"))));
     });
     EXPECT_FALSE(verify_file(dir / "p.pdf", options()).ok());
 }

@@ -14,12 +14,6 @@ namespace chromatag {
 
 enum class Format { pdf, svg, png };
 
-// What a file carries about itself, as JSON: family, each tag's ids, place
-// and size on its page, palette, profile (name, source, MD5) and tool
-// version, for `count` pages from `first` (numbered from 1 within the file).
-std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
-std::string manifest_json(const Sheet& sheet);  // every page
-
 // Vector PDF of `count` pages from `first`, in the device's own values
 // (DeviceCMYK for a CMYK profile), with the profile as OutputIntent.
 std::vector<std::uint8_t> render_pdf(const Sheet& sheet, std::size_t first, std::size_t count);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "chromatag/chroma_family.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
 
@@ -26,7 +27,7 @@ struct SheetOptions {
     double tag_size_mm = 30;  // edge where the black and white borders meet
     double margin_mm = 10;
     bool per_tag = false;  // one page per tag, sized to the tag (one file each)
-    bool april = false;    // black-and-white AprilTags of code A (with a black-and-white palette)
+    TagMode mode = TagMode::chroma;  // april: code A alone, in black and white (with a black-and-white palette)
 };
 
 struct PlacedTag {
@@ -54,7 +55,7 @@ struct Sheet {
     double margin_mm = 0;
     double footer_mm = 0;  // band above the bottom margin: scale bar, palette patches, notes
     bool per_tag = false;
-    bool april = false;  // a black-and-white AprilTag sheet
+    TagMode mode = TagMode::chroma;
     std::vector<Page> pages;
 };
 

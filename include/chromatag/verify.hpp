@@ -1,12 +1,11 @@
 #pragma once
-// Verification: what a generator output file says it carries (its
-// manifest), the file rendered as a viewer or print RIP would, and checks of
-// the tags found in it against the manifest.
+// Verification: a generator output file rendered as a viewer or print RIP
+// would, and checks of the tags found in it against the manifest it
+// carries (manifest.hpp).
 #include <array>
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,34 +13,10 @@
 
 #include "chromatag/colour.hpp"
 #include "chromatag/detect.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/tag.hpp"
 
 namespace chromatag {
-
-// An input that could not be read: missing, truncated, corrupt, not a
-// generator output. The message starts with the file.
-class ReadError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-struct ManifestTag {
-    TagSpec spec;
-    double centre_x_mm = 0, centre_y_mm = 0, size_mm = 0;
-};
-
-struct Manifest {
-    std::string family;
-    std::string mode = "chroma";  // or "april": black-and-white AprilTags
-    double tag_size_mm = 0;
-    double paper_width_mm = 0, paper_height_mm = 0;
-    std::string profile_name, profile_md5, profile_space;
-    std::array<Lab, 4> palette{};  // Lab targets, by cell bits
-    std::vector<std::vector<ManifestTag>> pages;
-};
-
-// Parses a manifest as the writers emit it; throws ReadError prefixed `where`.
-Manifest parse_manifest(const std::string& json, const std::string& where);
 
 enum class FileKind { pdf, svg, png };
 const char* to_string(FileKind kind);

@@ -12,6 +12,7 @@
 
 #include "chromatag/detect.hpp"
 #include "chromatag/frames.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
                "has \"b\": null in --json, unless --pairs-only.\n"
                "Exit codes: 0 done, 2 bad usage, 3 an image could not be read.");
     std::vector<std::string> images;
-    std::string family_name = "tag36h11", mode = "chroma";
+    std::string family_name = "tag36h11", mode_text = to_string(TagMode::chroma);
     DetectorOptions options;
     bool json = false;
     app.add_option("inputs", images, "Images, folders of images (in name order) or video files")->required();
@@ -95,8 +96,8 @@ int main(int argc, char** argv) {
     app.add_option("--cx", cx, "Principal point x, pixels");
     app.add_option("--cy", cy, "Principal point y, pixels");
     app.add_option("--family", family_name, "AprilTag family")->capture_default_str();
-    app.add_option("--mode", mode, "chroma: ChromaTags; april: black-and-white AprilTags")
-        ->check(CLI::IsMember({"chroma", "april"}))
+    app.add_option("--mode", mode_text, "chroma: ChromaTags; april: black-and-white AprilTags")
+        ->check(CLI::IsMember(tag_mode_names()))
         ->capture_default_str();
     app.add_option("--threads", options.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
     app.add_option("--decimate", options.quad_decimate, "libapriltag quad_decimate")
@@ -130,7 +131,8 @@ int main(int argc, char** argv) {
     app.add_flag("--json", json, "JSON on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
-    options.mode = mode == "april" ? DetectMode::april : DetectMode::chroma;
+    // --mode admits only the modes' words.
+    options.mode = *parse_tag_mode(mode_text) == TagMode::april ? DetectMode::april : DetectMode::chroma;
     options.channel = channel == "lab_a"                ? ChromaChannel::lab_a
                       : channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
                                                         : ChromaChannel::opponent;

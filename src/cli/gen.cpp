@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "chromatag/io.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/sheet.hpp"
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
     std::string orientation = "portrait", manifest_path;
     int threads = 0;
     bool per_tag = false;
-    std::string mode = "chroma";
+    std::string mode_text = to_string(TagMode::chroma);
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     bool force = false, json = false, palette_only = false, quiet = false;
@@ -123,8 +124,8 @@ int main(int argc, char** argv) {
     app.add_option("--profile", profile_name, "Output device: a preset in profiles/ (srgb, swop, ...) or an ICC file")
         ->capture_default_str();
     app.add_option("--ink-limit", ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
-    app.add_option("--mode", mode, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
-        ->check(CLI::IsMember({"chroma", "april"}))
+    app.add_option("--mode", mode_text, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
+        ->check(CLI::IsMember(tag_mode_names()))
         ->capture_default_str();
     app.add_flag("--per-tag", per_tag, "One file per tag, named by family and ids, instead of sheets");
     app.add_option("--manifest", manifest_path, "Also write the manifest (what the files carry) to this JSON file");
@@ -153,9 +154,9 @@ int main(int argc, char** argv) {
         const Profile profile = Profile::load(profile_name);
         GamutOptions gamut;
         gamut.ink_limit = parse_percent(ink_text) / 100;
-        const bool april = mode == "april";
-        const Palette palette = april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
-        if (!april && palette.contrast().min() < kMinContrast) {
+        const TagMode mode = *parse_tag_mode(mode_text);  // --mode admits only the modes' words
+        const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
+        if (mode == TagMode::chroma && palette.contrast().min() < kMinContrast) {
             char msg[256];
             std::snprintf(msg, sizeof msg,
                           "profile %s cannot print ChromaTags: its best palette reaches a* %.1f, b* %.1f "
@@ -181,7 +182,7 @@ int main(int argc, char** argv) {
             return cli::kOk;
         }
         const std::vector<TagSpec> specs = parse_tag_specs(ids, family);
-        if (april)
+        if (mode == TagMode::april)
             for (const TagSpec& s : specs)
                 if (s.a != s.b)
                     throw std::invalid_argument("AprilTags carry one code: '" + to_string(s) + "' needs --mode chroma");
@@ -189,7 +190,7 @@ int main(int argc, char** argv) {
         so.paper = paper_by_name(paper_name);
         so.landscape = orientation == "landscape";
         so.per_tag = per_tag;
-        so.april = april;
+        so.mode = mode;
         so.tag_size_mm = parse_length_mm(size_text);
         so.margin_mm = parse_length_mm(margin_text, /*allow_zero=*/true);
         const Sheet sheet = layout_sheet(family, specs, palette, so);

@@ -61,7 +61,7 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
     sheet.palette = palette;
     sheet.tag_size_mm = options.tag_size_mm;
     sheet.per_tag = options.per_tag;
-    sheet.april = options.april;
+    sheet.mode = options.mode;
     sheet.margin_mm = options.margin_mm;
 
     const double cell = options.tag_size_mm / family.width_at_border();
@@ -81,7 +81,7 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
         t.x_mm = x;
         t.y_mm = y;
         t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm) +
-                  (options.april ? "  AprilTag" : "");
+                  (options.mode == TagMode::april ? "  AprilTag" : "");
         return t;
     };
 

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
@@ -172,8 +173,7 @@ std::vector<std::uint8_t> render_pdf(const Sheet& sheet, std::size_t first, std:
     info.replaceKey("/Creator", QPDFObjectHandle::newUnicodeString(std::string("chromatag-gen ") + kVersion));
     info.replaceKey("/Producer", QPDFObjectHandle::newUnicodeString("cairo and qpdf"));
     info.replaceKey("/CreationDate", QPDFObjectHandle::newString("D:20000101000000Z"));
-    info.replaceKey("/ChromaTagManifest", QPDFObjectHandle::newUnicodeString(
-                                              manifest_json(sheet, first, count)));
+    info.replaceKey(kPdfManifestKey, QPDFObjectHandle::newUnicodeString(manifest_json(sheet, first, count)));
     pdf.getTrailer().replaceKey("/Info", pdf.makeIndirectObject(info));
 
     QPDFWriter writer(pdf);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
 #include "render/raster.hpp"
@@ -59,7 +60,7 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
                  static_cast<png_uint_32>(in.icc->size()));
     png_text text{};
     text.compression = PNG_ITXT_COMPRESSION_zTXt;
-    text.key = const_cast<char*>("chromatag-manifest");
+    text.key = const_cast<char*>(kManifestKey);
     text.text = in.manifest->data();
     text.itxt_length = in.manifest->size();
     png_set_text(png, info, &text, 1);

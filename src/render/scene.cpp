@@ -72,7 +72,7 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
         s.texts.push_back({x + 5, top + 12, 5, text});
     }
 
-    const std::string note = (sheet.april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + fmt("%.4g", sheet.tag_size_mm) +
+    const std::string note = (sheet.mode == TagMode::april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + fmt("%.4g", sheet.tag_size_mm) +
                              " mm = edge where the black and white borders meet.  Profile " + sheet.palette.profile.name() +
                              ".  Page " + std::to_string(page + 1) + "/" + std::to_string(sheet.pages.size()) +
                              ".  chromatag " + kVersion;

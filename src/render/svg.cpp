@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "render/cairo_scene.hpp"
 
@@ -69,7 +70,7 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
     const std::size_t root = svg.find("<svg");
     const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
     if (open_end == std::string::npos) throw std::runtime_error("SVG rendering produced no <svg> element");
-    const std::string meta = "\n<metadata id=\"chromatag-manifest\">" +
+    const std::string meta = std::string("\n<metadata id=\"") + kManifestKey + "\">" +
                              xml_escape(manifest_json(sheet, page, 1)) + "</metadata>";
     svg.insert(open_end + 1, meta);
     return {svg.begin(), svg.end()};

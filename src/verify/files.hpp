@@ -12,8 +12,6 @@ namespace chromatag::verify {
 inline void quiet_png_warning(png_structp, png_const_charp) {}
 
 std::string png_manifest(const std::filesystem::path& path);
-// The key of the text chunk the PNG writer puts the manifest in.
-inline constexpr const char* kManifestKey = "chromatag-manifest";
 // MD5 of the built-in sRGB profile (what PNG and SVG proofs embed), once.
 const std::string& srgb_md5();
 std::string svg_manifest(const std::string& svg, const std::filesystem::path& path);

@@ -114,7 +114,7 @@ bool decode_png(std::FILE* file, DecodedPng* out) {
     int n_text = 0;
     png_get_text(png, info, &chunks, &n_text);
     for (int i = 0; i < n_text; ++i)
-        if (std::strcmp(chunks[i].key, verify::kManifestKey) == 0)
+        if (std::strcmp(chunks[i].key, kManifestKey) == 0)
             out->manifest.assign(chunks[i].text, chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length);
     png_charp name = nullptr;
     int comp = 0;

@@ -6,8 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "chromatag/manifest.hpp"
 #include "chromatag/verify.hpp"
 #include "verify/files.hpp"
 
@@ -20,40 +19,6 @@ const char* to_string(FileKind kind) {
     case FileKind::png: return "png";
     }
     return "?";
-}
-
-Manifest parse_manifest(const std::string& json, const std::string& where) {
-    Manifest m;
-    try {
-        const auto j = nlohmann::json::parse(json);
-        if (j.value("format", "") != "chromatag-manifest") throw ReadError(where + ": not a ChromaTag manifest");
-        m.family = j.at("family").get<std::string>();
-        m.mode = j.value("mode", "chroma");
-        m.tag_size_mm = j.at("tag_size_mm").get<double>();
-        m.paper_width_mm = j.at("paper").at("width_mm").get<double>();
-        m.paper_height_mm = j.at("paper").at("height_mm").get<double>();
-        const auto& p = j.at("profile");
-        m.profile_name = p.at("name").get<std::string>();
-        m.profile_md5 = p.at("md5").get<std::string>();
-        m.profile_space = p.at("space").get<std::string>();
-        for (const auto& s : j.at("palette").at("swatches")) {
-            const int bits = s.at("a_bit").get<int>() | (s.at("b_bit").get<int>() << 1);
-            const auto& lab = s.at("lab");
-            m.palette.at(static_cast<std::size_t>(bits)) = {lab.at(0).get<double>(), lab.at(1).get<double>(), lab.at(2).get<double>()};
-        }
-        for (const auto& page : j.at("pages")) {
-            std::vector<ManifestTag> tags;
-            for (const auto& t : page.at("tags"))
-                tags.push_back({{t.at("a").get<std::uint32_t>(), t.at("b").get<std::uint32_t>()},
-                                t.at("centre_mm").at(0).get<double>(), t.at("centre_mm").at(1).get<double>(),
-                                t.at("size_mm").get<double>()});
-            m.pages.push_back(std::move(tags));
-        }
-    } catch (const nlohmann::json::exception& e) {
-        throw ReadError(where + ": malformed ChromaTag manifest (" + e.what() + ")");
-    }
-    if (m.pages.empty()) throw ReadError(where + ": its manifest lists no page");
-    return m;
 }
 
 namespace verify {
@@ -109,7 +74,7 @@ const std::string& srgb_md5() {
 }
 
 std::string svg_manifest(const std::string& svg, const std::filesystem::path& path) {
-    static const std::string open = "<metadata id=\"chromatag-manifest\">";
+    static const std::string open = std::string("<metadata id=\"") + kManifestKey + "\">";
     const std::size_t start = svg.find(open);
     const std::size_t end = start == std::string::npos ? start : svg.find("</metadata>", start);
     if (end == std::string::npos) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "chromatag/manifest.hpp"
 #include "chromatag/simulate.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
@@ -125,7 +126,7 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
         for (std::size_t i = 0; i < found.size(); ++i) {
             const Detection& d = found[i];
             if (used[i] || d.a.id != static_cast<int>(e.spec.a)) continue;
-            if (m.mode != "april" && (!d.b || d.b->id != static_cast<int>(e.spec.b))) continue;
+            if (m.mode != TagMode::april && (!d.b || d.b->id != static_cast<int>(e.spec.b))) continue;
             const double dist = std::hypot(d.centre.x / ppm - e.centre_x_mm, d.centre.y / ppm - e.centre_y_mm);
             if (dist < best_d) best_d = dist, best = static_cast<int>(i);
         }
@@ -150,7 +151,7 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
             if (r.hamming_a > o.max_hamming || r.hamming_b > o.max_hamming)
                 r.problems.push_back(name + fmt(": decoded with %.0f+%.0f bits corrected (a*+b*); a file should need none",
                                                 r.hamming_a, std::max(0, r.hamming_b)));
-            if (m.mode != "april") sample_cells(page, family, e, ppm, out.colours);
+            if (m.mode != TagMode::april) sample_cells(page, family, e, ppm, out.colours);
             for (const std::string& preset_name : o.simulate) {
                 const SimPreset& preset = simulation_preset(preset_name);
                 std::array<cv::Point2d, 4> corners;
@@ -163,7 +164,7 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
                     bool decoded = false;
                     for (const Detection& sd : detector.detect(frame.bgr))
                         decoded |= sd.a.id == static_cast<int>(e.spec.a) &&
-                                   (m.mode == "april" || (sd.b && sd.b->id == static_cast<int>(e.spec.b)));
+                                   (m.mode == TagMode::april || (sd.b && sd.b->id == static_cast<int>(e.spec.b)));
                     r.simulations.push_back({preset.name, capture.name, decoded});
                     if (!decoded) r.problems.push_back(name + ": lost under simulation " + preset.name + " / " + capture.name);
                 }
@@ -263,7 +264,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
     // Pages on every core, one detector each.
     std::vector<PageOutcome> pages(file->pages());
     DetectorOptions dopt;
-    dopt.mode = m.mode == "april" ? DetectMode::april : DetectMode::chroma;
+    dopt.mode = m.mode == TagMode::april ? DetectMode::april : DetectMode::chroma;
     try {
         io::on_workers(pages.size(), o.threads, [&] {
             return [&, detector = &thread_detector(*family, dopt)](std::size_t i) {
@@ -283,7 +284,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
         colours.add(p.colours);
     }
     // The cells as rendered against the palette the manifest states.
-    for (std::size_t bits = 0; bits < 4 && m.mode != "april"; ++bits) {
+    for (std::size_t bits = 0; bits < 4 && m.mode != TagMode::april; ++bits) {
         if (colours.n[bits] == 0) continue;
         // The mean colour as the camera's Lab, as the targets were computed.
         const cv::Vec3d bgr = colours.sum[bits] / static_cast<double>(colours.n[bits]) / 255.0;

@@ -1,0 +1,84 @@
+#pragma once
+// The manifest: what a generator output file says it carries (family, mode,
+// each tag's ids, place and size on its page, palette, profile, tool), and
+// its JSON. Every writer embeds the manifest of its pages; the verifier
+// reads it back and checks the file against it, never against the
+// generator's memory. Part of the layout stage: a manifest describes a laid
+// out sheet, and the sheet's mode is declared here.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "chromatag/colour.hpp"
+#include "chromatag/tag.hpp"
+
+namespace chromatag {
+
+struct Sheet;
+
+// Where a file keeps its manifest: the key of the PNG text chunk and the id
+// of the SVG <metadata> element; and the key in a PDF's document information.
+inline constexpr const char* kManifestKey = "chromatag-manifest";
+inline constexpr const char* kPdfManifestKey = "/ChromaTagManifest";
+
+// What a sheet's tags are.
+enum class TagMode {
+    chroma,  // ChromaTags: code A on a*, code B on b*
+    april,   // black-and-white AprilTags of code A, to compare with
+};
+
+// "chroma" or "april": the word in the manifest and on the command line.
+const char* to_string(TagMode mode);
+// The mode a word names; nullopt for any other word.
+std::optional<TagMode> parse_tag_mode(std::string_view word);
+// Every mode's word, in declaration order.
+std::vector<std::string> tag_mode_names();
+
+// An input that could not be read: missing, truncated, corrupt, not a
+// generator output. The message starts with the file.
+class ReadError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ManifestTag {
+    TagSpec spec;
+    double centre_x_mm = 0, centre_y_mm = 0, size_mm = 0;
+};
+
+struct Manifest {
+    std::string tool;  // "chromatag " and its version
+    std::string family;
+    TagMode mode = TagMode::chroma;
+    double tag_size_mm = 0;
+    std::string paper_name;
+    double paper_width_mm = 0, paper_height_mm = 0;
+    bool per_tag = false;
+    std::string profile_name, profile_source, profile_md5;
+    std::string profile_space;                    // "rgb", "cmyk" or "grey"
+    std::array<Lab, 4> palette{};                 // Lab targets, by cell bits
+    std::array<std::vector<double>, 4> device{};  // the device values printed for them
+    double contrast_a = 0, contrast_b = 0;
+    std::vector<std::vector<ManifestTag>> pages;  // numbered from 1 within the file
+};
+
+// The manifest of `count` pages of `sheet` from `first`, and of every page.
+Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count);
+Manifest manifest_of(const Sheet& sheet);
+
+// As the writers embed it: one line of UTF-8 JSON, keys in a fixed order.
+std::string to_json(const Manifest& manifest);
+// to_json(manifest_of(...)): what a file of those pages carries.
+std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
+std::string manifest_json(const Sheet& sheet);
+
+// Parses a manifest as the writers emit it; throws ReadError prefixed
+// `where`. What the checks rely on must be there; the rest is taken when
+// present and of its type.
+Manifest parse_manifest(const std::string& json, const std::string& where);
+
+}  // namespace chromatag
