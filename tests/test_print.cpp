@@ -11,6 +11,7 @@
 
 #include "chromatag/detect.hpp"
 #include "chromatag/io.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
@@ -111,7 +112,7 @@ TEST(PrintPdf, ManifestInTheDocumentInfo) {
     QPDF pdf;
     const PdfContents c = read_pdf(pdf, render_pdf(s));
     EXPECT_EQ(c.pages, s.pages.size());
-    const auto m = nlohmann::json::parse(pdf.getTrailer().getKey("/Info").getKey("/ChromaTagManifest").getUTF8Value());
+    const auto m = nlohmann::json::parse(pdf.getTrailer().getKey("/Info").getKey(kPdfManifestKey).getUTF8Value());
     EXPECT_EQ(m["family"], "tag36h11");
     EXPECT_EQ(m["pages"].size(), s.pages.size());
     EXPECT_EQ(m["profile"]["name"], "swop");

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "chromatag/io.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/verify.hpp"
 #include "temp_dir.hpp"
@@ -102,10 +103,11 @@ TEST(Render, SvgInMillimetresWithMergedPathsAndManifest) {
     const std::string svg = text(render_svg(sheet_of("12,40"), 0));
     EXPECT_NE(svg.find("width=\"210mm\""), std::string::npos) << svg.substr(0, 400);
     EXPECT_NE(svg.find("height=\"297mm\""), std::string::npos);
-    const auto meta = svg.find("<metadata id=\"chromatag-manifest\">");
+    const std::string open = std::string("<metadata id=\"") + kManifestKey + "\">";
+    const auto meta = svg.find(open);
     ASSERT_NE(meta, std::string::npos);
     const auto end = svg.find("</metadata>", meta);
-    std::string json = svg.substr(meta + 34, end - meta - 34);
+    std::string json = svg.substr(meta + open.size(), end - meta - open.size());
     for (std::size_t p; (p = json.find("&amp;")) != std::string::npos;) json.replace(p, 5, "&");
     const auto m = nlohmann::json::parse(json);
     EXPECT_EQ(m["pages"][0]["tags"].size(), 2u);
