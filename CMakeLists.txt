@@ -63,11 +63,15 @@ add_library(chromatag
   src/detect/regions.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
+  src/simulate/colour.cpp
+  src/simulate/geometry.cpp
+  src/simulate/sensor.cpp
+  src/simulate/capture.cpp
+  src/simulate/presets.cpp
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp
   src/verify/verify.cpp
-  src/verify/simulate.cpp
   src/io/atomic.cpp
 )
 target_include_directories(chromatag

@@ -1,5 +1,9 @@
 #pragma once
-// Simulated print and capture: a tag as printed, seen by a camera under other light, at an angle and a distance, through its optics, sensor and codec. Every random draw comes from a seed.
+// Simulated print and capture: a tag as printed, seen by a camera under
+// other light, at an angle and a distance, through its optics, sensor and
+// codec; or any frame through that camera alone. Every random draw comes
+// from a seed. The verifier and the benchmarks run it; its presets are
+// named sets of captures.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -38,7 +42,11 @@ const SimPreset& simulation_preset(std::string_view name);  // throws std::inval
 
 struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit BGR frame; where the tag's size-square corners landed
 
-// `print`: 8-bit BGR sRGB image of the printed tag as a D65 white-balanced camera sees it face on (cut from a rasterised output file, with some paper around it); `corners`: its size-square corners in `print` pixels, in the order top-left, top-right, bottom-right, bottom-left of the tag as printed. Same inputs and seed, same frame.
+// `print`: 8-bit BGR sRGB image of the printed tag as a D65 white-balanced
+// camera sees it face on (cut from a rasterised output file, with some
+// paper around it); `corners`: its size-square corners in `print` pixels,
+// in the order top-left, top-right, bottom-right, bottom-left of the tag as
+// printed. Same inputs and seed, same frame.
 //
 // Pixel coordinates are libapriltag's (and so the detector's): pixel (i, j)
 // covers [i, i+1) x [j, j+1), its centre at (i + 0.5, j + 0.5). The print's
