@@ -48,10 +48,10 @@ add_library(chromatag
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
+  src/layout/manifest.cpp
   src/render/scene.cpp
   src/render/cairo_scene.cpp
   src/render/raster.cpp
-  src/render/manifest.cpp
   src/render/png.cpp
   src/render/svg.cpp
   src/render/pdf.cpp
@@ -63,11 +63,15 @@ add_library(chromatag
   src/detect/regions.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
+  src/simulate/colour.cpp
+  src/simulate/geometry.cpp
+  src/simulate/sensor.cpp
+  src/simulate/capture.cpp
+  src/simulate/presets.cpp
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp
   src/verify/verify.cpp
-  src/verify/simulate.cpp
   src/io/atomic.cpp
 )
 target_include_directories(chromatag

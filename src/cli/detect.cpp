@@ -12,6 +12,7 @@
 
 #include "chromatag/detect.hpp"
 #include "chromatag/frames.hpp"
+#include "chromatag/manifest.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
@@ -65,7 +66,7 @@ void print_detection(const Detection& d, bool chroma) {
 // What the command line asks for.
 struct Args {
     std::vector<std::string> images;
-    std::string family_name = "tag36h11", mode = "chroma", channel = "opponent", size_text;
+    std::string family_name = "tag36h11", mode = to_string(TagMode::chroma), channel = "opponent", size_text;
     double fx = 0, fy = 0, cx = 0, cy = 0;
     int min_diff = -1, region_diff = -1;
     bool json = false, pairs_only = false, far = false, whole_frame = false, libapriltag_corners = false;
@@ -94,7 +95,7 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--cy", a.cy, "Principal point y, pixels");
     app.add_option("--family", a.family_name, "AprilTag family")->capture_default_str();
     app.add_option("--mode", a.mode, "chroma: ChromaTags; april: black-and-white AprilTags")
-        ->check(CLI::IsMember({"chroma", "april"}))
+        ->check(CLI::IsMember(tag_mode_names()))
         ->capture_default_str();
     app.add_option("--threads", a.options.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
     app.add_option("--decimate", a.options.quad_decimate, "libapriltag quad_decimate")
@@ -127,7 +128,7 @@ void add_options(CLI::App& app, Args& a) {
 // is wrong with them.
 std::unique_ptr<Detector> make_detector(const CLI::App& app, Args& a) {
     DetectorOptions& o = a.options;
-    o.mode = a.mode == "april" ? DetectMode::april : DetectMode::chroma;
+    o.mode = *parse_tag_mode(a.mode) == TagMode::april ? DetectMode::april : DetectMode::chroma;  // --mode admits only the modes' words
     o.channel = a.channel == "lab_a"                ? ChromaChannel::lab_a
                 : a.channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
                                                     : ChromaChannel::opponent;
