@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
+#include "io/handles.hpp"
 
 #ifndef CHROMATAG_PROFILES_DIR
 #define CHROMATAG_PROFILES_DIR "profiles"
@@ -24,14 +25,17 @@ namespace fs = std::filesystem;
 
 constexpr const char* kBuiltinSrgb = "builtin:srgb";
 
+// Shared: a Profile's copies and a CameraView keep the same handles.
 std::shared_ptr<void> own_profile(cmsHPROFILE p) {
-    if (!p) throw std::runtime_error("Little CMS could not create a profile");
-    return {p, [](void* h) { cmsCloseProfile(static_cast<cmsHPROFILE>(h)); }};
+    io::LcmsProfile owned(p);
+    if (!owned) throw std::runtime_error("Little CMS could not create a profile");
+    return owned;
 }
 
 std::shared_ptr<void> own_transform(cmsHTRANSFORM t) {
-    if (!t) throw std::runtime_error("Little CMS could not create a colour transform");
-    return {t, [](void* h) { cmsDeleteTransform(static_cast<cmsHTRANSFORM>(h)); }};
+    io::LcmsTransform owned(t);
+    if (!owned) throw std::runtime_error("Little CMS could not create a colour transform");
+    return owned;
 }
 
 cmsUInt32Number double_format(DeviceSpace space) {
@@ -73,15 +77,6 @@ private:
     cmsContext ctx_;
     std::string messages_;
 };
-
-struct ProfileCloser {
-    void operator()(void* h) const { cmsCloseProfile(static_cast<cmsHPROFILE>(h)); }
-};
-struct TransformDeleter {
-    void operator()(void* h) const { cmsDeleteTransform(static_cast<cmsHTRANSFORM>(h)); }
-};
-using UniqueProfile = std::unique_ptr<void, ProfileCloser>;
-using UniqueTransform = std::unique_ptr<void, TransformDeleter>;
 
 std::string trim(std::string s) {
     while (!s.empty() && (std::isspace(static_cast<unsigned char>(s.back())) || s.back() == '\0')) s.pop_back();
@@ -195,7 +190,7 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
              std::to_string(bytes->size()) + ")");
 
     QuietContext quiet;
-    UniqueProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes->data(), static_cast<cmsUInt32Number>(bytes->size())));
+    io::LcmsProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes->data(), static_cast<cmsUInt32Number>(bytes->size())));
     if (!p) fail("corrupt ICC profile, Little CMS cannot open it" + quiet.take());
     auto* h = static_cast<cmsHPROFILE>(p.get());
 
@@ -211,16 +206,16 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
 
     // Both directions the toolkit uses, relative colorimetric: sRGB design
     // colours onto the device, and device colours back to the camera.
-    UniqueProfile srgb(cmsCreate_sRGBProfileTHR(quiet.get()));
+    io::LcmsProfile srgb(cmsCreate_sRGBProfileTHR(quiet.get()));
     if (!srgb) throw std::runtime_error("Little CMS could not create an sRGB profile");
     quiet.take();
-    UniqueTransform to_device(cmsCreateTransformTHR(quiet.get(), srgb.get(), TYPE_RGB_DBL, h, double_format(space),
-                                                    INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    io::LcmsTransform to_device(cmsCreateTransformTHR(quiet.get(), srgb.get(), TYPE_RGB_DBL, h, double_format(space),
+                                                      INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
     if (!to_device)
         fail("cannot be the output of a relative colorimetric transform from sRGB (tables or tags missing or damaged)" +
              quiet.take());
-    UniqueTransform from_device(cmsCreateTransformTHR(quiet.get(), h, double_format(space), srgb.get(), TYPE_RGB_DBL,
-                                                      INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
+    io::LcmsTransform from_device(cmsCreateTransformTHR(quiet.get(), h, double_format(space), srgb.get(), TYPE_RGB_DBL,
+                                                        INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE));
     if (!from_device)
         fail("cannot be the input of a relative colorimetric transform to sRGB (tables or tags missing or damaged)" +
              quiet.take());
@@ -382,7 +377,7 @@ std::string Profile::md5() const {
 std::string icc_md5(std::span<const std::uint8_t> bytes) {
     // Opened afresh so the result does not depend on what was read before.
     QuietContext quiet;
-    UniqueProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes.data(), static_cast<cmsUInt32Number>(bytes.size())));
+    io::LcmsProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes.data(), static_cast<cmsUInt32Number>(bytes.size())));
     if (!p || !cmsMD5computeID(static_cast<cmsHPROFILE>(p.get())))
         throw std::runtime_error("cannot compute the MD5 of an ICC profile" + quiet.take());
     cmsUInt8Number id[16];

@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <stdexcept>
 
 #include "chromatag/render.hpp"
 #include "chromatag/tag.hpp"
+#include "io/handles.hpp"
 #include "render/cairo_scene.hpp"
 
 namespace chromatag {
@@ -16,9 +16,9 @@ namespace chromatag {
 std::vector<std::uint8_t> render_palette_chart(const Palette& palette, const std::vector<GamutSample>& samples) {
     constexpr int kSize = 900, kPlot = 760, kLeft = 90, kTop = 60;
     constexpr double kRange = 128;
-    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-        cairo_image_surface_create(CAIRO_FORMAT_RGB24, kSize, kSize), cairo_surface_destroy);
-    cairo_t* cr = cairo_create(surface.get());
+    const io::CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, kSize, kSize));
+    io::CairoContext context(cairo_create(surface.get()));
+    cairo_t* cr = context.get();
     const auto X = [&](double a) { return kLeft + (a + kRange) / (2 * kRange) * kPlot; };
     const auto Y = [&](double b) { return kTop + (kRange - b) / (2 * kRange) * kPlot; };
 
@@ -106,7 +106,7 @@ std::vector<std::uint8_t> render_palette_chart(const Palette& palette, const std
     cairo_show_text(cr, "a*");
     cairo_move_to(cr, 15, Y(0) - 12);
     cairo_show_text(cr, "b*");
-    cairo_destroy(cr);
+    context.reset();
 
     std::vector<std::uint8_t> out;
     if (cairo_surface_write_to_png_stream(surface.get(), render::append_to_vector, &out) != CAIRO_STATUS_SUCCESS)

@@ -19,6 +19,7 @@
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
+#include "io/handles.hpp"
 #include "render/cairo_scene.hpp"
 
 namespace chromatag {
@@ -117,20 +118,19 @@ private:
 
 std::vector<std::uint8_t> cairo_pdf(const Sheet& sheet, std::size_t first, std::size_t count) {
     std::vector<std::uint8_t> out;
-    cairo_surface_t* surface = cairo_pdf_surface_create_for_stream(
-        render::append_to_vector, &out, sheet.paper.width_mm * kPtPerMm, sheet.paper.height_mm * kPtPerMm);
-    cairo_t* cr = cairo_create(surface);
-    cairo_scale(cr, kPtPerMm, kPtPerMm);
+    const io::CairoSurface surface(cairo_pdf_surface_create_for_stream(
+        render::append_to_vector, &out, sheet.paper.width_mm * kPtPerMm, sheet.paper.height_mm * kPtPerMm));
+    io::CairoContext cr(cairo_create(surface.get()));
+    cairo_scale(cr.get(), kPtPerMm, kPtPerMm);
     render::InkTable inks;
     for (int ink = 0; ink < render::kInks; ++ink) inks[static_cast<std::size_t>(ink)] = placeholder(ink);
     for (std::size_t page = first; page < first + count; ++page) {
-        render::draw_scene(cr, render::page_scene(sheet, page), inks);
-        cairo_show_page(cr);
+        render::draw_scene(cr.get(), render::page_scene(sheet, page), inks);
+        cairo_show_page(cr.get());
     }
-    cairo_destroy(cr);
-    cairo_surface_finish(surface);
-    const cairo_status_t status = cairo_surface_status(surface);
-    cairo_surface_destroy(surface);
+    cr.reset();
+    cairo_surface_finish(surface.get());
+    const cairo_status_t status = cairo_surface_status(surface.get());
     if (status != CAIRO_STATUS_SUCCESS)
         throw std::runtime_error(std::string("PDF rendering failed: ") + cairo_status_to_string(status));
     return out;

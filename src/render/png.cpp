@@ -7,6 +7,7 @@
 
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
+#include "io/handles.hpp"
 #include "render/raster.hpp"
 
 namespace chromatag {
@@ -27,17 +28,15 @@ struct EncodeInput {
     png_byte* row;  // (width + 1) / 2 bytes of scratch
 };
 
-// libpng reports errors by longjmp, so nothing with a destructor lives here.
+// libpng reports errors by longjmp, so nothing with a destructor is made
+// after setjmp.
 // Four bits a pixel and the Up filter: a page is mostly rows equal to the
 // one above, which filter to zeros and deflate at memory speed.
 bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    if (!png) return false;
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
-        return false;
-    }
+    const io::PngWriter writer;
+    if (!writer || setjmp(png_jmpbuf(writer.png()))) return false;
+    png_structp png = writer.png();
+    png_infop info = writer.info();
     const render::IndexedImage& img = *in.image;
     png_set_write_fn(png, out, append, nullptr);
     png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 4,
@@ -80,7 +79,6 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
         png_write_row(png, in.row);
     }
     png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
     return true;
 }
 

@@ -5,16 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <memory>
 #include <stdexcept>
 
 #include "chromatag/units.hpp"
+#include "io/handles.hpp"
 
 namespace chromatag::render {
 namespace {
-
-using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
 void fill_box(IndexedImage& img, const Box& b, double ppm) {
     const int x0 = std::clamp(static_cast<int>(std::lround(b.x * ppm)), 0, img.width);
@@ -37,8 +34,8 @@ void draw_text(IndexedImage& img, const TextRun& t, double ppm, cairo_t* measure
     const int pad = 2;
     const int w = static_cast<int>(std::ceil(ext.width)) + 2 * pad, h = static_cast<int>(std::ceil(ext.height)) + 2 * pad;
     if (w <= 2 * pad || h <= 2 * pad) return;
-    SurfacePtr mask(cairo_image_surface_create(CAIRO_FORMAT_A8, w, h), cairo_surface_destroy);
-    ContextPtr cr(cairo_create(mask.get()), cairo_destroy);
+    const io::CairoSurface mask(cairo_image_surface_create(CAIRO_FORMAT_A8, w, h));
+    const io::CairoContext cr(cairo_create(mask.get()));
     cairo_select_font_face(cr.get(), kFontFamily, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr.get(), size_px);
     // Origin so that the baseline start lands on a whole pixel of the page.
@@ -75,8 +72,8 @@ IndexedImage rasterise(const Scene& scene, double ppm) {
     img.height = static_cast<int>(h);
     img.index.assign(static_cast<std::size_t>(img.width) * img.height, static_cast<std::uint8_t>(Ink::paper));
     for (const Box& b : scene.boxes) fill_box(img, b, ppm);
-    SurfacePtr scratch(cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1), cairo_surface_destroy);
-    ContextPtr measure(cairo_create(scratch.get()), cairo_destroy);
+    const io::CairoSurface scratch(cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1));
+    const io::CairoContext measure(cairo_create(scratch.get()));
     cairo_select_font_face(measure.get(), kFontFamily, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     for (const TextRun& t : scene.texts) draw_text(img, t, ppm, measure.get());
     return img;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "chromatag/render.hpp"
+#include "io/handles.hpp"
 #include "render/cairo_scene.hpp"
 
 namespace chromatag {
@@ -48,19 +49,18 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page) {
     std::vector<std::uint8_t> out;
     // With the document unit set to mm, Cairo takes the surface size and the
     // user unit as millimetres: width="210mm", viewBox in mm.
-    cairo_surface_t* surface =
-        cairo_svg_surface_create_for_stream(render::append_to_vector, &out, sheet.paper.width_mm, sheet.paper.height_mm);
-    cairo_svg_surface_restrict_to_version(surface, CAIRO_SVG_VERSION_1_2);
-    cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_MM);
-    cairo_t* cr = cairo_create(surface);
+    const io::CairoSurface surface(
+        cairo_svg_surface_create_for_stream(render::append_to_vector, &out, sheet.paper.width_mm, sheet.paper.height_mm));
+    cairo_svg_surface_restrict_to_version(surface.get(), CAIRO_SVG_VERSION_1_2);
+    cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_MM);
+    io::CairoContext cr(cairo_create(surface.get()));
     // SVG is for screens: white paper, the sRGB proof of the colours.
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    render::draw_scene(cr, render::page_scene(sheet, page), render::rgb_inks(sheet.palette, false));
-    cairo_destroy(cr);
-    cairo_surface_finish(surface);
-    const cairo_status_t status = cairo_surface_status(surface);
-    cairo_surface_destroy(surface);
+    cairo_set_source_rgb(cr.get(), 1, 1, 1);
+    cairo_paint(cr.get());
+    render::draw_scene(cr.get(), render::page_scene(sheet, page), render::rgb_inks(sheet.palette, false));
+    cr.reset();
+    cairo_surface_finish(surface.get());
+    const cairo_status_t status = cairo_surface_status(surface.get());
     if (status != CAIRO_STATUS_SUCCESS)
         throw std::runtime_error(std::string("SVG rendering failed: ") + cairo_status_to_string(status));
 
