@@ -69,6 +69,9 @@ add_library(chromatag
   src/verify/verify.cpp
   src/verify/simulate.cpp
   src/io/atomic.cpp
+  src/io/cancel.cpp
+  src/io/process.cpp
+  src/io/temp_folder.cpp
 )
 target_include_directories(chromatag
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

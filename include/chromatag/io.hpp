@@ -1,11 +1,14 @@
 #pragma once
 // Files appear whole or not at all: each is written to a temporary name in
 // its folder and renamed into place only when every file of the set is ready.
+// A run cancelled by a signal leaves neither files nor temporaries behind.
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <set>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace chromatag {
@@ -44,10 +47,45 @@ private:
     std::set<std::filesystem::path> written_;  // of those, the ones staged
 };
 
-// Asks every file set being written to stop (from a signal handler, say):
-// the next file staged throws OutputError and nothing is committed.
+// Cancels the run (async-signal-safe, from a signal handler say): every
+// file set being written throws OutputError at its next file and commits
+// nothing, and the helper programs the library runs (Ghostscript, for the
+// verifier) are stopped, none starting after.
 void request_cancel() noexcept;
 bool cancel_requested() noexcept;
+
+// What SIGINT and SIGTERM do to a program, made once in main before any
+// thread starts. A thread of its own takes the signals (every other thread
+// blocks them). Ending the program, it stops the helper programs, removes
+// the temporary folders and staged files the library has made, and lets the
+// signal end the program as it would have (exit status 128 + its number).
+class CancelGuard {
+public:
+    enum class Policy {
+        // The first signal cancels the run (request_cancel): the program
+        // winds down, every temporary going, and exits with exit_status().
+        // A second signal ends it at once.
+        unwind,
+        // The first signal ends the program at once.
+        end_now,
+    };
+    explicit CancelGuard(Policy policy);  // throws std::logic_error if one exists already
+    ~CancelGuard();                       // the signals' mask as it was
+    CancelGuard(const CancelGuard&) = delete;
+    CancelGuard& operator=(const CancelGuard&) = delete;
+
+    // The signal that came, 0 until one has.
+    int signal_number() const noexcept { return signal_.load(); }
+    // 128 + that signal: the shell's status for a program it ended.
+    int exit_status() const noexcept { return 128 + signal_.load(); }
+
+private:
+    void watch();
+    Policy policy_;
+    std::atomic<int> signal_{0};
+    std::atomic<bool> retiring_{false};
+    std::thread watcher_;
+};
 
 // Creates `dir` (and its parents) or throws OutputError saying why not.
 void ensure_directory(const std::filesystem::path& dir);

@@ -4,10 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include "io/tracking.hpp"
 
 namespace chromatag {
 namespace {
@@ -24,12 +25,7 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesyste
     }
 }
 
-std::atomic<bool> cancelled{false};
-
 }  // namespace
-
-void request_cancel() noexcept { cancelled.store(true); }
-bool cancel_requested() noexcept { return cancelled.load(); }
 
 void ensure_directory(const std::filesystem::path& dir) {
     std::error_code ec;
@@ -40,7 +36,10 @@ void ensure_directory(const std::filesystem::path& dir) {
 }
 
 AtomicFileSet::~AtomicFileSet() {
-    for (const Staged& s : staged_) ::unlink(s.temp.c_str());
+    for (const Staged& s : staged_) {
+        ::unlink(s.temp.c_str());
+        io::forget_temporary(s.temp);
+    }
 }
 
 void AtomicFileSet::add(const std::filesystem::path& path, const std::string& text) {
@@ -70,6 +69,7 @@ void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::
     if (fd < 0) throw OutputError("cannot create a file in " + path.parent_path().string() + ": " + why());
     staged_.push_back({temp, path});
     try {
+        io::track_temporary(temp);
         write_all(fd, bytes, path);
         // No fsync: the rename makes a file appear whole; durability across
         // a power cut is not worth a disk flush per tag file.
@@ -95,6 +95,7 @@ std::vector<std::filesystem::path> AtomicFileSet::commit() {
                 for (const auto& placed : done) ::unlink(placed.c_str());
             throw OutputError(problem + (force_ || done.empty() ? "" : " (nothing was written)"));
         }
+        io::forget_temporary(s.temp);
         done.push_back(s.final);
     }
     staged_.clear();
