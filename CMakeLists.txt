@@ -66,6 +66,9 @@ add_library(chromatag
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp
+  src/verify/png_file.cpp
+  src/verify/svg_file.cpp
+  src/verify/pdf_file.cpp
   src/verify/verify.cpp
   src/verify/simulate.cpp
   src/io/atomic.cpp

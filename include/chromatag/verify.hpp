@@ -141,14 +141,6 @@ struct FileResult {
     bool ok() const;
 };
 
-// Ends the Ghostscript processes rendering for the verifier right now, and
-// starts none after, so an interrupted run leaves none behind
-// (async-signal-safe).
-void stop_renderers() noexcept;
-// Removes the temporary folders those processes render into, for an
-// interrupted run (not from a signal handler: it takes a lock).
-void remove_render_folders() noexcept;
-
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);

@@ -2,9 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -78,13 +76,6 @@ void print_palette(const Palette& p) {
     std::printf("gamut: how far the camera's sRGB clipping moves the printed colour, in Lab units\n");
 }
 
-std::atomic<int> interrupted{0};
-void on_signal(int sig) {
-    interrupted = sig;
-    request_cancel();
-    std::signal(sig, SIG_DFL);  // a second signal ends the run at once
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,9 +137,9 @@ int main(int argc, char** argv) {
 
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
 
+    // A signal stops the writing at its next file; a second ends the run at once.
+    const CancelGuard guard(CancelGuard::Policy::unwind);
     try {
-        std::signal(SIGINT, on_signal);
-        std::signal(SIGTERM, on_signal);
         const ChromaFamily& family = ChromaFamily::get(family_name);
         const Profile profile = Profile::load(profile_name);
         GamutOptions gamut;
@@ -233,7 +224,7 @@ int main(int argc, char** argv) {
         return cli::kOk;
     } catch (const OutputError& e) {
         cli::error(kProgram, e.what());
-        return interrupted ? 128 + interrupted.load() : cli::kOutput;
+        return guard.signal_number() ? guard.exit_status() : cli::kOutput;
     } catch (const std::filesystem::filesystem_error& e) {
         cli::error(kProgram, e.what());
         return cli::kOutput;

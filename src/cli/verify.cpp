@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <csignal>
 #include <cstdio>
 #include <mutex>
 #include <thread>
@@ -15,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "chromatag/io.hpp"
 #include "chromatag/simulate.hpp"
 #include "chromatag/verify.hpp"
 #include "chromatag/version.hpp"
@@ -26,35 +26,9 @@ namespace {
 
 const char* kProgram = "chromatag-verify";
 
-// SIGINT and SIGTERM are taken by a thread of their own (every other thread
-// blocks them): it ends the Ghostscript children, removes the folders they
-// rendered into, and then lets the signal end the program as it would have.
-std::atomic<bool> interrupted{false};
-
-void watch_signals() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, nullptr);  // this thread and those it starts
-    std::thread([set] {
-        int sig = 0;
-        if (sigwait(&set, &sig) != 0) return;
-        interrupted = true;
-        stop_renderers();
-        remove_render_folders();
-        std::signal(sig, SIG_DFL);
-        sigset_t one;
-        sigemptyset(&one);
-        sigaddset(&one, sig);
-        pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
-        std::raise(sig);
-    }).detach();
-}
-
-// Once interrupted, report nothing more: the signal thread ends the program.
-void stop_if_interrupted() {
-    while (interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+// Once a signal has come, report nothing more: the guard ends the program.
+void stop_if_interrupted(const CancelGuard& guard) {
+    while (guard.signal_number()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
 }
 constexpr int kFailed = 1;  // a tag failed a check (cli::kInput: an input could not be read)
 
@@ -194,7 +168,7 @@ int main(int argc, char** argv) {
         return cli::kInput;
     }
 
-    watch_signals();
+    const CancelGuard guard(CancelGuard::Policy::end_now);
     // Several files: one a core, each on one thread; one file: its pages
     // on every core. Reports come out in the order the files were given.
     std::vector<FileResult> results(files.size());
@@ -224,7 +198,7 @@ int main(int argc, char** argv) {
         ready.wait(lock, [&] { return done[i]; });
         const FileResult& r = results[i];
         lock.unlock();
-        stop_if_interrupted();
+        stop_if_interrupted(guard);
         if (!json && isatty(STDERR_FILENO) && files.size() > 1)
             std::fprintf(stderr, "[%zu/%zu] %s\033[K\r", i + 1, files.size(), files[i].c_str());
         unreadable |= !r.readable();
@@ -234,7 +208,7 @@ int main(int argc, char** argv) {
         if (!r.readable()) cli::error(kProgram, r.read_error);
     }
     for (std::thread& t : pool) t.join();
-    stop_if_interrupted();
+    stop_if_interrupted(guard);
     if (json) std::cout << cli::json_text(report) << "\n";
     return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;
 }

@@ -1,0 +1,147 @@
+// PDF files: qpdf for the manifest and the output intent, Ghostscript to
+// render the pages.
+#define POINTERHOLDER_TRANSITION 4
+#include <qpdf/Buffer.hh>
+#include <qpdf/QPDF.hh>
+#include <qpdf/QPDFExc.hh>
+#include <qpdf/QPDFPageDocumentHelper.hh>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/units.hpp"
+#include "io/process.hpp"
+#include "io/temp_folder.hpp"
+#include "verify/readers.hpp"
+
+namespace chromatag {
+namespace {
+
+class PdfFile : public OutputFile {
+public:
+    PdfFile(const std::filesystem::path& path, double dpi) {
+        path_ = path;
+        kind_ = FileKind::pdf;
+        dpi_ = dpi;
+        std::size_t pdf_pages = 0;
+        manifest_ = parse_manifest(read_document(&pdf_pages), path.string());
+        if (pdf_pages != manifest_.pages.size())
+            throw ReadError(path.string() + ": has " + std::to_string(pdf_pages) + " pages, its manifest " +
+                            std::to_string(manifest_.pages.size()));
+        if (!dir_.create("chromatag-verify")) throw ReadError(path.string() + ": cannot make a temporary folder");
+        render();
+    }
+
+    cv::Mat page(std::size_t i) const override {
+        std::size_t part = first_page_.size() - 1;
+        while (first_page_[part] > i) --part;
+        const auto file = dir_ / ("part" + std::to_string(part) + "-" + std::to_string(i - first_page_[part] + 1) + ".png");
+        cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
+        if (img.empty()) throw ReadError(path_.string() + ": Ghostscript rendered no page " + std::to_string(i + 1));
+        const cv::Size want = verify::page_pixels(manifest_, dpi_);
+        if (img.size() != want) cv::resize(img, img, want, 0, 0, cv::INTER_AREA);
+        return img;
+    }
+
+private:
+    // The manifest's text; the page size and the output intent's profile
+    // as the file declares them.
+    std::string read_document(std::size_t* pages) {
+        const std::filesystem::path& path = path_;
+        try {
+            QPDF pdf;
+            pdf.setSuppressWarnings(true);
+            pdf.processFile(path.c_str());
+            auto all = QPDFPageDocumentHelper(pdf).getAllPages();
+            *pages = all.size();
+            if (!all.empty()) {
+                QPDFObjectHandle box = all.front().getAttribute("/MediaBox", false);
+                if (box.isRectangle()) {
+                    const auto r = box.getArrayAsRectangle();
+                    declared_w_ = (r.urx - r.llx) / kPtPerMm, declared_h_ = (r.ury - r.lly) / kPtPerMm;
+                }
+            }
+            // A file qpdf had to repair (truncated, damaged xref) is not what was written.
+            if (pdf.anyWarnings()) throw ReadError(path.string() + ": damaged or truncated PDF");
+            QPDFObjectHandle info = pdf.getTrailer().getKey("/Info");
+            if (!info.isDictionary() || !info.getKey("/ChromaTagManifest").isString())
+                throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+            std::string json = info.getKey("/ChromaTagManifest").getUTF8Value();
+            QPDFObjectHandle intents = pdf.getRoot().getKey("/OutputIntents");
+            if (intents.isArray() && intents.getArrayNItems() > 0) {
+                QPDFObjectHandle icc = intents.getArrayItem(0).getKey("/DestOutputProfile");
+                if (icc.isStream()) {
+                    const auto data = icc.getStreamData();
+                    embedded_md5_ = icc_md5({data->getBuffer(), data->getSize()});
+                }
+            }
+            return json;
+        } catch (const QPDFExc& e) {
+            throw ReadError(path.string() + ": not a readable PDF (" + e.getMessageDetail() + ")");
+        } catch (const std::runtime_error& e) {
+            if (dynamic_cast<const ReadError*>(&e)) throw;
+            throw ReadError(path.string() + ": not a readable PDF (" + e.what() + ")");
+        }
+    }
+
+    // Every page into the folder. DeviceCMYK through the file's output
+    // intent, relative colorimetric without black point compensation: the
+    // transform the palette was predicted with. Page size fixed to the
+    // manifest's, in points. Long files are split between two Ghostscripts,
+    // one a core.
+    void render() {
+        const std::size_t n = manifest_.pages.size();
+        const std::size_t parts = std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency()) > 1 ? 2 : 1);
+        std::vector<std::unique_ptr<io::ChildProcess>> ghostscripts;
+        std::string problem;
+        for (std::size_t part = 0; part < parts; ++part) {
+            const std::size_t first = part * n / parts, last = (part + 1) * n / parts;  // [first, last)
+            first_page_.push_back(first);
+            ghostscripts.push_back(std::make_unique<io::ChildProcess>(
+                std::vector<std::string>{
+                    "gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=png16m", "-dUsePDFX3Profile",
+                    "-dRenderIntent=1", "-dBlackPtComp=0", "-dTextAlphaBits=4", "-dGraphicsAlphaBits=4",
+                    "-r" + std::to_string(dpi_),
+                    "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
+                    "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
+                    "-dFirstPage=" + std::to_string(first + 1), "-dLastPage=" + std::to_string(last),
+                    "-sOutputFile=" + (dir_ / ("part" + std::to_string(part) + "-%d.png")).string(),
+                    std::filesystem::absolute(path_).string()},  // never read as a switch
+                log(part)));
+            if (const int e = ghostscripts.back()->start_error(); e != 0 && problem.empty())
+                problem = e == ECANCELED ? "interrupted" : std::string("cannot run Ghostscript (gs): ") + std::strerror(e);
+        }
+        for (std::size_t part = 0; part < ghostscripts.size(); ++part) {
+            io::ChildProcess& gs = *ghostscripts[part];
+            if (gs.start_error() == 0 && !gs.succeeded() && problem.empty()) problem = failure(part);
+        }
+        if (!problem.empty()) throw ReadError(path_.string() + ": " + problem);
+    }
+
+    std::filesystem::path log(std::size_t part) const { return dir_ / ("gs" + std::to_string(part) + ".log"); }
+
+    // What a Ghostscript that failed said first.
+    std::string failure(std::size_t part) const {
+        std::ifstream in(log(part));
+        std::string first;
+        std::getline(in, first);
+        return "Ghostscript failed" + (first.empty() ? std::string() : ": " + first);
+    }
+
+    io::TempFolder dir_;
+    std::vector<std::size_t> first_page_;  // first page of each Ghostscript's part
+};
+
+}  // namespace
+
+std::unique_ptr<OutputFile> verify::open_pdf(const std::filesystem::path& path, double dpi) {
+    return std::make_unique<PdfFile>(path, dpi);
+}
+
+}  // namespace chromatag

@@ -1,0 +1,205 @@
+// PNG files decoded with libpng, through their embedded profile to sRGB.
+#include <lcms2.h>
+#include <png.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <opencv2/imgproc.hpp>
+
+#include "io/handles.hpp"
+#include "verify/files.hpp"
+#include "verify/readers.hpp"
+
+namespace chromatag {
+namespace {
+
+struct DecodedPng {
+    int width = 0, height = 0;
+    bool indexed = false;             // palette indices, else RGB
+    bool nibbles = false;             // indexed, two pixels a byte (what the generator writes)
+    double px_per_mm = 0;             // from pHYs, 0 if absent
+    std::vector<unsigned char> data;  // indices or RGB, row-major
+    std::vector<cv::Vec3b> palette;   // RGB of each index
+    std::vector<unsigned char> icc;
+    std::string manifest;             // the manifest text chunk, if any
+    std::vector<png_bytep> rows;      // libpng's pointers into data
+};
+
+// libpng reports errors by longjmp, so nothing with a destructor is made
+// here after setjmp: the owner of libpng's structs comes before it, and
+// what is allocated after lives in `out`, never in a local the jump skips.
+bool decode_png(std::FILE* file, DecodedPng* out) {
+    const io::PngReader reader(verify::quiet_png_error, verify::quiet_png_warning);
+    if (!reader || setjmp(png_jmpbuf(reader.png()))) return false;
+    png_structp png = reader.png();
+    png_infop info = reader.info();
+    png_init_io(png, file);
+    png_read_info(png, info);
+    // Palette images stay indices (a quarter of the bytes); the rest RGB.
+    out->indexed = png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE;
+    out->nibbles = out->indexed && png_get_bit_depth(png, info) == 4;
+    if (out->indexed) {
+        if (!out->nibbles) png_set_packing(png);
+        png_colorp plte = nullptr;
+        int n = 0;
+        png_get_PLTE(png, info, &plte, &n);
+        out->palette.assign(256, cv::Vec3b(0, 0, 0));
+        for (int i = 0; i < n; ++i) out->palette[static_cast<std::size_t>(i)] = {plte[i].red, plte[i].green, plte[i].blue};
+    } else {
+        png_set_expand(png);
+        png_set_strip_16(png);
+        png_set_strip_alpha(png);
+        png_set_gray_to_rgb(png);
+    }
+    png_read_update_info(png, info);
+    const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    const std::size_t row_bytes = out->nibbles ? (w + 1) / 2 : static_cast<std::size_t>(w) * (out->indexed ? 1 : 3);
+    if (png_get_rowbytes(png, info) != row_bytes) png_error(png, "unexpected pixel layout");
+    out->width = static_cast<int>(w);
+    out->height = static_cast<int>(h);
+    out->data.resize(row_bytes * h);
+    out->rows.resize(h);
+    png_set_check_for_invalid_index(png, 0);  // indices are checked against the palette below
+    for (png_uint_32 y = 0; y < h; ++y) out->rows[y] = out->data.data() + static_cast<std::size_t>(y) * row_bytes;
+    png_read_image(png, out->rows.data());
+    png_read_end(png, info);  // info gathers text chunks after the pixels too
+    png_textp chunks = nullptr;
+    int n_text = 0;
+    png_get_text(png, info, &chunks, &n_text);
+    for (int i = 0; i < n_text; ++i)
+        if (std::strcmp(chunks[i].key, verify::kManifestKey) == 0)
+            out->manifest.assign(chunks[i].text, chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length);
+    png_charp name = nullptr;
+    int comp = 0;
+    png_bytep profile = nullptr;
+    png_uint_32 len = 0;
+    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) out->icc.assign(profile, profile + len);
+    png_uint_32 rx = 0, ry = 0;
+    int unit = 0;
+    if (png_get_pHYs(png, info, &rx, &ry, &unit) && unit == PNG_RESOLUTION_METER && rx == ry && rx > 0)
+        out->px_per_mm = rx / 1000.0;
+    return true;
+}
+
+// Palette index of pixel x in a row.
+inline int index_at(const DecodedPng& png, const unsigned char* row, int x) {
+    return png.nibbles ? (x & 1 ? row[x >> 1] & 0x0f : row[x >> 1] >> 4) : row[x];
+}
+
+// An indexed page straight to RGB at the target size: box-averaging k x k
+// indices through the palette when the scale is a whole factor k (the usual
+// 600 to 150 dpi), else the full image and an area resize.
+cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
+    const std::size_t row_bytes = png.nibbles ? static_cast<std::size_t>(png.width + 1) / 2 : static_cast<std::size_t>(png.width);
+    // A whole factor, give or take the rounding of the page to pixels.
+    const int k = static_cast<int>(std::lround(static_cast<double>(png.width) / want.width));
+    if (k >= 1 && std::abs(png.width - want.width * k) < k && std::abs(png.height - want.height * k) < k) {
+        cv::Mat out(want, CV_8UC3);
+        const int area = k * k;
+        std::vector<cv::Vec3i> acc(static_cast<std::size_t>(want.width));
+        // Two pixels a byte and an even factor: sum whole bytes at once.
+        std::array<cv::Vec3i, 256> pair{};
+        for (int byte = 0; byte < 256; ++byte) {
+            const cv::Vec3b &hi = png.palette[static_cast<std::size_t>(byte >> 4)], &lo = png.palette[static_cast<std::size_t>(byte & 15)];
+            pair[static_cast<std::size_t>(byte)] = cv::Vec3i(hi[0] + lo[0], hi[1] + lo[1], hi[2] + lo[2]);
+        }
+        const bool by_bytes = png.nibbles && k % 2 == 0 && static_cast<std::size_t>(want.width * k / 2) <= row_bytes;
+        for (int oy = 0; oy < want.height; ++oy) {
+            std::fill(acc.begin(), acc.end(), cv::Vec3i(0, 0, 0));
+            for (int dy = 0; by_bytes && dy < k; ++dy) {
+                const int sy = std::min(oy * k + dy, png.height - 1);
+                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+                for (int ox = 0; ox < want.width; ++ox)
+                    for (int j = 0; j < k / 2; ++j) acc[static_cast<std::size_t>(ox)] += pair[row[ox * k / 2 + j]];
+            }
+            for (int dy = 0; !by_bytes && dy < k; ++dy) {
+                const int sy = std::min(oy * k + dy, png.height - 1);
+                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+                for (int ox = 0; ox < want.width; ++ox)
+                    for (int dx = 0; dx < k; ++dx) {
+                        const cv::Vec3b& c = png.palette[static_cast<std::size_t>(index_at(png, row, std::min(ox * k + dx, png.width - 1)))];
+                        acc[static_cast<std::size_t>(ox)] += cv::Vec3i(c[0], c[1], c[2]);
+                    }
+            }
+            auto* dst = out.ptr<cv::Vec3b>(oy);
+            for (int ox = 0; ox < want.width; ++ox) {
+                const cv::Vec3i& a = acc[static_cast<std::size_t>(ox)];
+                dst[ox] = {static_cast<uchar>((a[0] + area / 2) / area), static_cast<uchar>((a[1] + area / 2) / area),
+                           static_cast<uchar>((a[2] + area / 2) / area)};
+            }
+        }
+        return out;
+    }
+    cv::Mat full(png.height, png.width, CV_8UC3);
+    for (int y = 0; y < png.height; ++y) {
+        const unsigned char* row = png.data.data() + static_cast<std::size_t>(y) * row_bytes;
+        auto* dst = full.ptr<cv::Vec3b>(y);
+        for (int x = 0; x < png.width; ++x) dst[x] = png.palette[static_cast<std::size_t>(index_at(png, row, x))];
+    }
+    if (full.size() == want) return full;
+    cv::Mat out;
+    cv::resize(full, out, want, 0, 0, cv::INTER_AREA);
+    return out;
+}
+
+class PngFile : public OutputFile {
+public:
+    PngFile(const std::filesystem::path& path, double dpi) {
+        path_ = path;
+        kind_ = FileKind::png;
+        dpi_ = dpi;
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
+        unsigned char sig[8] = {};
+        const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
+        std::rewind(f);
+        DecodedPng png;
+        const bool ok = is_png && decode_png(f, &png);
+        std::fclose(f);
+        if (!is_png) throw ReadError(path.string() + ": not a PNG file");
+        if (!ok) throw ReadError(path.string() + ": truncated or corrupt PNG");
+        if (png.manifest.empty()) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+        manifest_ = verify::single_page_manifest(png.manifest, path, "PNG");
+        if (png.px_per_mm > 0) declared_w_ = png.width / png.px_per_mm, declared_h_ = png.height / png.px_per_mm;
+        const cv::Size want = verify::page_pixels(manifest_, dpi);
+        cv::Mat rgb;
+        if (png.indexed) {
+            rgb = indexed_to_rgb(png, want);
+        } else {
+            cv::Mat full(png.height, png.width, CV_8UC3, png.data.data());
+            if (full.size() == want) rgb = full.clone();
+            else cv::resize(full, rgb, want, 0, 0, cv::INTER_AREA);
+        }
+        if (!png.icc.empty()) {
+            embedded_md5_ = icc_md5(png.icc);
+            // Through the embedded profile to sRGB, unless it is sRGB already.
+            if (embedded_md5_ != verify::srgb_md5()) to_srgb(png.icc, rgb, path);
+        }
+        cv::cvtColor(rgb, image_, cv::COLOR_RGB2BGR);
+    }
+    cv::Mat page(std::size_t) const override { return image_; }
+
+private:
+    static void to_srgb(const std::vector<unsigned char>& icc, cv::Mat& rgb, const std::filesystem::path& path) {
+        const io::LcmsProfile src(cmsOpenProfileFromMem(icc.data(), static_cast<cmsUInt32Number>(icc.size())));
+        const io::LcmsProfile dst(cmsCreate_sRGBProfile());
+        const io::LcmsTransform t(src && dst ? cmsCreateTransform(src.get(), TYPE_RGB_8, dst.get(), TYPE_RGB_8,
+                                                                  INTENT_RELATIVE_COLORIMETRIC, 0)
+                                             : nullptr);
+        if (!t) throw ReadError(path.string() + ": its embedded ICC profile cannot be used");
+        cmsDoTransform(t.get(), rgb.data, rgb.data, static_cast<cmsUInt32Number>(rgb.total()));
+    }
+    cv::Mat image_;
+};
+
+}  // namespace
+
+std::unique_ptr<OutputFile> verify::open_png(const std::filesystem::path& path, double dpi) {
+    return std::make_unique<PngFile>(path, dpi);
+}
+
+}  // namespace chromatag
