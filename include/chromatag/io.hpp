@@ -54,11 +54,12 @@ private:
 void request_cancel() noexcept;
 bool cancel_requested() noexcept;
 
-// What SIGINT and SIGTERM do to a program, made once in main before any
+// What SIGINT and SIGTERM do to a program: made once, in main, before any
 // thread starts. A thread of its own takes the signals (every other thread
-// blocks them). Ending the program, it stops the helper programs, removes
-// the temporary folders and staged files the library has made, and lets the
-// signal end the program as it would have (exit status 128 + its number).
+// blocks them). When it ends the program it stops the helper programs,
+// removes the temporary folders and staged files the library made, and
+// lets the signal end the program as it would have (the shell sees 128 +
+// its number).
 class CancelGuard {
 public:
     enum class Policy {
@@ -70,7 +71,7 @@ public:
         end_now,
     };
     explicit CancelGuard(Policy policy);  // throws std::logic_error if one exists already
-    ~CancelGuard();                       // the signals' mask as it was
+    ~CancelGuard();                       // the signals' actions and mask as they were
     CancelGuard(const CancelGuard&) = delete;
     CancelGuard& operator=(const CancelGuard&) = delete;
 

@@ -38,10 +38,10 @@ sigset_t cancel_signals() {
     return set;
 }
 
-// The signals are blocked in every thread the guard's maker starts: this
-// runs only in one it had already, and hands the signal on to the watcher.
-// A handler rather than the default action, too, so that a signal the
-// program was started ignoring (SIGINT, for a background job) still comes.
+// Runs only in a thread that does not block the signals (one the program
+// had before the guard) and hands the signal on to the watcher. Installed
+// also so that a signal the program was started ignoring (SIGINT, in a
+// background job) still comes: an ignored signal is never pending.
 void hand_on(int sig) { pthread_kill(watcher_thread, sig); }
 
 [[noreturn]] void end_program(int sig) noexcept {
@@ -122,7 +122,13 @@ CancelGuard::CancelGuard(Policy policy) : policy_(policy) {
     // after inherit the mask, so only sigwait below ever takes them.
     const sigset_t set = cancel_signals();
     pthread_sigmask(SIG_BLOCK, &set, &mask_before);
-    watcher_ = std::thread([this] { watch(); });
+    try {
+        watcher_ = std::thread([this] { watch(); });
+    } catch (...) {
+        pthread_sigmask(SIG_SETMASK, &mask_before, nullptr);
+        guarded = false;
+        throw;
+    }
     watcher_thread = watcher_.native_handle();
     struct sigaction action {};
     action.sa_handler = hand_on;
@@ -134,7 +140,8 @@ CancelGuard::CancelGuard(Policy policy) : policy_(policy) {
 
 CancelGuard::~CancelGuard() {
     retiring_ = true;
-    pthread_kill(watcher_.native_handle(), SIGTERM);  // wakes its sigwait
+    // Wakes its sigwait, unless it is ending the program: that it finishes.
+    if (policy_ == Policy::unwind || !signal_) pthread_kill(watcher_.native_handle(), SIGTERM);
     watcher_.join();
     sigaction(SIGINT, &int_before, nullptr);
     sigaction(SIGTERM, &term_before, nullptr);

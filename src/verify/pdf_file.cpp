@@ -23,12 +23,9 @@
 namespace chromatag {
 namespace {
 
-class PdfFile : public OutputFile {
+class PdfFile : public verify::Reader {
 public:
-    PdfFile(const std::filesystem::path& path, double dpi) {
-        path_ = path;
-        kind_ = FileKind::pdf;
-        dpi_ = dpi;
+    PdfFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::pdf, dpi) {
         std::size_t pdf_pages = 0;
         manifest_ = parse_manifest(read_document(&pdf_pages), path.string());
         if (pdf_pages != manifest_.pages.size())

@@ -146,12 +146,9 @@ cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
     return out;
 }
 
-class PngFile : public OutputFile {
+class PngFile : public verify::Reader {
 public:
-    PngFile(const std::filesystem::path& path, double dpi) {
-        path_ = path;
-        kind_ = FileKind::png;
-        dpi_ = dpi;
+    PngFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::png, dpi) {
         std::FILE* f = std::fopen(path.c_str(), "rb");
         if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
         unsigned char sig[8] = {};

@@ -11,6 +11,16 @@
 
 namespace chromatag::verify {
 
+// What every reader fills in alike.
+class Reader : public OutputFile {
+protected:
+    Reader(const std::filesystem::path& path, FileKind kind, double dpi) {
+        path_ = path;
+        kind_ = kind;
+        dpi_ = dpi;
+    }
+};
+
 // Each throws ReadError naming the file and the problem.
 std::unique_ptr<OutputFile> open_png(const std::filesystem::path& path, double dpi);
 std::unique_ptr<OutputFile> open_svg(const std::filesystem::path& path, double dpi);

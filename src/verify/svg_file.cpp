@@ -11,12 +11,9 @@
 namespace chromatag {
 namespace {
 
-class SvgFile : public OutputFile {
+class SvgFile : public verify::Reader {
 public:
-    SvgFile(const std::filesystem::path& path, double dpi) {
-        path_ = path;
-        kind_ = FileKind::svg;
-        dpi_ = dpi;
+    SvgFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::svg, dpi) {
         svg_ = verify::read_all(path);
         manifest_ = verify::single_page_manifest(verify::svg_manifest(svg_, path), path, "SVG");
         io::GlibError error;
