@@ -47,8 +47,8 @@ public:
     }
 
 private:
-    // The manifest's text; the page size and the output intent's profile
-    // as the file declares them.
+    // The manifest's text, and what the file itself declares: its number
+    // of pages, page size and output intent's profile.
     std::string read_document(std::size_t* pages) {
         const std::filesystem::path& path = path_;
         try {
