@@ -71,8 +71,14 @@ add_library(chromatag
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp
+  src/verify/png_file.cpp
+  src/verify/svg_file.cpp
+  src/verify/pdf_file.cpp
   src/verify/verify.cpp
   src/io/atomic.cpp
+  src/io/cancel.cpp
+  src/io/process.cpp
+  src/io/temp_folder.cpp
 )
 target_include_directories(chromatag
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
