@@ -102,11 +102,6 @@ void split_by(const CellGrid& other, const CellGrid& fixed, int quarter_turns, s
 
 }  // namespace
 
-cv::Point2d project(const cv::Matx33d& H, double u, double v) {
-    const cv::Vec3d p = H * cv::Vec3d(u, v, 1);
-    return {p[0] / p[2], p[1] / p[2]};
-}
-
 cv::Point2d cell_centre(const Family& family, int x, int y) {
     const double wab = family.width_at_border();
     const int off = family.border_offset();

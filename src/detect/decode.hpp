@@ -5,14 +5,16 @@
 
 #include <opencv2/core.hpp>
 
+#include "common/geometry.hpp"
+
 #include "chromatag/detect.hpp"
 #include "chromatag/family.hpp"
 
 namespace chromatag::detect {
 
-// Maps tag coordinates (-1..1 across the width_at_border square, as
-// libapriltag's homographies do) to image pixels.
-cv::Point2d project(const cv::Matx33d& H, double u, double v);
+// Tag coordinates (-1..1 across the width_at_border square, as
+// libapriltag's homographies map them) to image pixels.
+using geometry::project;
 
 // Tag coordinates of the centre of cell (x, y) of the total_width grid.
 cv::Point2d cell_centre(const Family& family, int x, int y);

@@ -57,7 +57,7 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
     SimFrame result;
     result.bgr = develop(frame, capture, rng);
     for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Point2d p = apply(g.print_to_frame, g.at[i]);
+        const cv::Point2d p = geometry::project(g.print_to_frame, g.at[i]);
         result.corners[i] = {p.x + 0.5, p.y + 0.5};
     }
     return result;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "colour/srgb.hpp"
 #include "simulate/stages.hpp"
 
 namespace chromatag {
@@ -62,9 +63,6 @@ cv::Matx33f to_bgr_order(const cv::Matx33d& rgb) {
     return out;
 }
 
-double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
-double srgb_encode(double v) { return v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1 / 2.4) - 0.055; }
-
 // The paper, measured where the print is paper by contract: its outer ring.
 // The per-channel median ignores a label or cut mark reaching the edge.
 cv::Vec3d paper_colour(const cv::Mat& linear_bgr, const cv::Matx33f& to_camera) {
@@ -102,7 +100,7 @@ cv::Matx33d illuminant_matrix(Illuminant il) {
 cv::Mat decode_to_linear(const cv::Mat& bgr8) {
     static const cv::Mat lut = [] {
         cv::Mat t(1, 256, CV_32F);
-        for (int i = 0; i < 256; ++i) t.at<float>(i) = static_cast<float>(srgb_decode(i / 255.0));
+        for (int i = 0; i < 256; ++i) t.at<float>(i) = static_cast<float>(srgb::decode(i / 255.0));
         return t;
     }();
     cv::Mat out;
@@ -116,7 +114,7 @@ cv::Mat encode_to_srgb8(const cv::Mat& linear) {
     static const std::vector<std::uint8_t> lut = [] {
         std::vector<std::uint8_t> t(65536);
         for (std::size_t i = 0; i < t.size(); ++i)
-            t[i] = cv::saturate_cast<std::uint8_t>(std::lround(255 * srgb_encode(static_cast<double>(i) / 65535)));
+            t[i] = cv::saturate_cast<std::uint8_t>(std::lround(255 * srgb::encode(static_cast<double>(i) / 65535)));
         return t;
     }();
     cv::Mat out(linear.size(), CV_8UC3);

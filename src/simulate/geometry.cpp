@@ -58,11 +58,6 @@ cv::Mat background(int n, cv::RNG& rng) {
 
 }  // namespace
 
-cv::Point2d apply(const cv::Matx33d& h, cv::Point2d p) {
-    const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1);
-    return {q[0] / q[2], q[1] / q[2]};
-}
-
 Placement place(const std::array<cv::Point2d, 4>& corners, const Capture& capture) {
     // OpenCV puts pixel centres on integers, libapriltag on half-integers.
     Placement g;
@@ -109,7 +104,7 @@ cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx3
     // Resample: area-average the print down to the scale at the tag centre
     // first (a sensor pixel integrates its footprint; bilinear warping alone
     // would alias small tags), then let the perspective warp do the rest.
-    const cv::Point2d centre = apply(g.print_to_plane.inv(), {0, 0});
+    const cv::Point2d centre = geometry::project(g.print_to_plane.inv(), {0, 0});
     const auto [sx_need, sy_need] = local_scale(print_to_frame, centre);
     cv::Mat small = linear;
     cv::Matx33d print_to_small = cv::Matx33d::eye();
@@ -130,7 +125,7 @@ cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx3
     // not seen; without this the homography would fold it back in.
     cv::Mat cover(small.size(), CV_32F, cv::Scalar(1));
     if (capture.tilt_deg != 0) {
-        const cv::Point2d cs = apply(print_to_small, centre);
+        const cv::Point2d cs = geometry::project(print_to_small, centre);
         // The homogeneous w is proportional to depth: keep what lies at
         // least 5% of the centre's depth in front of the camera.
         const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
@@ -154,7 +149,7 @@ cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx3
     {
         // The print's corners (with the bilinear fringe), if all are well in
         // front of the camera; else the whole frame.
-        const cv::Point2d cs = apply(print_to_small, centre);
+        const cv::Point2d cs = geometry::project(print_to_small, centre);
         const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
         std::vector<cv::Point2f> ends;
         bool in_front = true;

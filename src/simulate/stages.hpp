@@ -9,6 +9,8 @@
 
 #include "chromatag/simulate.hpp"
 
+#include "common/geometry.hpp"
+
 namespace chromatag::simulate {
 
 // Colour (colour.cpp): the sRGB curve both ways, the light, white balance
@@ -31,7 +33,6 @@ struct Placement {
 };
 
 Placement place(const std::array<cv::Point2d, 4>& corners, const Capture& capture);
-cv::Point2d apply(const cv::Matx33d& h, cv::Point2d p);
 // The print resampled into the frame over a background, in linear camera
 // values, `colour` applied and clipped.
 cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx33f& colour, const Capture& capture, cv::RNG& rng);
