@@ -98,87 +98,105 @@ Placement place(const std::array<cv::Point2d, 4>& corners, const Capture& captur
     return g;
 }
 
-cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx33f& colour, const Capture& capture, cv::RNG& rng) {
-    const int n = g.n;
-    const cv::Matx33d& print_to_frame = g.print_to_frame;
-    // Resample: area-average the print down to the scale at the tag centre
-    // first (a sensor pixel integrates its footprint; bilinear warping alone
-    // would alias small tags), then let the perspective warp do the rest.
-    const cv::Point2d centre = geometry::project(g.print_to_plane.inv(), {0, 0});
-    const auto [sx_need, sy_need] = local_scale(print_to_frame, centre);
-    cv::Mat small = linear;
+namespace {
+
+// The print, area-averaged down to the scale at the tag centre (a sensor
+// pixel integrates its footprint; bilinear warping alone would alias small
+// tags), and the map from the result's pixels to the frame.
+struct Resampled {
+    cv::Mat image;
     cv::Matx33d print_to_small = cv::Matx33d::eye();
+};
+
+Resampled resample(const cv::Mat& linear, const cv::Matx33d& print_to_frame, cv::Point2d centre) {
+    const auto [sx_need, sy_need] = local_scale(print_to_frame, centre);
+    Resampled r{linear};
     const int sw = std::max(1, static_cast<int>(std::lround(linear.cols * std::min(1.0, sx_need))));
     const int sh = std::max(1, static_cast<int>(std::lround(linear.rows * std::min(1.0, sy_need))));
     if (sw < linear.cols || sh < linear.rows) {
-        cv::resize(linear, small, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
+        cv::resize(linear, r.image, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
         const double fx = static_cast<double>(sw) / linear.cols, fy = static_cast<double>(sh) / linear.rows;
-        print_to_small = cv::Matx33d(fx, 0, 0.5 * fx - 0.5, 0, fy, 0.5 * fy - 0.5, 0, 0, 1);
+        r.print_to_small = cv::Matx33d(fx, 0, 0.5 * fx - 0.5, 0, fy, 0.5 * fy - 0.5, 0, 0, 1);
     }
+    return r;
+}
+
+// The print's coverage: 0 where it lies behind the camera's own plane (a
+// big print at a steep tilt), which the homography would fold back in. The
+// homogeneous w is proportional to depth: what lies at least 5% of the
+// centre's depth in front of the camera is kept. `wc` is w at the centre.
+cv::Mat coverage(cv::Mat& small, const cv::Matx33d& small_to_frame, double wc) {
+    cv::Mat cover(small.size(), CV_32F, cv::Scalar(1));
+    const double a = small_to_frame(2, 0) / wc, b = small_to_frame(2, 1) / wc, k = small_to_frame(2, 2) / wc;
+    for (int y = 0; y < small.rows; ++y)
+        for (int x = 0; x < small.cols; ++x)
+            if (a * x + b * y + k < 0.05) cover.at<float>(y, x) = 0, small.at<cv::Vec3f>(y, x) = cv::Vec3f();
+    return cover;
+}
+
+// The frame pixels the print covers (with the bilinear fringe), if all its
+// corners are well in front of the camera; else the whole frame.
+cv::Rect footprint(cv::Size small, const cv::Matx33d& small_to_frame, double wc, int n) {
+    cv::Rect roi(0, 0, n, n);
+    std::vector<cv::Point2f> ends;
+    bool in_front = true;
+    const double w = small.width, h = small.height;
+    for (const cv::Point2d q : {cv::Point2d(-1, -1), {w, -1}, {w, h}, {-1, h}}) {
+        const cv::Vec3d p = small_to_frame * cv::Vec3d(q.x, q.y, 1);
+        in_front &= p[2] / wc > 0.05;
+        ends.emplace_back(static_cast<float>(p[0] / p[2]), static_cast<float>(p[1] / p[2]));
+    }
+    if (in_front) {
+        cv::Rect box = cv::boundingRect(ends);
+        box.x -= 2, box.y -= 2, box.width += 4, box.height += 4;
+        roi &= box;
+    }
+    return roi;
+}
+
+// Warps colour and coverage together onto `frame` inside `roi`. Both fade
+// to zero at the print's edge: the colour is premultiplied.
+void composite(const cv::Mat& layers, const cv::Matx33d& small_to_frame, const cv::Rect& roi, cv::Mat& frame) {
+    const cv::Matx33d shift(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
+    cv::Mat warped;
+    cv::warpPerspective(layers, warped, cv::Mat(shift * small_to_frame), roi.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    for (int y = 0; y < roi.height; ++y) {
+        const cv::Vec4f* w = warped.ptr<cv::Vec4f>(y);
+        cv::Vec3f* f = frame.ptr<cv::Vec3f>(roi.y + y) + roi.x;
+        for (int x = 0; x < roi.width; ++x) {
+            const float rest = 1 - w[x][3];
+            f[x] = cv::Vec3f(w[x][0] + f[x][0] * rest, w[x][1] + f[x][1] * rest, w[x][2] + f[x][2] * rest);
+        }
+    }
+}
+
+}  // namespace
+
+cv::Mat compose_scene(const cv::Mat& linear, const Placement& g, const cv::Matx33f& colour, const Capture& capture, cv::RNG& rng) {
+    const cv::Point2d centre = geometry::project(g.print_to_plane.inv(), {0, 0});
+    Resampled r = resample(linear, g.print_to_frame, centre);
+    cv::Mat& small = r.image;
     // The colour step is linear, so applying it after averaging is the same;
     // and a sensor pixel clips what it has gathered, not each print pixel.
     cv::transform(small, small, colour);
     clip01(small);
-    const cv::Matx33d small_to_frame = print_to_frame * print_to_small.inv();
-
-    // Paper behind the camera's own plane (a big print at a steep tilt) is
-    // not seen; without this the homography would fold it back in.
-    cv::Mat cover(small.size(), CV_32F, cv::Scalar(1));
-    if (capture.tilt_deg != 0) {
-        const cv::Point2d cs = geometry::project(print_to_small, centre);
-        // The homogeneous w is proportional to depth: keep what lies at
-        // least 5% of the centre's depth in front of the camera.
-        const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
-        const double a = small_to_frame(2, 0) / wc, b = small_to_frame(2, 1) / wc, k = small_to_frame(2, 2) / wc;
-        for (int y = 0; y < small.rows; ++y)
-            for (int x = 0; x < small.cols; ++x)
-                if (a * x + b * y + k < 0.05) cover.at<float>(y, x) = 0, small.at<cv::Vec3f>(y, x) = cv::Vec3f();
-    }
+    const cv::Matx33d small_to_frame = g.print_to_frame * r.print_to_small.inv();
+    const cv::Point2d cs = geometry::project(r.print_to_small, centre);
+    const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
+    const cv::Mat cover = capture.tilt_deg != 0 ? coverage(small, small_to_frame, wc) : cv::Mat(small.size(), CV_32F, cv::Scalar(1));
 
     // The scene: the print over a grey background under the same light,
     // white balance and exposure (the colour step is per pixel, so applying
     // it to each part separately is the same as to the whole).
-    cv::Mat scene = background(n, rng);
-    cv::transform(scene, scene, colour);
-    clip01(scene);
+    cv::Mat frame = background(g.n, rng);
+    cv::transform(frame, frame, colour);
+    clip01(frame);
     // One warp carries colour and coverage, and only over the print's
     // footprint (warping float images is the costliest step here).
     cv::Mat layers;
     cv::merge(std::vector<cv::Mat>{small, cover}, layers);
-    cv::Rect roi(0, 0, n, n);
-    {
-        // The print's corners (with the bilinear fringe), if all are well in
-        // front of the camera; else the whole frame.
-        const cv::Point2d cs = geometry::project(print_to_small, centre);
-        const double wc = (small_to_frame * cv::Vec3d(cs.x, cs.y, 1))[2];
-        std::vector<cv::Point2f> ends;
-        bool in_front = true;
-        for (const cv::Point2d q : {cv::Point2d(-1, -1), {small.cols + 0.0, -1}, {small.cols + 0.0, small.rows + 0.0}, {-1, small.rows + 0.0}}) {
-            const cv::Vec3d h = small_to_frame * cv::Vec3d(q.x, q.y, 1);
-            in_front &= h[2] / wc > 0.05;
-            ends.emplace_back(static_cast<float>(h[0] / h[2]), static_cast<float>(h[1] / h[2]));
-        }
-        if (in_front) {
-            cv::Rect box = cv::boundingRect(ends);
-            box.x -= 2, box.y -= 2, box.width += 4, box.height += 4;
-            roi &= box;
-        }
-    }
-    cv::Mat frame = scene;
-    if (!roi.empty()) {
-        const cv::Matx33d shift(1, 0, -roi.x, 0, 1, -roi.y, 0, 0, 1);
-        cv::Mat warped;
-        cv::warpPerspective(layers, warped, cv::Mat(shift * small_to_frame), roi.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-        // Both fade to zero at the print's edge: the colour is premultiplied.
-        for (int y = 0; y < roi.height; ++y) {
-            const cv::Vec4f* w = warped.ptr<cv::Vec4f>(y);
-            cv::Vec3f* f = frame.ptr<cv::Vec3f>(roi.y + y) + roi.x;
-            for (int x = 0; x < roi.width; ++x) {
-                const float rest = 1 - w[x][3];
-                f[x] = cv::Vec3f(w[x][0] + f[x][0] * rest, w[x][1] + f[x][1] * rest, w[x][2] + f[x][2] * rest);
-            }
-        }
-    }
+    const cv::Rect roi = footprint(small.size(), small_to_frame, wc, g.n);
+    if (!roi.empty()) composite(layers, small_to_frame, roi, frame);
     return frame;
 }
 
