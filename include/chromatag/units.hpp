@@ -1,4 +1,6 @@
 #pragma once
+// Lengths as users write them ("3cm", "1.5in"), always with a unit, to the
+// millimetres every stage works in.
 #include <stdexcept>
 #include <string_view>
 
