@@ -100,74 +100,56 @@ void split_by(const CellGrid& other, const CellGrid& fixed, int quarter_turns, s
     }
 }
 
-}  // namespace
-
-cv::Point2d cell_centre(const Family& family, int x, int y) {
-    const double wab = family.width_at_border();
-    const int off = family.border_offset();
-    return {2 * (x - off + 0.5) / wab - 1, 2 * (y - off + 0.5) / wab - 1};
-}
-
-std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
-                                            int max_hamming, int quarter_turns, const CellGrid* other, double* contrast) {
-    if (contrast) *contrast = std::numeric_limits<double>::quiet_NaN();
+// The mean of a 3x3 patch in the middle half of each cell, row-major:
+// robust to blur and noise, and clear of the neighbouring cells. Nothing
+// when a cell lies wholly off the frame.
+std::optional<std::vector<double>> cell_values(const Family& family, const PixelChannel& channel, const cv::Matx33d& H) {
     const int w = family.total_width();
-    const int off = family.border_offset();
-    // Mean of a 3x3 patch in the middle half of each cell: robust to blur
-    // and noise, and clear of the neighbouring cells.
     std::vector<double> value(static_cast<std::size_t>(w * w));
+    const double step = 0.5 / family.width_at_border();  // a quarter cell, in tag units
     for (int y = 0; y < w; ++y)
         for (int x = 0; x < w; ++x) {
             double sum = 0;
             int n = 0;
             const cv::Point2d c = cell_centre(family, x, y);
-            const double step = 0.5 / family.width_at_border();  // a quarter cell, in tag units
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {
                     const cv::Point2d p = project(H, c.x + dx * step, c.y + dy * step);
                     const double s = sample(channel, p.x, p.y);
                     if (!std::isnan(s)) sum += s, ++n;
                 }
-            if (n == 0) return std::nullopt;  // the quad runs off the frame
+            if (n == 0) return std::nullopt;
             value[static_cast<std::size_t>(y * w + x)] = sum / n;
         }
+    return value;
+}
 
-    // Cells that are the same in every code (border, quiet zone) tell what
-    // light and dark look like here.
+// What light and dark look like across the tag: planes fitted to the cells
+// that are the same in every code (border, quiet zone), found where the
+// turned code puts them (fixed cells map onto fixed cells).
+std::optional<std::pair<Plane, Plane>> light_and_dark(const Family& family, const std::vector<double>& value, int quarter_turns) {
+    const int w = family.total_width();
     const CellGrid& fixed = family.layout();
     std::vector<cv::Point2d> light_at, dark_at;
     std::vector<double> light, dark;
     for (int y = 0; y < w; ++y)
         for (int x = 0; x < w; ++x) {
             if (fixed.at(x, y) == Family::kDataCell) continue;
-            // Where the turned code puts this cell (fixed cells map onto fixed cells).
             const auto [fx, fy] = turn_cell(x, y, w, 4 - quarter_turns);
             const bool is_light = fixed.at(fx, fy) == 1;
             (is_light ? light_at : dark_at).push_back(cell_centre(family, x, y));
             (is_light ? light : dark).push_back(value[static_cast<std::size_t>(y * w + x)]);
         }
     if (light.empty() || dark.empty()) return std::nullopt;
-    const Plane lp = fit(light_at, light), dp = fit(dark_at, dark);
-    constexpr double kMinContrast = 8;  // Lab units; below this the channel carries no code
-    if (contrast) *contrast = lp.at({0, 0}) - dp.at({0, 0});
-    if (lp.at({0, 0}) - dp.at({0, 0}) < kMinContrast) return std::nullopt;
+    return std::pair{fit(light_at, light), fit(dark_at, dark)};
+}
 
-    // Each cell's value against its threshold. With the other code's cells
-    // known, the two groups they split the cells into are thresholded
-    // apart: a colour cast moves the other axis's colours unequally along
-    // this one (docs/method.md).
-    std::vector<double> level(value.size());
-    for (int y = 0; y < w; ++y)
-        for (int x = 0; x < w; ++x) {
-            const cv::Point2d t = cell_centre(family, x, y);
-            level[static_cast<std::size_t>(y * w + x)] = value[static_cast<std::size_t>(y * w + x)] - (lp.at(t) + dp.at(t)) / 2;
-        }
-    if (other) split_by(*other, fixed, quarter_turns, level, kMinContrast);
-
-    // Read the code in each of the four orientations of its own image, the
-    // expected one first. A code within max_hamming is the only one when
-    // twice that is below the family's distance (rotations included), and
-    // the search stops there.
+// The nearest code to the cells' bits in each of the four orientations of
+// its own image, the expected one first. A code within max_hamming is the
+// only one when twice that is below the family's distance (rotations
+// included), and the search stops there.
+ChannelDecode nearest_code(const Family& family, const std::vector<double>& level, int max_hamming, int quarter_turns) {
+    const int w = family.total_width(), off = family.border_offset();
     ChannelDecode best;
     best.read.hamming = std::numeric_limits<int>::max();
     const bool unique = 2 * max_hamming < family.hamming();
@@ -184,19 +166,61 @@ std::optional<ChannelDecode> decode_channel(const Family& family, const PixelCha
             if (unique && h <= max_hamming) break;
         }
     }
-    if (best.read.hamming > max_hamming) return std::nullopt;
+    return best;
+}
 
-    // libapriltag's decision margin: the weaker of the mean distances of the
-    // light and the dark data cells from their threshold.
+// libapriltag's decision margin: the weaker of the mean distances of the
+// light and the dark data cells from their threshold.
+double decision_margin(const Family& family, const std::vector<double>& level, int rotation) {
+    const int w = family.total_width(), off = family.border_offset();
     double light_sum = 0, dark_sum = 0;
     int light_n = 0, dark_n = 0;
     for (int i = 0; i < family.bits(); ++i) {
-        const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, best.rotation);
+        const cv::Point cell = turn({family.bit_x(i) + off, family.bit_y(i) + off}, w, rotation);
         const double d = level[static_cast<std::size_t>(cell.y * w + cell.x)];
         if (d > 0) light_sum += d, ++light_n;
         else dark_sum -= d, ++dark_n;
     }
-    best.read.margin = std::min(light_n ? light_sum / light_n : 0.0, dark_n ? dark_sum / dark_n : 0.0);
+    return std::min(light_n ? light_sum / light_n : 0.0, dark_n ? dark_sum / dark_n : 0.0);
+}
+
+}  // namespace
+
+cv::Point2d cell_centre(const Family& family, int x, int y) {
+    const double wab = family.width_at_border();
+    const int off = family.border_offset();
+    return {2 * (x - off + 0.5) / wab - 1, 2 * (y - off + 0.5) / wab - 1};
+}
+
+std::optional<ChannelDecode> decode_channel(const Family& family, const PixelChannel& channel, const cv::Matx33d& H,
+                                            int max_hamming, int quarter_turns, const CellGrid* other, double* contrast) {
+    if (contrast) *contrast = std::numeric_limits<double>::quiet_NaN();
+    const std::optional<std::vector<double>> value = cell_values(family, channel, H);
+    if (!value) return std::nullopt;  // the quad runs off the frame
+    const auto planes = light_and_dark(family, *value, quarter_turns);
+    if (!planes) return std::nullopt;
+    const auto& [lp, dp] = *planes;
+    constexpr double kMinContrast = 8;  // Lab units; below this the channel carries no code
+    if (contrast) *contrast = lp.at({0, 0}) - dp.at({0, 0});
+    if (lp.at({0, 0}) - dp.at({0, 0}) < kMinContrast) return std::nullopt;
+
+    // Each cell's value against its threshold. With the other code's cells
+    // known, the two groups they split the cells into are thresholded
+    // apart: a colour cast moves the other axis's colours unequally along
+    // this one (docs/method.md).
+    const int w = family.total_width();
+    std::vector<double> level(value->size());
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            const cv::Point2d t = cell_centre(family, x, y);
+            const std::size_t i = static_cast<std::size_t>(y * w + x);
+            level[i] = (*value)[i] - (lp.at(t) + dp.at(t)) / 2;
+        }
+    if (other) split_by(*other, family.layout(), quarter_turns, level, kMinContrast);
+
+    ChannelDecode best = nearest_code(family, level, max_hamming, quarter_turns);
+    if (best.read.hamming > max_hamming) return std::nullopt;
+    best.read.margin = decision_margin(family, level, best.rotation);
     return best;
 }
 
