@@ -156,11 +156,12 @@ struct CheckedFile {
     std::string description;
 };
 
-// Reads and validates an ICC file; `what` starts every error message and
-// `missing_hint` is added when the file does not exist.
-CheckedFile check_icc_file(const std::string& path, const std::string& what, const std::string& missing_hint) {
+// An ICC file's bytes, whole and with a well-formed header; `what` starts
+// every error message and `missing_hint` is added when the file does not
+// exist.
+std::shared_ptr<std::vector<std::uint8_t>> read_icc_bytes(const std::string& path, const std::string& what,
+                                                          const std::string& missing_hint) {
     const auto fail = [&](const std::string& problem) { throw ProfileError(what + ": " + problem); };
-
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
     if (!fs::exists(st)) {
@@ -185,7 +186,14 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
     if (declared < bytes->size())
         fail("corrupt ICC profile (its header declares " + std::to_string(declared) + " bytes, the file has " +
              std::to_string(bytes->size()) + ")");
+    return bytes;
+}
 
+// Reads and validates an ICC file: an output or display profile of an RGB,
+// CMYK or grey device that Little CMS can transform both ways.
+CheckedFile check_icc_file(const std::string& path, const std::string& what, const std::string& missing_hint) {
+    const auto fail = [&](const std::string& problem) { throw ProfileError(what + ": " + problem); };
+    auto bytes = read_icc_bytes(path, what, missing_hint);
     QuietContext quiet;
     io::LcmsProfile p(cmsOpenProfileFromMemTHR(quiet.get(), bytes->data(), static_cast<cmsUInt32Number>(bytes->size())));
     if (!p) fail("corrupt ICC profile, Little CMS cannot open it" + quiet.take());
