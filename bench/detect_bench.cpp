@@ -188,6 +188,9 @@ struct System {
 
 }  // namespace
 
+// Long, and left so: it is the benchmark's procedure read top to bottom
+// (options, the systems compared, the frames of each size, the table and
+// the plot), each step used once; its pieces live above.
 int main(int argc, char** argv) {
     std::string data = bench::kPhotoFolder;
     int repeats = 5, tags_per_frame = 3;

@@ -72,6 +72,8 @@ bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
 
 }  // namespace
 
+// Long, and left so: the benchmark's procedure top to bottom (options, the
+// frames of each size through each preset, the table), each step used once.
 int main(int argc, char** argv) {
     std::string data = bench::kPhotoFolder;
     std::vector<cv::Size> sizes = {cv::Size(1280, 720), cv::Size(1920, 1080)};

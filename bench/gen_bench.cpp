@@ -284,6 +284,8 @@ void usage(const char* prog) {
         prog, CHROMATAG_GEN_PATH);
 }
 
+// Long, and left so: the benchmark's procedure top to bottom (options, the
+// aruco loop, each chromatag-gen run, the table), each step used once.
 int run(int argc, char** argv) {
     std::string gen_path = CHROMATAG_GEN_PATH;
     int repeats = 3;

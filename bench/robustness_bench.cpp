@@ -150,6 +150,9 @@ void plot_hard(const std::vector<std::string>& names, const std::vector<std::arr
 
 }  // namespace
 
+// Long, and left so: the benchmark's procedure top to bottom (options, the
+// presets' tables, the distance sweep, the JPEG sweep, the plots), each
+// step used once.
 int main(int argc, char** argv) {
     int n = 40;
     std::string plot_file = "robustness-distance.png", hard_file = "robustness-hard.png";
