@@ -79,6 +79,7 @@ add_library(chromatag
   src/io/cancel.cpp
   src/io/process.cpp
   src/io/temp_folder.cpp
+  src/io/workers.cpp
 )
 target_include_directories(chromatag
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,43 +1,26 @@
 #pragma once
-// Items 0..count-1 shared out to threads, for pages and files. Each thread
-// asks `make_worker` once for a callable (so it can own, say, a detector)
-// and takes items in turn. The first exception stops the others and is
-// rethrown here.
-#include <algorithm>
-#include <atomic>
+// The toolkit's one worker pool: items 0..count-1 shared out to threads, for
+// files, pages and the files a sheet is written to.
 #include <cstddef>
-#include <exception>
-#include <mutex>
-#include <thread>
-#include <vector>
+#include <functional>
 
 namespace chromatag::io {
 
-inline std::size_t worker_count(int threads, std::size_t items) {
-    const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-    return std::min<std::size_t>(threads > 0 ? static_cast<std::size_t>(threads) : cores, items);
-}
+// The threads `threads` asks for (0: one a core), never more than `items`.
+std::size_t worker_count(int threads, std::size_t items);
 
-template <typename MakeWorker>
-void on_workers(std::size_t count, int threads, const MakeWorker& make_worker) {
-    std::atomic<std::size_t> next{0};
-    std::mutex mutex;
-    std::exception_ptr failure;
-    const auto run = [&] {
-        try {
-            auto work = make_worker();
-            for (std::size_t i; (i = next++) < count;) work(i);
-        } catch (...) {
-            std::lock_guard lock(mutex);
-            if (!failure) failure = std::current_exception();
-            next = count;  // the others stop after their current item
-        }
-    };
-    std::vector<std::thread> threads_;
-    for (std::size_t t = 1; t < worker_count(threads, count); ++t) threads_.emplace_back(run);
-    run();
-    for (std::thread& t : threads_) t.join();
-    if (failure) std::rethrow_exception(failure);
-}
+// The threads each item gets when items with parts of their own (files
+// with pages) share `threads`: several items go side by side, one a thread,
+// and a lone item has them all.
+int threads_each(int threads, std::size_t items);
+
+// A thread's work: item i.
+using Work = std::function<void(std::size_t i)>;
+
+// Each thread asks `make_worker` once for its work (so that it can own,
+// say, a detector) and takes items in turn; the calling thread is one of
+// them. The first exception stops the others after their current item and
+// is rethrown here.
+void on_workers(std::size_t count, int threads, const std::function<Work()>& make_worker);
 
 }  // namespace chromatag::io

@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,10 +18,13 @@
 #include "chromatag/units.hpp"
 #include "io/process.hpp"
 #include "io/temp_folder.hpp"
+#include "io/workers.hpp"
 #include "verify/readers.hpp"
 
 namespace chromatag {
 namespace {
+
+constexpr std::size_t kMaxGhostscripts = 2;
 
 class PdfFile : public verify::Reader {
 public:
@@ -95,7 +97,7 @@ private:
     // one a core.
     void render() {
         const std::size_t n = manifest_.pages.size();
-        const std::size_t parts = std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency()) > 1 ? 2 : 1);
+        const std::size_t parts = io::worker_count(0, std::min<std::size_t>(n, kMaxGhostscripts));
         std::vector<std::unique_ptr<io::ChildProcess>> ghostscripts;
         std::string problem;
         for (std::size_t part = 0; part < parts; ++part) {
