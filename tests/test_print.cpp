@@ -18,6 +18,7 @@
 #include "pdf_reader.hpp"
 #include "render/scene.hpp"
 #include "temp_dir.hpp"
+#include "verify/png_manifest.hpp"
 
 using namespace chromatag;
 
@@ -260,7 +261,7 @@ TEST(Sheets, PerTagFilesNamedByFamilyAndIds) {
                              "tag36h11-5_9.svg", "tag36h11-5_9.png", "manifest.json"})
         EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
     EXPECT_EQ(written.size(), 7u);
-    EXPECT_EQ(read_png_manifest(dir / "tag36h11-5_9.png").tags, (std::vector<TagSpec>{{5, 9}}));
+    EXPECT_EQ(verify::read_png_manifest(dir / "tag36h11-5_9.png").tags, (std::vector<TagSpec>{{5, 9}}));
     std::ifstream in(dir / "manifest.json");
     const auto m = nlohmann::json::parse(in);
     EXPECT_EQ(m["pages"].size(), 2u);

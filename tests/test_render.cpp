@@ -13,6 +13,7 @@
 #include "chromatag/verify.hpp"
 #include "colour/surface.hpp"
 #include "temp_dir.hpp"
+#include "verify/png_manifest.hpp"
 
 using namespace chromatag;
 
@@ -70,7 +71,7 @@ TEST(Render, PngRecordsResolutionProfileAndManifest) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(f);
 
-    const PageManifest m = read_png_manifest(path);
+    const verify::PageManifest m = verify::read_png_manifest(path);
     EXPECT_EQ(m.family, "tag36h11");
     EXPECT_DOUBLE_EQ(m.tag_size_mm, 30);
     EXPECT_EQ(m.tags, (std::vector<TagSpec>{{12, 12}, {5, 9}}));
@@ -150,7 +151,7 @@ TEST(WriteSheet, MultiPageSheetsNumberTheirPages) {
     EXPECT_EQ(written.size(), 2 * s.pages.size());
     EXPECT_TRUE(std::filesystem::exists(dir / ("sheet-p" + std::to_string(s.pages.size()) + ".png")));
     EXPECT_FALSE(std::filesystem::exists(dir / "sheet.png"));
-    EXPECT_EQ(read_png_manifest(dir / "sheet-p2.png").tags.size(), s.pages[1].tags.size());
+    EXPECT_EQ(verify::read_png_manifest(dir / "sheet-p2.png").tags.size(), s.pages[1].tags.size());
 }
 
 TEST(AtomicFileSet, NothingAppearsUnlessCommitted) {

@@ -8,6 +8,7 @@
 #include "chromatag/verify.hpp"
 #include "colour/surface.hpp"
 #include "temp_dir.hpp"
+#include "verify/png_manifest.hpp"
 
 using namespace chromatag;
 
@@ -34,7 +35,7 @@ CheckResult round_trip(const Sheet& sheet, double dpi = 150) {
     o.dpi = dpi;
     CheckResult all{true, {}};
     for (const auto& path : write_sheet(sheet, o)) {
-        const PageManifest m = read_png_manifest(path);
+        const verify::PageManifest m = verify::read_png_manifest(path);
         Detector det(ChromaFamily::get(m.family));
         const cv::Mat img = cv::imread(path.string(), cv::IMREAD_COLOR);
         EXPECT_FALSE(img.empty());

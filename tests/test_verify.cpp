@@ -14,7 +14,7 @@
 #include "chromatag/verify.hpp"
 #include "pdf_reader.hpp"
 #include "temp_dir.hpp"
-#include "verify/files.hpp"
+#include "verify/png_manifest.hpp"
 
 #include <qpdf/QPDFWriter.hh>
 

@@ -55,14 +55,6 @@ protected:
     double declared_w_ = 0, declared_h_ = 0;
 };
 
-// Reads the manifest a PNG written by render_png carries. Throws ReadError.
-struct PageManifest {
-    std::string family;
-    double tag_size_mm = 0;
-    std::vector<TagSpec> tags;
-};
-PageManifest read_png_manifest(const std::filesystem::path& png);
-
 struct CheckResult {
     bool ok = false;
     std::vector<std::string> problems;  // one line each, empty when ok
@@ -119,5 +111,6 @@ struct FileResult {
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
+
 
 }  // namespace chromatag

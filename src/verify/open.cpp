@@ -1,9 +1,9 @@
 // Output files rendered as a viewer or a print RIP would render them: the
 // reader by the file's extension.
-#include <cctype>
 #include <cmath>
 
 #include "chromatag/units.hpp"
+#include "common/text.hpp"
 #include "verify/readers.hpp"
 
 namespace chromatag {
@@ -22,21 +22,11 @@ Manifest single_page_manifest(const std::string& json, const std::filesystem::pa
 
 }  // namespace verify
 
-namespace {
-
-std::string lower_extension(const std::filesystem::path& p) {
-    std::string e = p.extension().string();
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
-
-}  // namespace
-
 std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
     if (!(dpi >= 36 && dpi <= 1200)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (36-1200)");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(path.string() + ": no such file");
-    const std::string ext = lower_extension(path);
+    const std::string ext = text::lower_extension(path);
     if (ext == ".png") return verify::open_png(path, dpi);
     if (ext == ".svg") return verify::open_svg(path, dpi);
     if (ext == ".pdf") return verify::open_pdf(path, dpi);

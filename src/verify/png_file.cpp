@@ -13,10 +13,15 @@
 #include "chromatag/manifest.hpp"
 #include "io/handles.hpp"
 #include "verify/files.hpp"
+#include "verify/png_manifest.hpp"
 #include "verify/readers.hpp"
 
 namespace chromatag {
 namespace {
+
+// libpng prints its errors unless told otherwise; ours report them instead.
+[[noreturn]] void quiet_png_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
+void quiet_png_warning(png_structp, png_const_charp) {}
 
 struct DecodedPng {
     int width = 0, height = 0;
@@ -30,17 +35,28 @@ struct DecodedPng {
     std::vector<png_bytep> rows;      // libpng's pointers into data
 };
 
-// libpng reports errors by longjmp, so nothing with a destructor is made
-// here after setjmp: the owner of libpng's structs comes before it, and
-// what is allocated after lives in `out`, never in a local the jump skips.
-bool decode_png(std::FILE* file, DecodedPng* out) {
-    const io::PngReader reader(verify::quiet_png_error, verify::quiet_png_warning);
-    if (!reader || setjmp(png_jmpbuf(reader.png()))) return false;
-    png_structp png = reader.png();
-    png_infop info = reader.info();
-    png_init_io(png, file);
-    png_read_info(png, info);
-    // Palette images stay indices (a quarter of the bytes); the rest RGB.
+// The chunks libpng has gathered into `info`: after png_read_info those
+// before the pixels, after png_read_end those after them too.
+void take_chunks(png_structp png, png_infop info, DecodedPng* out) {
+    png_textp chunks = nullptr;
+    int n_text = 0;
+    png_get_text(png, info, &chunks, &n_text);
+    for (int i = 0; i < n_text; ++i)
+        if (std::strcmp(chunks[i].key, kManifestKey) == 0)
+            out->manifest.assign(chunks[i].text, chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length);
+    png_charp name = nullptr;
+    int comp = 0;
+    png_bytep profile = nullptr;
+    png_uint_32 len = 0;
+    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) out->icc.assign(profile, profile + len);
+    png_uint_32 rx = 0, ry = 0;
+    int unit = 0;
+    if (png_get_pHYs(png, info, &rx, &ry, &unit) && unit == PNG_RESOLUTION_METER && rx == ry && rx > 0)
+        out->px_per_mm = rx / 1000.0;
+}
+
+// Palette images stay indices (a quarter of the bytes); the rest RGB.
+void choose_layout(png_structp png, png_infop info, DecodedPng* out) {
     out->indexed = png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE;
     out->nibbles = out->indexed && png_get_bit_depth(png, info) == 4;
     if (out->indexed) {
@@ -57,6 +73,9 @@ bool decode_png(std::FILE* file, DecodedPng* out) {
         png_set_gray_to_rgb(png);
     }
     png_read_update_info(png, info);
+}
+
+void read_pixels(png_structp png, png_infop info, DecodedPng* out) {
     const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
     const std::size_t row_bytes = out->nibbles ? (w + 1) / 2 : static_cast<std::size_t>(w) * (out->indexed ? 1 : 3);
     if (png_get_rowbytes(png, info) != row_bytes) png_error(png, "unexpected pixel layout");
@@ -67,23 +86,45 @@ bool decode_png(std::FILE* file, DecodedPng* out) {
     png_set_check_for_invalid_index(png, 0);  // indices are checked against the palette below
     for (png_uint_32 y = 0; y < h; ++y) out->rows[y] = out->data.data() + static_cast<std::size_t>(y) * row_bytes;
     png_read_image(png, out->rows.data());
-    png_read_end(png, info);  // info gathers text chunks after the pixels too
-    png_textp chunks = nullptr;
-    int n_text = 0;
-    png_get_text(png, info, &chunks, &n_text);
-    for (int i = 0; i < n_text; ++i)
-        if (std::strcmp(chunks[i].key, kManifestKey) == 0)
-            out->manifest.assign(chunks[i].text, chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length);
-    png_charp name = nullptr;
-    int comp = 0;
-    png_bytep profile = nullptr;
-    png_uint_32 len = 0;
-    if (png_get_iCCP(png, info, &name, &comp, &profile, &len)) out->icc.assign(profile, profile + len);
-    png_uint_32 rx = 0, ry = 0;
-    int unit = 0;
-    if (png_get_pHYs(png, info, &rx, &ry, &unit) && unit == PNG_RESOLUTION_METER && rx == ry && rx > 0)
-        out->px_per_mm = rx / 1000.0;
+}
+
+// The one libpng reading path: the header's chunks, and unless
+// `header_only` the pixels and the chunks after them. libpng reports
+// errors by longjmp, so nothing with a destructor is made here after
+// setjmp: the owner of libpng's structs comes before it, and what is
+// allocated after lives in `out`, never in a local the jump skips. The
+// helpers called after setjmp make nothing with a destructor either.
+bool decode_png(std::FILE* file, bool header_only, DecodedPng* out) {
+    const io::PngReader reader(quiet_png_error, quiet_png_warning);
+    if (!reader || setjmp(png_jmpbuf(reader.png()))) return false;
+    png_structp png = reader.png();
+    png_infop info = reader.info();
+    png_init_io(png, file);
+    png_read_info(png, info);
+    if (!header_only) {
+        choose_layout(png, info, out);
+        read_pixels(png, info, out);
+        png_read_end(png, info);  // info gathers text chunks after the pixels too
+    }
+    take_chunks(png, info, out);
     return true;
+}
+
+// A PNG file decoded; throws ReadError, `corrupt` saying what a file
+// libpng refuses is.
+DecodedPng decode_file(const std::filesystem::path& path, bool header_only, const char* corrupt) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
+    unsigned char sig[8] = {};
+    const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
+    std::rewind(f);
+    DecodedPng png;
+    const bool ok = is_png && decode_png(f, header_only, &png);
+    std::fclose(f);
+    if (!is_png) throw ReadError(path.string() + ": not a PNG file");
+    if (!ok) throw ReadError(path.string() + ": " + corrupt);
+    if (png.manifest.empty()) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+    return png;
 }
 
 // Palette index of pixel x in a row.
@@ -150,17 +191,7 @@ cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
 class PngFile : public verify::Reader {
 public:
     PngFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::png, dpi) {
-        std::FILE* f = std::fopen(path.c_str(), "rb");
-        if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
-        unsigned char sig[8] = {};
-        const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
-        std::rewind(f);
-        DecodedPng png;
-        const bool ok = is_png && decode_png(f, &png);
-        std::fclose(f);
-        if (!is_png) throw ReadError(path.string() + ": not a PNG file");
-        if (!ok) throw ReadError(path.string() + ": truncated or corrupt PNG");
-        if (png.manifest.empty()) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
+        DecodedPng png = decode_file(path, false, "truncated or corrupt PNG");
         manifest_ = verify::single_page_manifest(png.manifest, path, "PNG");
         if (png.px_per_mm > 0) declared_w_ = png.width / png.px_per_mm, declared_h_ = png.height / png.px_per_mm;
         const cv::Size want = verify::page_pixels(manifest_, dpi);
@@ -195,6 +226,10 @@ private:
 };
 
 }  // namespace
+
+std::string verify::png_manifest(const std::filesystem::path& path) {
+    return decode_file(path, true, "corrupt PNG header").manifest;
+}
 
 std::unique_ptr<OutputFile> verify::open_png(const std::filesystem::path& path, double dpi) {
     return std::make_unique<PngFile>(path, dpi);

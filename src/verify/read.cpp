@@ -1,7 +1,5 @@
 // Reading what an output file says it carries.
-#include <png.h>
-
-#include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -9,6 +7,7 @@
 #include "chromatag/manifest.hpp"
 #include "chromatag/verify.hpp"
 #include "verify/files.hpp"
+#include "verify/png_manifest.hpp"
 
 namespace chromatag {
 
@@ -22,51 +21,6 @@ const char* to_string(FileKind kind) {
 }
 
 namespace verify {
-
-// libpng reports errors by longjmp, so nothing with a destructor lives here.
-static bool read_png_text(std::FILE* file, const char* key, char** text, std::size_t* length) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, verify::quiet_png_error, verify::quiet_png_warning);
-    if (!png) return false;
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, nullptr);
-        return false;
-    }
-    png_init_io(png, file);
-    png_read_info(png, info);
-    png_textp chunks = nullptr;
-    int n = 0;
-    png_get_text(png, info, &chunks, &n);
-    *text = nullptr;
-    for (int i = 0; i < n; ++i)
-        if (std::strcmp(chunks[i].key, key) == 0) {
-            const std::size_t len = chunks[i].itxt_length ? chunks[i].itxt_length : chunks[i].text_length;
-            *text = static_cast<char*>(std::malloc(len + 1));
-            std::memcpy(*text, chunks[i].text, len);
-            (*text)[len] = 0;
-            *length = len;
-        }
-    png_destroy_read_struct(&png, &info, nullptr);
-    return true;
-}
-
-std::string png_manifest(const std::filesystem::path& path) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
-    unsigned char sig[8] = {};
-    const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
-    std::rewind(f);
-    char* text = nullptr;
-    std::size_t length = 0;
-    const bool read = is_png && read_png_text(f, kManifestKey, &text, &length);
-    std::fclose(f);
-    if (!is_png) throw ReadError(path.string() + ": not a PNG file");
-    if (!read) throw ReadError(path.string() + ": corrupt PNG header");
-    if (!text) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
-    std::string json(text, length);
-    std::free(text);
-    return json;
-}
 
 const std::string& srgb_md5() {
     static const std::string md5 = Profile::srgb().md5();
@@ -102,14 +56,13 @@ std::string read_all(const std::filesystem::path& path) {
     return s.str();
 }
 
-}  // namespace verify
-
 PageManifest read_png_manifest(const std::filesystem::path& path) {
-    const Manifest m = parse_manifest(verify::png_manifest(path), path.string());
+    const Manifest m = parse_manifest(png_manifest(path), path.string());
     PageManifest p{m.family, m.tag_size_mm, {}};
     for (const auto& page : m.pages)
         for (const ManifestTag& t : page) p.tags.push_back(t.spec);
     return p;
 }
 
+}  // namespace verify
 }  // namespace chromatag

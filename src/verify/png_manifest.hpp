@@ -1,0 +1,24 @@
+#pragma once
+// The manifest a PNG written by render_png carries, read from the file's
+// header through the PNG reader's libpng path, without its pixels: what
+// the tests check a written PNG against. Not part of the public API.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "chromatag/tag.hpp"
+
+namespace chromatag::verify {
+
+// The manifest's JSON text. Throws ReadError.
+std::string png_manifest(const std::filesystem::path& path);
+
+// The parts of it a test compares. Throws ReadError.
+struct PageManifest {
+    std::string family;
+    double tag_size_mm = 0;
+    std::vector<TagSpec> tags;
+};
+PageManifest read_png_manifest(const std::filesystem::path& png);
+
+}  // namespace chromatag::verify
