@@ -74,6 +74,8 @@ add_library(chromatag
   src/verify/png_file.cpp
   src/verify/svg_file.cpp
   src/verify/pdf_file.cpp
+  src/verify/page_check.cpp
+  src/verify/annotate.cpp
   src/verify/verify.cpp
   src/io/atomic.cpp
   src/io/cancel.cpp

@@ -112,5 +112,15 @@ struct FileResult {
 // a read failure is reported in the result.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
 
+// Told of each file's result in the order the files were given, as soon as
+// it and those before it are done; calls never overlap, and come from
+// whichever thread finished the file that let them.
+using FileReport = std::function<void(std::size_t index, const FileResult& result)>;
+
+// verify_file for every file on options.threads: several files side by
+// side, one a thread, or a lone file's pages on them all. The results come
+// in the order the files were given.
+std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
+                                     const FileReport& report = {});
 
 }  // namespace chromatag

@@ -1,0 +1,164 @@
+// One page: its tags found, measured, and put through the simulations.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "chromatag/manifest.hpp"
+#include "chromatag/simulate.hpp"
+#include "chromatag/units.hpp"
+#include "verify/page_check.hpp"
+
+namespace chromatag::verify {
+namespace {
+
+// A rendered page and what its checks need to know about it.
+struct Page {
+    cv::Mat image;
+    std::size_t index = 0;
+    double ppm = 0;  // pixels a millimetre
+    const ChromaFamily& family;
+    TagMode mode;
+};
+
+// Whether a detection carries the ids of `spec` (in AprilTag mode a* alone).
+bool has_ids(const Detection& d, const TagSpec& spec, TagMode mode) {
+    return d.a.id == static_cast<int>(spec.a) && (mode == TagMode::april || (d.b && d.b->id == static_cast<int>(spec.b)));
+}
+
+// The nearest unused detection with the tag's ids, -1 if none; its distance
+// in mm in `distance`.
+int nearest_match(const Page& page, const std::vector<Detection>& found, const std::vector<bool>& used,
+                  const ManifestTag& e, double* distance) {
+    int best = -1;
+    double best_d = 1e300;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+        const Detection& d = found[i];
+        if (used[i] || !has_ids(d, e.spec, page.mode)) continue;
+        const double dist = std::hypot(d.centre.x / page.ppm - e.centre_x_mm, d.centre.y / page.ppm - e.centre_y_mm);
+        if (dist < best_d) best_d = dist, best = static_cast<int>(i);
+    }
+    *distance = best_d;
+    return best;
+}
+
+// A found tag against its manifest entry: place, size and misread cells.
+void measure(const Page& page, const Detection& d, double distance, const VerifyOptions& o, const std::string& name,
+             TagResult& r) {
+    const ManifestTag& e = r.expected;
+    const double size_tol = std::max(o.size_tolerance_mm, 1.0 / page.ppm);
+    r.found = 1;
+    r.centre_error_mm = distance;
+    double edge = 0;
+    for (std::size_t k = 0; k < 4; ++k) edge += cv::norm(d.corners[k] - d.corners[(k + 1) % 4]);
+    r.size_error_mm = edge / 4 / page.ppm - e.size_mm;
+    r.hamming_a = d.a.hamming;
+    r.margin_a = d.a.margin;
+    if (d.b) r.hamming_b = d.b->hamming, r.margin_b = d.b->margin;
+    if (r.centre_error_mm > o.centre_tolerance_mm)
+        r.problems.push_back(name + fmt(": centre %.2f mm from its stated place (allowed %.2f)", r.centre_error_mm, o.centre_tolerance_mm));
+    if (std::abs(r.size_error_mm) > size_tol)
+        r.problems.push_back(name + fmt(": edge %.2f mm, stated %.2f mm (allowed +-%.2f)", e.size_mm + r.size_error_mm, e.size_mm, size_tol));
+    if (r.hamming_a > o.max_hamming || r.hamming_b > o.max_hamming)
+        r.problems.push_back(name + fmt(": decoded with %.0f+%.0f bits corrected (a*+b*); a file should need none",
+                                        r.hamming_a, std::max(0, r.hamming_b)));
+}
+
+void sample_cells(const Page& page, const ManifestTag& t, CellColours& out) {
+    const CellGrid grid = compose(page.family, t.spec);
+    const double cell = t.size_mm / page.family.width_at_border();
+    const double x0 = t.centre_x_mm - cell * grid.width / 2, y0 = t.centre_y_mm - cell * grid.width / 2;
+    for (int y = 0; y < grid.width; ++y)
+        for (int x = 0; x < grid.width; ++x) {
+            const int px = static_cast<int>(std::floor((x0 + (x + 0.5) * cell) * page.ppm));
+            const int py = static_cast<int>(std::floor((y0 + (y + 0.5) * cell) * page.ppm));
+            if (px < 1 || py < 1 || px + 1 >= page.image.cols || py + 1 >= page.image.rows) continue;
+            const cv::Scalar m = cv::mean(page.image(cv::Rect(px - 1, py - 1, 3, 3)));
+            const std::size_t bits = grid.at(x, y);
+            out.sum[bits] += cv::Vec3d(m[0], m[1], m[2]);
+            ++out.n[bits];
+        }
+}
+
+// The tag with paper around it, and its size-square corners, for simulation.
+cv::Mat crop_for_capture(const Page& page, const ManifestTag& t, std::array<cv::Point2d, 4>& corners) {
+    // The whole grid and a ring of paper (the camera white-balances on it).
+    const double half = t.size_mm * page.ppm / 2;
+    const double reach = half * (static_cast<double>(page.family.total_width()) / page.family.width_at_border() + 0.35);
+    const double cx = t.centre_x_mm * page.ppm, cy = t.centre_y_mm * page.ppm;  // continuous, as libapriltag
+    const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(cx - reach), static_cast<int>(cy - reach)),
+                                cv::Point(static_cast<int>(cx + reach) + 1, static_cast<int>(cy + reach) + 1)) &
+                       cv::Rect(0, 0, page.image.cols, page.image.rows);
+    const double ox = cx - r.x, oy = cy - r.y;
+    corners = {cv::Point2d(ox - half, oy - half), {ox + half, oy - half}, {ox + half, oy + half}, {ox - half, oy + half}};
+    return page.image(r).clone();
+}
+
+// The tag through every capture of every preset asked for: still decoded?
+void simulate_tag(const Page& page, Detector& detector, const VerifyOptions& o, const std::string& name, TagResult& r) {
+    const ManifestTag& e = r.expected;
+    for (const std::string& preset_name : o.simulate) {
+        const SimPreset& preset = simulation_preset(preset_name);
+        std::array<cv::Point2d, 4> corners;
+        const cv::Mat crop = crop_for_capture(page, e, corners);
+        for (std::size_t c = 0; c < preset.captures.size(); ++c) {
+            const Capture& capture = preset.captures[c];
+            const std::uint64_t seed = o.seed ^ (static_cast<std::uint64_t>(e.spec.a) << 32) ^
+                                       (static_cast<std::uint64_t>(e.spec.b) << 16) ^ (page.index << 48) ^ c;
+            const SimFrame frame = simulate_capture(crop, corners, capture, seed);
+            bool decoded = false;
+            for (const Detection& sd : detector.detect(frame.bgr)) decoded |= has_ids(sd, e.spec, page.mode);
+            r.simulations.push_back({preset.name, capture.name, decoded});
+            if (!decoded) r.problems.push_back(name + ": lost under simulation " + preset.name + " / " + capture.name);
+        }
+    }
+}
+
+// One manifest tag: matched to a detection (marked used), measured, its
+// cells sampled and put through the simulations.
+TagResult check_tag(const Page& page, const ManifestTag& e, const std::vector<Detection>& found, std::vector<bool>& used,
+                    Detector& detector, const VerifyOptions& o, CellColours& colours) {
+    TagResult r;
+    r.page = page.index;
+    r.expected = e;
+    const std::string name = "page " + std::to_string(page.index + 1) + " tag " + to_string(e.spec);
+    double distance = 0;
+    const int best = nearest_match(page, found, used, e, &distance);
+    if (best < 0) {
+        r.problems.push_back(name + ": not found");
+        return r;
+    }
+    used[static_cast<std::size_t>(best)] = true;
+    measure(page, found[static_cast<std::size_t>(best)], distance, o, name, r);
+    if (page.mode != TagMode::april) sample_cells(page, e, colours);
+    simulate_tag(page, detector, o, name, r);
+    return r;
+}
+
+// Detections no manifest tag claimed.
+void report_strangers(const Page& page, const std::vector<Detection>& found, const std::vector<bool>& used,
+                      std::vector<std::string>& problems) {
+    for (std::size_t i = 0; i < found.size(); ++i)
+        if (!used[i]) {
+            const Detection& d = found[i];
+            problems.push_back("page " + std::to_string(page.index + 1) + ": unexpected tag " + std::to_string(d.a.id) +
+                               (d.b ? ":" + std::to_string(d.b->id) : "") +
+                               fmt(" at (%.1f, %.1f) mm", d.centre.x / page.ppm, d.centre.y / page.ppm));
+        }
+}
+
+}  // namespace
+
+PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFamily& family, Detector& detector,
+                       const VerifyOptions& o) {
+    const Manifest& m = file.manifest();
+    const Page page{file.page(index), index, file.dpi() / kMmPerInch, family, m.mode};
+    const std::vector<Detection> found = detector.detect(page.image);
+    std::vector<bool> used(found.size(), false);
+    PageOutcome out;
+    for (const ManifestTag& e : m.pages[index]) out.tags.push_back(check_tag(page, e, found, used, detector, o, out.colours));
+    report_strangers(page, found, used, out.problems);
+    if (!o.annotate.empty()) annotate_page(page.image, index, found, page.ppm, file.path(), o.annotate, out);
+    return out;
+}
+
+}  // namespace chromatag::verify
