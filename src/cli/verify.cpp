@@ -4,15 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <mutex>
-#include <thread>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "chromatag/io.hpp"
 #include "chromatag/simulate.hpp"
@@ -105,12 +103,15 @@ void print_file(const FileResult& r) {
     for (const std::string& k : order) std::printf("            simulated %-50s %d/%d decoded\n", k.c_str(), sims[k].first, sims[k].second);
 }
 
-}  // namespace
+// What the command line asks for.
+struct Request {
+    std::vector<std::string> files;
+    std::string simulate;  // preset names, comma separated
+    VerifyOptions options;
+    bool json = false, list_presets = false;
+};
 
-int main(int argc, char** argv) {
-    CLI::App app{"Verify chromatag-gen output files: render each as a viewer or print RIP would, detect,\n"
-                 "and check every tag against the manifest the file carries.",
-                 kProgram};
+void describe(CLI::App& app) {
     app.footer("Examples:\n"
                "  chromatag-verify chromatag-out/sheet.pdf chromatag-out/sheet.svg chromatag-out/sheet.png\n"
                "  chromatag-verify --simulate default --json out/*.pdf > report.json\n"
@@ -122,38 +123,47 @@ int main(int argc, char** argv) {
                "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
                "3 an input could not be read (a file: the others are still verified and reported;\n"
                "or an unknown preset or a DPI out of range).");
-    std::vector<std::string> files, simulate;
-    VerifyOptions o;
-    bool json = false, list_presets = false;
-    app.add_option("files", files, "PDF, SVG and PNG files written by chromatag-gen");
+}
+
+void add_options(CLI::App& app, Request& r) {
+    VerifyOptions& o = r.options;
+    app.add_option("files", r.files, "PDF, SVG and PNG files written by chromatag-gen");
     app.add_option("--dpi", o.dpi, "Resolution to render at (36-1200)")->capture_default_str();
-    std::string simulate_text;
-    app.add_option("--simulate", simulate_text, "Simulation presets, comma separated (see --presets)");
-    app.add_flag("--presets", list_presets, "List the simulation presets and exit");
+    app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)");
+    app.add_flag("--presets", r.list_presets, "List the simulation presets and exit");
     app.add_option("--seed", o.seed, "Seed of every random draw in the simulation")->capture_default_str();
     app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder");
     app.add_option("--max-hamming", o.max_hamming, "Bits a file may need corrected")->check(CLI::Range(0, 3))->capture_default_str();
     app.add_option("--threads", o.threads, "Threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
-    app.add_flag("--json", json, "JSON report on stdout");
+    app.add_flag("--json", r.json, "JSON report on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
-    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
-    if (list_presets) {
-        for (const SimPreset& p : simulation_presets()) {
-            std::printf("%-12s %s\n", p.name.c_str(), p.description.c_str());
-            for (const Capture& c : p.captures) std::printf("             - %s\n", c.name.c_str());
-        }
-        return cli::kOk;
+}
+
+void print_presets() {
+    for (const SimPreset& p : simulation_presets()) {
+        std::printf("%-12s %s\n", p.name.c_str(), p.description.c_str());
+        for (const Capture& c : p.captures) std::printf("             - %s\n", c.name.c_str());
     }
-    if (files.empty()) {
+}
+
+// One value, split here: a list option would swallow the file names.
+std::vector<std::string> split_commas(const std::string& text) {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0; !text.empty() && start <= text.size();) {
+        const std::size_t comma = std::min(text.find(',', start), text.size());
+        parts.push_back(text.substr(start, comma - start));
+        start = comma + 1;
+    }
+    return parts;
+}
+
+// Fills in the presets; -1 to go on, else the code to exit with.
+int check_request(Request& r) {
+    if (r.files.empty()) {
         cli::error(kProgram, "no file to verify (give PDF, SVG or PNG files written by chromatag-gen)");
         return cli::kUsage;
     }
-    // One value, split here: a list option would swallow the file names.
-    for (std::size_t start = 0; !simulate_text.empty() && start <= simulate_text.size();) {
-        const std::size_t comma = std::min(simulate_text.find(',', start), simulate_text.size());
-        simulate.push_back(simulate_text.substr(start, comma - start));
-        start = comma + 1;
-    }
+    const std::vector<std::string> simulate = split_commas(r.simulate);
     // An input the run cannot use, like a file it cannot read: the
     // documented "could not be read" code, so a CI step treats both alike.
     try {
@@ -162,53 +172,52 @@ int main(int argc, char** argv) {
         cli::error(kProgram, std::string("--simulate: ") + e.what());
         return cli::kInput;
     }
-    o.simulate = simulate;
-    if (!(o.dpi >= 36 && o.dpi <= 1200)) {
-        cli::error(kProgram, "--dpi " + std::to_string(o.dpi) + " out of range (36-1200)");
+    r.options.simulate = simulate;
+    if (!(r.options.dpi >= 36 && r.options.dpi <= 1200)) {
+        cli::error(kProgram, "--dpi " + std::to_string(r.options.dpi) + " out of range (36-1200)");
         return cli::kInput;
     }
+    return -1;
+}
 
+// Verifies the files and reports each as it is done, in the order given.
+int run(const Request& r) {
     const CancelGuard guard(CancelGuard::Policy::end_now);
-    // Several files: one a core, each on one thread; one file: its pages
-    // on every core. Reports come out in the order the files were given.
-    std::vector<FileResult> results(files.size());
-    std::vector<bool> done(files.size(), false);
-    std::mutex mutex;
-    std::condition_variable ready;
-    std::atomic<std::size_t> next{0};
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t workers = std::min<std::size_t>(o.threads > 0 ? static_cast<std::size_t>(o.threads) : cores, files.size());
-    VerifyOptions per_file = o;
-    if (workers > 1) per_file.threads = 1;
-    std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < workers; ++w)
-        pool.emplace_back([&] {
-            for (std::size_t i; (i = next++) < files.size();) {
-                FileResult r = verify_file(files[i], per_file);
-                std::lock_guard lock(mutex);
-                results[i] = std::move(r);
-                done[i] = true;
-                ready.notify_all();
-            }
-        });
-    bool unreadable = false, failed = false;
-    nlohmann::ordered_json report = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < files.size(); ++i) {
-        std::unique_lock lock(mutex);
-        ready.wait(lock, [&] { return done[i]; });
-        const FileResult& r = results[i];
-        lock.unlock();
+    const std::vector<std::filesystem::path> paths(r.files.begin(), r.files.end());
+    const auto report = [&](std::size_t i, const FileResult& result) {
         stop_if_interrupted(guard);
-        if (!json && isatty(STDERR_FILENO) && files.size() > 1)
-            std::fprintf(stderr, "[%zu/%zu] %s\033[K\r", i + 1, files.size(), files[i].c_str());
-        unreadable |= !r.readable();
-        failed |= r.readable() && !r.ok();
-        if (json) report.push_back(file_json(r));
-        else print_file(r);
-        if (!r.readable()) cli::error(kProgram, r.read_error);
-    }
-    for (std::thread& t : pool) t.join();
+        if (!r.json && isatty(STDERR_FILENO) && paths.size() > 1)
+            std::fprintf(stderr, "[%zu/%zu] %s\033[K\r", i + 1, paths.size(), paths[i].c_str());
+        if (!r.json) print_file(result);
+        if (!result.readable()) cli::error(kProgram, result.read_error);
+    };
+    const std::vector<FileResult> results = verify_files(paths, r.options, report);
     stop_if_interrupted(guard);
-    if (json) std::cout << cli::json_text(report) << "\n";
+    bool unreadable = false, failed = false;
+    nlohmann::ordered_json json = nlohmann::ordered_json::array();
+    for (const FileResult& result : results) {
+        unreadable |= !result.readable();
+        failed |= result.readable() && !result.ok();
+        if (r.json) json.push_back(file_json(result));
+    }
+    if (r.json) std::cout << cli::json_text(json) << "\n";
     return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Verify chromatag-gen output files: render each as a viewer or print RIP would, detect,\n"
+                 "and check every tag against the manifest the file carries.",
+                 kProgram};
+    Request request;
+    describe(app);
+    add_options(app, request);
+    if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
+    if (request.list_presets) {
+        print_presets();
+        return cli::kOk;
+    }
+    if (const int code = check_request(request); code >= 0) return code;
+    return run(request);
 }
