@@ -74,11 +74,14 @@ add_library(chromatag
   src/verify/png_file.cpp
   src/verify/svg_file.cpp
   src/verify/pdf_file.cpp
+  src/verify/page_check.cpp
+  src/verify/annotate.cpp
   src/verify/verify.cpp
   src/io/atomic.cpp
   src/io/cancel.cpp
   src/io/process.cpp
   src/io/temp_folder.cpp
+  src/io/workers.cpp
 )
 target_include_directories(chromatag
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

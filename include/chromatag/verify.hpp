@@ -55,14 +55,6 @@ protected:
     double declared_w_ = 0, declared_h_ = 0;
 };
 
-// Reads the manifest a PNG written by render_png carries. Throws ReadError.
-struct PageManifest {
-    std::string family;
-    double tag_size_mm = 0;
-    std::vector<TagSpec> tags;
-};
-PageManifest read_png_manifest(const std::filesystem::path& png);
-
 struct CheckResult {
     bool ok = false;
     std::vector<std::string> problems;  // one line each, empty when ok
@@ -119,5 +111,16 @@ struct FileResult {
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
+
+// Told of each file's result in the order the files were given, as soon as
+// it and those before it are done; calls never overlap, and come from
+// whichever thread finished the file that let them.
+using FileReport = std::function<void(std::size_t index, const FileResult& result)>;
+
+// verify_file for every file on options.threads: several files side by
+// side, one a thread, or a lone file's pages on them all. The results come
+// in the order the files were given.
+std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
+                                     const FileReport& report = {});
 
 }  // namespace chromatag
