@@ -169,3 +169,33 @@ TEST(Palette, CoarseToFineMatchesTheFullSurfaceSweep) {
     const double full = choose_palette(srgb, 256).contrast().min();  // every 8-bit colour of the surface
     EXPECT_NEAR(choose_palette(srgb).contrast().min(), full, 0.05);
 }
+
+namespace {
+// Swatches at (+-a/2, +-b/2): contrasts exactly a and b.
+Palette palette_with_contrast(double a, double b) {
+    Palette p;
+    for (int bits = 0; bits < 4; ++bits)
+        p.swatches[static_cast<std::size_t>(bits)].lab = {50, (bits & kBitA) ? a / 2 : -a / 2, (bits & kBitB) ? b / 2 : -b / 2};
+    return p;
+}
+}  // namespace
+
+TEST(ContrastFloor, RefusesAPaletteWeakOnEitherAxis) {
+    EXPECT_NO_THROW(check_chroma_contrast(palette_with_contrast(kMinChromaContrast, kMinChromaContrast)));
+    EXPECT_THROW(check_chroma_contrast(palette_with_contrast(kMinChromaContrast - 0.1, 80)), PaletteError);
+    EXPECT_THROW(check_chroma_contrast(palette_with_contrast(80, kMinChromaContrast - 0.1)), PaletteError);
+}
+
+TEST(ContrastFloor, GreyCannotPrintChromaTagsAndTheMessageSaysWhy) {
+    EXPECT_NO_THROW(check_chroma_contrast(choose_palette(Profile::srgb(), 64)));
+    const Profile grey = Profile::load("gray");
+    try {
+        check_chroma_contrast(choose_palette(grey));
+        FAIL() << "a grey device passed the contrast floor";
+    } catch (const PaletteError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("profile " + grey.name() + " cannot print ChromaTags"), std::string::npos) << m;
+        EXPECT_NE(m.find("at least 10"), std::string::npos) << m;
+        EXPECT_EQ(m.find("--"), std::string::npos) << "names a flag: " << m;
+    }
+}

@@ -3,6 +3,7 @@
 // corners of the a*b* region the device can reproduce.
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,20 @@ Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& s
 // finer grid (8-bit steps for RGB, 1/64 for C, M, Y and K) around each of
 // the four colours found.
 Palette choose_palette(const Profile& profile, const GamutOptions& options = {});
+
+// The least contrast a ChromaTag palette needs on each axis, in Lab units:
+// below it the print and the camera leave too little for the codes to read.
+inline constexpr double kMinChromaContrast = 10;
+
+// A device whose palette is too weak to carry ChromaTags.
+class PaletteError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+// Throws PaletteError, naming the profile and both contrasts, when the
+// palette's contrast is under kMinChromaContrast on either axis.
+void check_chroma_contrast(const Palette& palette);
 
 // The paper's hard-coded sRGB colours, for comparison.
 Palette seed_palette();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -18,6 +19,17 @@ Contrast contrast_of(const std::array<Lab, 4>& c) {
 
 Contrast Palette::contrast() const {
     return contrast_of({swatches[0].lab, swatches[1].lab, swatches[2].lab, swatches[3].lab});
+}
+
+void check_chroma_contrast(const Palette& palette) {
+    const Contrast c = palette.contrast();
+    if (!(c.min() < kMinChromaContrast)) return;
+    char msg[256];
+    std::snprintf(msg, sizeof msg,
+                  "profile %s cannot print ChromaTags: its best palette reaches a* %.1f, b* %.1f "
+                  "(at least %.0f on both axes is needed)",
+                  palette.profile.name().c_str(), c.a, c.b, kMinChromaContrast);
+    throw PaletteError(msg);
 }
 
 std::vector<GamutSample> sample_gamut_surface(const Profile& profile, int levels) {
