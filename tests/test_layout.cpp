@@ -61,3 +61,38 @@ TEST(Layout, TooLargeForThePage) {
         EXPECT_NE(std::string(e.what()).find("A5"), std::string::npos) << e.what();
     }
 }
+
+TEST(Layout, DoesNotFitSaysSoInItsOwnWords) {
+    try {
+        make("tag36h11", "1", 200, "A5");
+        FAIL();
+    } catch (const LayoutError& e) {
+        EXPECT_EQ(e.reason(), LayoutError::Reason::does_not_fit);
+        EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << "names a flag: " << e.what();
+    }
+}
+
+TEST(AprilMode, EachTagCarriesOneCode) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    EXPECT_NO_THROW(check_codes_for_mode(parse_tag_specs("1:2", f), TagMode::chroma));
+    EXPECT_NO_THROW(check_codes_for_mode(parse_tag_specs("3,4-6", f), TagMode::april));
+    try {
+        check_codes_for_mode(parse_tag_specs("3,1:2,5:9", f), TagMode::april);
+        FAIL();
+    } catch (const LayoutError& e) {
+        EXPECT_EQ(e.reason(), LayoutError::Reason::two_codes_in_april);
+        const std::string m = e.what();
+        EXPECT_NE(m.find("'1:2'"), std::string::npos) << m;  // the first offender
+        EXPECT_EQ(m.find("--"), std::string::npos) << "names a flag: " << m;
+    }
+}
+
+TEST(AprilMode, LayoutRefusesATagWithTwoCodes) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    SheetOptions o;
+    o.mode = TagMode::april;
+    EXPECT_THROW(layout_sheet(f, parse_tag_specs("12,1:2", f), black_and_white_palette(Profile::srgb()), o),
+                 LayoutError);
+    EXPECT_EQ(layout_sheet(f, parse_tag_specs("12,40", f), black_and_white_palette(Profile::srgb()), o).pages.size(),
+              1u);
+}

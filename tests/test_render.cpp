@@ -172,3 +172,72 @@ TEST(AtomicFileSet, NothingAppearsUnlessCommitted) {
 TEST(AtomicFileSet, UnwritableFolderIsAnOutputError) {
     EXPECT_THROW(ensure_directory("/proc/chromatag-no-such-dir"), OutputError);
 }
+
+TEST(OutputName, APlainFileNameOnly) {
+    EXPECT_NO_THROW(check_output_name("sheet"));
+    EXPECT_NO_THROW(check_output_name("example-12-40.v2"));
+    for (const char* bad : {"", "a/b", "/abs", ".hidden", "../x", "x/"}) {
+        try {
+            check_output_name(bad);
+            ADD_FAILURE() << "accepted '" << bad << "'";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("'" + std::string(bad) + "'"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(WriteSheet, RefusesABadNameBeforeWritingAnything) {
+    TempDir dir;
+    OutputOptions o;
+    o.dir = dir / "out";
+    o.basename = "a/b";
+    EXPECT_THROW(write_sheet(sheet_of("12"), o), std::invalid_argument);
+    EXPECT_FALSE(std::filesystem::exists(o.dir));
+}
+
+TEST(WriteSheet, AnExistingFileIsReportedWithItsReason) {
+    TempDir dir;
+    OutputOptions o;
+    o.dir = dir.path();
+    o.formats = {Format::svg};
+    const Sheet s = sheet_of("12");
+    write_sheet(s, o);
+    try {
+        write_sheet(s, o);
+        FAIL();
+    } catch (const OutputError& e) {
+        EXPECT_EQ(e.reason(), OutputError::Reason::exists);
+        const std::string m = e.what();
+        EXPECT_NE(m.find("sheet.svg already exists"), std::string::npos) << m;
+        EXPECT_EQ(m.find("--"), std::string::npos) << "names a flag: " << m;
+    }
+}
+
+TEST(WriteSheet, CellsUnderTwoDotsAreALayoutError) {
+    TempDir dir;
+    OutputOptions o;
+    o.dir = dir.path();
+    o.dpi = 100;  // 0.5 mm cells: 1.97 dots
+    try {
+        write_sheet(sheet_of("12", 4), o);
+        FAIL();
+    } catch (const LayoutError& e) {
+        EXPECT_EQ(e.reason(), LayoutError::Reason::cells_too_small);
+        EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << "names a flag: " << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+TEST(Render, APageOfTooManyPixelsIsALayoutError) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    SheetOptions so;
+    so.paper = paper_by_name("2000x2000mm");  // 47244 px a side at 600 dpi: over 2e9 in all
+    const Sheet s = layout_sheet(f, parse_tag_specs("12", f), palette(), so);
+    try {
+        render_png(s, 0, 600);
+        FAIL();
+    } catch (const LayoutError& e) {
+        EXPECT_EQ(e.reason(), LayoutError::Reason::page_too_large);
+        EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << "names a flag: " << e.what();
+    }
+}

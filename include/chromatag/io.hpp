@@ -7,16 +7,34 @@
 #include <filesystem>
 #include <set>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 namespace chromatag {
 
+// A file that cannot be written. The reason says which remedy applies, for
+// a caller that knows the options behind it (a command line names its flags).
 class OutputError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    enum class Reason {
+        other,
+        exists,  // the file is there already and the set may not replace it
+    };
+    explicit OutputError(const std::string& what, Reason reason = Reason::other)
+        : std::runtime_error(what), reason_(reason) {}
+    Reason reason() const noexcept { return reason_; }
+
+private:
+    Reason reason_;
 };
+
+// A base name for output files must be a plain file name: not empty, no
+// folder in it, no leading dot (hidden, or a way up the tree). Throws
+// std::invalid_argument quoting the name.
+void check_output_name(std::string_view name);
 
 class AtomicFileSet {
 public:

@@ -62,13 +62,33 @@ struct Sheet {
 // Name of a per-tag file: family and ids, e.g. "tag36h11-12" or "tag36h11-12_40".
 std::string tag_file_stem(const std::string& family, const TagSpec& spec);
 
+// A sheet that cannot be laid out or drawn as asked. The message says what
+// is wrong; the reason says which remedy applies, for a caller that knows
+// the options behind it (a command line names its flags).
 class LayoutError : public std::invalid_argument {
 public:
-    using std::invalid_argument::invalid_argument;
+    enum class Reason {
+        other,
+        does_not_fit,       // a tag and its quiet zone are larger than the paper's usable area
+        cells_too_small,    // cells under two device dots at the output's resolution
+        page_too_large,     // the page has too many pixels at the output's resolution
+        two_codes_in_april, // an AprilTag sheet asked for a tag with two different codes
+    };
+    explicit LayoutError(const std::string& what, Reason reason = Reason::other)
+        : std::invalid_argument(what), reason_(reason) {}
+    Reason reason() const noexcept { return reason_; }
+
+private:
+    Reason reason_;
 };
 
+// AprilTag mode draws code A alone, so each tag must carry one code (a == b).
+// Throws LayoutError (two_codes_in_april) naming the first that does not.
+void check_codes_for_mode(const std::vector<TagSpec>& specs, TagMode mode);
+
 // Packs the tags in a grid, row by row, as many pages as they need, with
-// gaps at least one quiet zone wide. Throws LayoutError when a tag cannot fit.
+// gaps at least one quiet zone wide. Throws LayoutError when a tag cannot
+// fit, or when check_codes_for_mode refuses the specs.
 Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options);
 

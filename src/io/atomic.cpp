@@ -27,6 +27,11 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesyste
 
 }  // namespace
 
+void check_output_name(std::string_view name) {
+    if (name.empty() || name.find('/') != std::string_view::npos || name.front() == '.')
+        throw std::invalid_argument("bad output name '" + std::string(name) + "' (a plain file name, without folders)");
+}
+
 void ensure_directory(const std::filesystem::path& dir) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -51,7 +56,7 @@ void AtomicFileSet::reserve(const std::filesystem::path& path) {
     const std::filesystem::path key = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
     if (!claimed_.insert(ec ? path : key).second) throw OutputError("two outputs would be written to " + path.string());
     if (!force_ && std::filesystem::exists(path))
-        throw OutputError(path.string() + " already exists (use --force to replace it)");
+        throw OutputError(path.string() + " already exists", OutputError::Reason::exists);
 }
 
 void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {

@@ -1,20 +1,14 @@
 #include "chromatag/sheet.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 
 #include "chromatag/units.hpp"
+#include "common/text.hpp"
 
 namespace chromatag {
 namespace {
-
-std::string lower(std::string_view s) {
-    std::string out(s);
-    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-}
 
 std::string format_mm(double mm) {
     char buf[32];
@@ -29,9 +23,9 @@ constexpr double kFooterMm = 24;  // scale bar, palette patches, notes
 Paper paper_by_name(std::string_view name) {
     static const Paper kPapers[] = {
         {"A3", 297, 420}, {"A4", 210, 297}, {"A5", 148, 210}, {"Letter", 215.9, 279.4}, {"Legal", 215.9, 355.6}};
-    const std::string key = lower(name);
+    const std::string key = text::lower(name);
     for (const Paper& p : kPapers)
-        if (lower(p.name) == key) return p;
+        if (text::lower(p.name) == key) return p;
     if (auto x = key.find('x'); x != std::string::npos) {
         // WxH: the unit of the height applies to both when the width has none.
         std::string w(key.substr(0, x)), h(key.substr(x + 1));
@@ -52,10 +46,19 @@ std::string tag_file_stem(const std::string& family, const TagSpec& spec) {
     return family + "-" + std::to_string(spec.a) + (spec.a == spec.b ? "" : "_" + std::to_string(spec.b));
 }
 
+void check_codes_for_mode(const std::vector<TagSpec>& specs, TagMode mode) {
+    if (mode != TagMode::april) return;
+    for (const TagSpec& s : specs)
+        if (s.a != s.b)
+            throw LayoutError("AprilTags carry one code: '" + to_string(s) + "' is a ChromaTag pair",
+                              LayoutError::Reason::two_codes_in_april);
+}
+
 Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options) {
     if (!(options.tag_size_mm > 0)) throw LayoutError("tag size must be positive");
     if (options.margin_mm < 0) throw LayoutError("margin must not be negative");
+    check_codes_for_mode(specs, options.mode);
     Sheet sheet;
     sheet.family = family.name();
     sheet.palette = palette;
@@ -106,8 +109,8 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
     if (cols < 1 || rows < 1 || usable_w < 60)
         throw LayoutError("a " + format_mm(options.tag_size_mm) + " tag (" + format_mm(grid) +
                           " with its quiet zone) does not fit on " + sheet.paper.name + " within " +
-                          format_mm(options.margin_mm) + " margins and the " + format_mm(sheet.footer_mm) +
-                          " footer (try a larger paper, a smaller tag or --per-tag)");
+                          format_mm(options.margin_mm) + " margins and the " + format_mm(sheet.footer_mm) + " footer",
+                          LayoutError::Reason::does_not_fit);
 
     // Centre the block of used columns on the page.
     const int used_cols = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cols), specs.size()));

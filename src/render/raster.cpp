@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
+#include <string>
 
+#include "chromatag/sheet.hpp"
 #include "chromatag/units.hpp"
 #include "io/handles.hpp"
 
@@ -66,8 +67,9 @@ IndexedImage rasterise(const Scene& scene, double ppm) {
     IndexedImage img;
     const double w = std::round(scene.width_mm * ppm), h = std::round(scene.height_mm * ppm);
     if (!(w >= 1 && h >= 1 && w <= 200000 && h <= 200000 && w * h <= 2e9))
-        throw std::invalid_argument("a page of " + std::to_string(w) + " x " + std::to_string(h) +
-                                    " pixels is out of range (at most 200000 a side, 2e9 in all): lower --dpi");
+        throw LayoutError("a page of " + std::to_string(w) + " x " + std::to_string(h) +
+                              " pixels is out of range (at most 200000 a side, 2e9 in all)",
+                          LayoutError::Reason::page_too_large);
     img.width = static_cast<int>(w);
     img.height = static_cast<int>(h);
     img.index.assign(static_cast<std::size_t>(img.width) * img.height, static_cast<std::uint8_t>(Ink::paper));

@@ -12,9 +12,7 @@ namespace {
 
 void check_request(const Sheet& sheet, const OutputOptions& options) {
     if (sheet.pages.empty()) throw OutputError("nothing to write: the sheet has no tags");
-    const std::string& name = options.basename;
-    if (name.empty() || name.find('/') != std::string::npos || name[0] == '.')
-        throw std::invalid_argument("bad output name '" + name + "' (a plain file name, without folders)");
+    check_output_name(options.basename);
     if (options.formats.empty()) throw std::invalid_argument("no output format chosen");
     // Cells under two device dots print as mush, whichever the format.
     for (const Page& page : sheet.pages)
@@ -22,9 +20,9 @@ void check_request(const Sheet& sheet, const OutputOptions& options) {
             if (t.cell_mm * options.dpi / kMmPerInch < 2) {
                 char msg[200];
                 std::snprintf(msg, sizeof msg,
-                              "a %.4g mm tag has cells of %.3g mm, under two dots at %g dpi (raise --size or --dpi)",
-                              t.size_mm, t.cell_mm, options.dpi);
-                throw LayoutError(msg);
+                              "a %.4g mm tag has cells of %.3g mm, under two dots at %g dpi", t.size_mm,
+                              t.cell_mm, options.dpi);
+                throw LayoutError(msg, LayoutError::Reason::cells_too_small);
             }
 }
 
