@@ -21,7 +21,6 @@ using namespace chromatag;
 namespace {
 
 const char* kProgram = "chromatag-gen";
-constexpr double kMinContrast = 10;  // Lab units on each axis
 
 // "300%" or "300" to 300; throws std::invalid_argument naming the text.
 double parse_percent(const std::string& text) {
@@ -77,12 +76,18 @@ void print_palette(const Palette& p) {
     std::printf("gamut: how far the camera's sRGB clipping moves the printed colour, in Lab units\n");
 }
 
-}  // namespace
+// What the command line asks for.
+struct Args {
+    std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
+    std::string out_dir = "chromatag-out", basename = "sheet", profile_name = "srgb", ink_text = "300%";
+    std::string orientation = "portrait", manifest_path, mode_text = to_string(TagMode::chroma);
+    std::vector<std::string> formats = {"pdf", "svg", "png"};
+    double dpi = 600;
+    int threads = 0;
+    bool per_tag = false, force = false, json = false, palette_only = false, quiet = false;
+};
 
-int main(int argc, char** argv) {
-    CLI::App app{"Generate printable ChromaTag sheets: two AprilTag codes per tag, code A on the\n"
-                 "CIELab a* axis and code B, turned 180 degrees, on b*. Writes PDF, SVG and PNG.",
-                 kProgram};
+void add_options(CLI::App& app, Args& a) {
     app.footer("Examples:\n"
                "  chromatag-gen                                  IDs 12 and 40, 3 cm, A4, into chromatag-out/\n"
                "  chromatag-gen --ids 12,40 --size 3cm           the same, said out loud\n"
@@ -94,141 +99,187 @@ int main(int argc, char** argv) {
                "  chromatag-gen --mode april --ids 12,40         the same as black-and-white AprilTags, to compare\n"
                "\nThe size is the edge where the black and white borders meet (the size pose\n"
                "estimation wants); the quiet zone is drawn outside it.");
-    std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
-    std::string out_dir = "chromatag-out", basename = "sheet", profile_name = "srgb", ink_text = "300%";
-    std::string orientation = "portrait", manifest_path;
-    int threads = 0;
-    bool per_tag = false;
-    std::string mode_text = to_string(TagMode::chroma);
-    std::vector<std::string> formats = {"pdf", "svg", "png"};
-    double dpi = 600;
-    bool force = false, json = false, palette_only = false, quiet = false;
-    app.add_option("--ids", ids, "Tags: N (code N on both axes), A:B, N-M, all; comma separated")
+    app.add_option("--ids", a.ids, "Tags: N (code N on both axes), A:B, N-M, all; comma separated")
         ->capture_default_str();
-    app.add_option("--family", family_name, "AprilTag family (libapriltag's names)")->capture_default_str();
-    app.add_option("--size", size_text, "Tag size with unit: mm, cm, in, pt")->capture_default_str();
-    app.add_option("--paper", paper_name, "A3, A4, A5, Letter, Legal or WxH (e.g. 100x150mm)")->capture_default_str();
-    app.add_option("--margin", margin_text, "Page margin with unit")->capture_default_str();
-    app.add_option("--orientation", orientation, "portrait or landscape")
+    app.add_option("--family", a.family_name, "AprilTag family (libapriltag's names)")->capture_default_str();
+    app.add_option("--size", a.size_text, "Tag size with unit: mm, cm, in, pt")->capture_default_str();
+    app.add_option("--paper", a.paper_name, "A3, A4, A5, Letter, Legal or WxH (e.g. 100x150mm)")->capture_default_str();
+    app.add_option("--margin", a.margin_text, "Page margin with unit")->capture_default_str();
+    app.add_option("--orientation", a.orientation, "portrait or landscape")
         ->check(CLI::IsMember({"portrait", "landscape"}))
         ->capture_default_str();
-    app.add_option("--profile", profile_name, "Output device: a preset in profiles/ (srgb, swop, ...) or an ICC file")
+    app.add_option("--profile", a.profile_name, "Output device: a preset in profiles/ (srgb, swop, ...) or an ICC file")
         ->capture_default_str();
-    app.add_option("--ink-limit", ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
-    app.add_option("--mode", mode_text, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
+    app.add_option("--ink-limit", a.ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
+    app.add_option("--mode", a.mode_text, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
         ->check(CLI::IsMember(tag_mode_names()))
         ->capture_default_str();
-    app.add_flag("--per-tag", per_tag, "One file per tag, named by family and ids, instead of sheets");
-    app.add_option("--manifest", manifest_path, "Also write the manifest (what the files carry) to this JSON file");
-    app.add_option("--threads", threads, "Rendering threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
-    app.add_option("-o,--out", out_dir, "Output folder (created if missing)")->capture_default_str();
-    app.add_option("--name", basename, "Base name of the output files")->capture_default_str();
-    app.add_option("--format", formats, "Formats to write")
+    app.add_flag("--per-tag", a.per_tag, "One file per tag, named by family and ids, instead of sheets");
+    app.add_option("--manifest", a.manifest_path, "Also write the manifest (what the files carry) to this JSON file");
+    app.add_option("--threads", a.threads, "Rendering threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
+    app.add_option("-o,--out", a.out_dir, "Output folder (created if missing)")->capture_default_str();
+    app.add_option("--name", a.basename, "Base name of the output files")->capture_default_str();
+    app.add_option("--format", a.formats, "Formats to write")
         ->delimiter(',')
         ->check(CLI::IsMember({"pdf", "svg", "png"}))
         ->capture_default_str();
-    app.add_option("--dpi", dpi, "PNG resolution")->check(CLI::Range(36.0, 2400.0))->capture_default_str();
-    app.add_flag("-f,--force", force, "Replace existing output files");
-    app.add_flag("--palette", palette_only,
+    app.add_option("--dpi", a.dpi, "PNG resolution")->check(CLI::Range(36.0, 2400.0))->capture_default_str();
+    app.add_flag("-f,--force", a.force, "Replace existing output files");
+    app.add_flag("--palette", a.palette_only,
                  "Report the palette (Lab targets, device values, contrasts, gamut distance) and write its chart, "
                  "NAME-palette.png, instead of sheets");
-    app.add_flag("--json", json, "Machine-readable report on stdout");
-    app.add_flag("-q,--quiet", quiet, "No progress on stderr");
+    app.add_flag("--json", a.json, "Machine-readable report on stdout");
+    app.add_flag("-q,--quiet", a.quiet, "No progress on stderr");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
+}
 
+// The device, its gamut within the ink limit, and the four colours the mode
+// draws with.
+struct Colours {
+    Profile profile;
+    GamutOptions gamut;
+    TagMode mode;
+    Palette palette;
+};
+
+Colours choose_colours(const Args& a) {
+    const Profile profile = Profile::load(a.profile_name);
+    GamutOptions gamut;
+    gamut.ink_limit = parse_percent(a.ink_text) / 100;
+    const TagMode mode = *parse_tag_mode(a.mode_text);  // --mode admits only the modes' words
+    const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
+    if (mode == TagMode::chroma) check_chroma_contrast(palette);
+    return {profile, gamut, mode, palette};
+}
+
+// --palette: the chart written, the palette reported.
+void report_palette(const Args& a, const Colours& c) {
+    check_output_name(a.basename);
+    ensure_directory(a.out_dir);
+    AtomicFileSet files(a.force);
+    files.add(std::filesystem::path(a.out_dir) / (a.basename + "-palette.png"),
+              render_palette_chart(c.palette, sample_gamut(c.profile, c.gamut)));
+    const auto written = files.commit();
+    if (a.json) {
+        auto j = palette_json(c.palette);
+        j["chart"] = written.front().string();
+        std::cout << cli::json_text(j) << "\n";
+    } else {
+        print_palette(c.palette);
+        if (!a.quiet) std::printf("chart: %s\n", written.front().c_str());
+    }
+}
+
+Sheet lay_out(const Args& a, const ChromaFamily& family, const std::vector<TagSpec>& specs, const Colours& c) {
+    SheetOptions so;
+    so.paper = paper_by_name(a.paper_name);
+    so.landscape = a.orientation == "landscape";
+    so.per_tag = a.per_tag;
+    so.mode = c.mode;
+    so.tag_size_mm = parse_length_mm(a.size_text);
+    so.margin_mm = parse_length_mm(a.margin_text, /*allow_zero=*/true);
+    return layout_sheet(family, specs, c.palette, so);
+}
+
+OutputOptions output_options(const Args& a) {
+    OutputOptions oo;
+    oo.dir = a.out_dir;
+    oo.basename = a.basename;
+    if (!std::isfinite(a.dpi)) throw std::invalid_argument("--dpi must be a number from 36 to 2400");
+    oo.dpi = a.dpi;
+    oo.force = a.force;
+    oo.manifest = a.manifest_path;
+    oo.threads = a.threads;
+    oo.formats.clear();
+    for (const std::string& f : a.formats)
+        oo.formats.push_back(f == "pdf" ? Format::pdf : f == "svg" ? Format::svg : Format::png);
+    return oo;
+}
+
+// Warnings always; a progress line only on a terminal.
+WriteHooks write_hooks(bool quiet) {
+    WriteHooks hooks;
+    hooks.warn = [](const std::string& m) { cli::warning(kProgram, m); };
+    if (!quiet && isatty(STDERR_FILENO))
+        hooks.progress = [](std::size_t done, std::size_t total, const std::filesystem::path& p) {
+            std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", done, total, p.filename().c_str());
+            if (done == total) std::fputc('\n', stderr);
+        };
+    return hooks;
+}
+
+void report_sheet(const Args& a, const Sheet& sheet, std::size_t tags,
+                  const std::vector<std::filesystem::path>& written) {
+    if (a.json) {
+        nlohmann::ordered_json r;
+        r["family"] = sheet.family;
+        r["tags"] = tags;
+        r["pages"] = sheet.pages.size();
+        r["tag_size_mm"] = sheet.tag_size_mm;
+        r["palette"] = palette_json(sheet.palette);
+        for (const auto& p : written) r["files"].push_back(p.string());
+        std::cout << cli::json_text(r) << "\n";
+    } else if (!a.quiet) {
+        std::printf("%zu %s tag%s on %zu page%s, %.4g mm:\n", tags, sheet.family.c_str(), tags == 1 ? "" : "s",
+                    sheet.pages.size(), sheet.pages.size() == 1 ? "" : "s", sheet.tag_size_mm);
+        for (const auto& p : written) std::printf("  %s\n", p.c_str());
+    }
+}
+
+void run(const Args& a) {
+    const ChromaFamily& family = ChromaFamily::get(a.family_name);
+    const Colours colours = choose_colours(a);
+    if (a.palette_only) {
+        report_palette(a, colours);
+        return;
+    }
+    const std::vector<TagSpec> specs = parse_tag_specs(a.ids, family);
+    check_codes_for_mode(specs, colours.mode);  // layout_sheet checks too; here the ids are reported before the sizes
+    const Sheet sheet = lay_out(a, family, specs, colours);
+    const std::vector<std::filesystem::path> written = write_sheet(sheet, output_options(a), write_hooks(a.quiet));
+    report_sheet(a, sheet, specs.size(), written);
+}
+
+// The flag that would fix what the library reports, where one would.
+std::string hint(const LayoutError& e) {
+    switch (e.reason()) {
+        case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller tag or --per-tag)";
+        case LayoutError::Reason::cells_too_small: return " (raise --size or --dpi)";
+        case LayoutError::Reason::page_too_large: return ": lower --dpi";
+        case LayoutError::Reason::two_codes_in_april: return " (use --mode chroma)";
+        case LayoutError::Reason::other: break;
+    }
+    return "";
+}
+
+std::string hint(const OutputError& e) {
+    return e.reason() == OutputError::Reason::exists ? " (use --force to replace it)" : "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Generate printable ChromaTag sheets: two AprilTag codes per tag, code A on the\n"
+                 "CIELab a* axis and code B, turned 180 degrees, on b*. Writes PDF, SVG and PNG.",
+                 kProgram};
+    Args args;
+    add_options(app, args);
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
 
     // A signal stops the writing at its next file; a second ends the run at once.
     const CancelGuard guard(CancelGuard::Policy::unwind);
     try {
-        const ChromaFamily& family = ChromaFamily::get(family_name);
-        const Profile profile = Profile::load(profile_name);
-        GamutOptions gamut;
-        gamut.ink_limit = parse_percent(ink_text) / 100;
-        const TagMode mode = *parse_tag_mode(mode_text);  // --mode admits only the modes' words
-        const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
-        if (mode == TagMode::chroma && palette.contrast().min() < kMinContrast) {
-            char msg[256];
-            std::snprintf(msg, sizeof msg,
-                          "profile %s cannot print ChromaTags: its best palette reaches a* %.1f, b* %.1f "
-                          "(at least %.0f on both axes is needed)",
-                          profile.name().c_str(), palette.contrast().a, palette.contrast().b, kMinContrast);
-            throw std::invalid_argument(msg);
-        }
-        if (palette_only) {
-            if (basename.empty() || basename.find('/') != std::string::npos || basename[0] == '.')
-                throw std::invalid_argument("bad output name '" + basename + "' (a plain file name, without folders)");
-            ensure_directory(out_dir);
-            AtomicFileSet files(force);
-            files.add(std::filesystem::path(out_dir) / (basename + "-palette.png"), render_palette_chart(palette, sample_gamut(profile, gamut)));
-            const auto written = files.commit();
-            if (json) {
-                auto j = palette_json(palette);
-                j["chart"] = written.front().string();
-                std::cout << cli::json_text(j) << "\n";
-            } else {
-                print_palette(palette);
-                if (!quiet) std::printf("chart: %s\n", written.front().c_str());
-            }
-            return cli::kOk;
-        }
-        const std::vector<TagSpec> specs = parse_tag_specs(ids, family);
-        if (mode == TagMode::april)
-            for (const TagSpec& s : specs)
-                if (s.a != s.b)
-                    throw std::invalid_argument("AprilTags carry one code: '" + to_string(s) + "' needs --mode chroma");
-        SheetOptions so;
-        so.paper = paper_by_name(paper_name);
-        so.landscape = orientation == "landscape";
-        so.per_tag = per_tag;
-        so.mode = mode;
-        so.tag_size_mm = parse_length_mm(size_text);
-        so.margin_mm = parse_length_mm(margin_text, /*allow_zero=*/true);
-        const Sheet sheet = layout_sheet(family, specs, palette, so);
-
-        OutputOptions oo;
-        oo.dir = out_dir;
-        oo.basename = basename;
-        if (!std::isfinite(dpi)) throw std::invalid_argument("--dpi must be a number from 36 to 2400");
-        oo.dpi = dpi;
-        oo.force = force;
-        oo.manifest = manifest_path;
-        oo.threads = threads;
-        oo.formats.clear();
-        for (const std::string& f : formats)
-            oo.formats.push_back(f == "pdf" ? Format::pdf : f == "svg" ? Format::svg : Format::png);
-        WriteHooks hooks;
-        hooks.warn = [](const std::string& m) { cli::warning(kProgram, m); };
-        const bool show_progress = !quiet && isatty(STDERR_FILENO);
-        if (show_progress)
-            hooks.progress = [](std::size_t done, std::size_t total, const std::filesystem::path& p) {
-                std::fprintf(stderr, "\r[%zu/%zu] %s\033[K", done, total, p.filename().c_str());
-                if (done == total) std::fputc('\n', stderr);
-            };
-        const std::vector<std::filesystem::path> written = write_sheet(sheet, oo, hooks);
-
-        if (json) {
-            nlohmann::ordered_json r;
-            r["family"] = family.name();
-            r["tags"] = specs.size();
-            r["pages"] = sheet.pages.size();
-            r["tag_size_mm"] = so.tag_size_mm;
-            r["palette"] = palette_json(palette);
-            for (const auto& p : written) r["files"].push_back(p.string());
-            std::cout << cli::json_text(r) << "\n";
-        } else if (!quiet) {
-            std::printf("%zu %s tag%s on %zu page%s, %.4g mm:\n", specs.size(), family.name().c_str(),
-                        specs.size() == 1 ? "" : "s", sheet.pages.size(), sheet.pages.size() == 1 ? "" : "s",
-                        so.tag_size_mm);
-            for (const auto& p : written) std::printf("  %s\n", p.c_str());
-        }
+        run(args);
         return cli::kOk;
     } catch (const OutputError& e) {
-        cli::error(kProgram, e.what());
+        cli::error(kProgram, e.what() + hint(e));
         return guard.signal_number() ? guard.exit_status() : cli::kOutput;
     } catch (const std::filesystem::filesystem_error& e) {
         cli::error(kProgram, e.what());
         return cli::kOutput;
+    } catch (const LayoutError& e) {
+        cli::error(kProgram, e.what() + hint(e));
+        return cli::kUsage;
     } catch (const std::invalid_argument& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;
