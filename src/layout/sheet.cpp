@@ -18,6 +18,74 @@ std::string format_mm(double mm) {
 
 constexpr double kFooterMm = 24;  // scale bar, palette patches, notes
 
+// Sizes every tag of a sheet shares, in millimetres.
+struct TagBox {
+    double cell = 0;     // one cell
+    double grid = 0;     // the cell grid, quiet zone included
+    double label_h = 0;  // the label's line below the grid
+};
+
+// A tag composed, sized and labelled, its grid's top-left corner at (x, y).
+struct Placer {
+    const ChromaFamily& family;
+    const SheetOptions& options;
+    double cell;
+    PlacedTag operator()(const TagSpec& spec, double x, double y) const {
+        PlacedTag t;
+        t.spec = spec;
+        t.cells = compose(family, spec);
+        t.cell_mm = cell;
+        t.size_mm = options.tag_size_mm;
+        t.x_mm = x;
+        t.y_mm = y;
+        t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm) +
+                  (options.mode == TagMode::april ? "  AprilTag" : "");
+        return t;
+    }
+};
+
+// One page a tag, just big enough for the tag, its label and a margin of one gap.
+void pages_per_tag(Sheet& sheet, const std::vector<TagSpec>& specs, const TagBox& box, const Placer& place) {
+    const double gap = sheet.gap_mm;
+    sheet.margin_mm = gap;
+    sheet.paper = {"tag", box.grid + 2 * gap, box.grid + box.label_h + 2 * gap};
+    for (const TagSpec& spec : specs) sheet.pages.push_back({{place(spec, gap, gap)}});
+}
+
+// The tags in a grid on the paper as oriented, row by row, as many pages as
+// they need, the block of used columns centred; the footer below.
+void pages_on_paper(Sheet& sheet, const std::vector<TagSpec>& specs, const SheetOptions& options, const TagBox& box,
+                    const Placer& place) {
+    const double gap = sheet.gap_mm, grid = box.grid;
+    sheet.paper = options.paper;
+    if (options.landscape != (sheet.paper.width_mm > sheet.paper.height_mm))
+        std::swap(sheet.paper.width_mm, sheet.paper.height_mm);
+    sheet.footer_mm = kFooterMm;
+    const double usable_w = sheet.paper.width_mm - 2 * options.margin_mm;
+    const double usable_h = sheet.paper.height_mm - 2 * options.margin_mm - sheet.footer_mm;
+    const double pitch_x = grid + gap, pitch_y = grid + box.label_h + gap;
+    // Capped: paper is at most 100 m, but a grid that large is still no page.
+    const int cols = static_cast<int>(std::clamp(std::floor((usable_w + gap) / pitch_x), -1.0, 10000.0));
+    const int rows = static_cast<int>(std::clamp(std::floor((usable_h + gap) / pitch_y), -1.0, 10000.0));
+    if (cols < 1 || rows < 1 || usable_w < 60)
+        throw LayoutError("a " + format_mm(options.tag_size_mm) + " tag (" + format_mm(grid) +
+                              " with its quiet zone) does not fit on " + sheet.paper.name + " within " +
+                              format_mm(options.margin_mm) + " margins and the " + format_mm(sheet.footer_mm) +
+                              " footer",
+                          LayoutError::Reason::does_not_fit);
+
+    const int used_cols = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cols), specs.size()));
+    const double block_w = used_cols * grid + (used_cols - 1) * gap;
+    const double x0 = (sheet.paper.width_mm - block_w) / 2;
+    const double y0 = options.margin_mm;
+    const std::size_t per_page = static_cast<std::size_t>(cols * rows);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        if (i % per_page == 0) sheet.pages.emplace_back();
+        const int slot = static_cast<int>(i % per_page);
+        sheet.pages.back().tags.push_back(place(specs[i], x0 + (slot % cols) * pitch_x, y0 + (slot / cols) * pitch_y));
+    }
+}
+
 }  // namespace
 
 Paper paper_by_name(std::string_view name) {
@@ -67,62 +135,17 @@ Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs
     sheet.mode = options.mode;
     sheet.margin_mm = options.margin_mm;
 
-    const double cell = options.tag_size_mm / family.width_at_border();
-    const double grid = cell * family.total_width();
+    TagBox box;
+    box.cell = options.tag_size_mm / family.width_at_border();
+    box.grid = box.cell * family.total_width();
     // Labels scale with the tag, within what stays legible and unobtrusive.
     sheet.label_pt = std::clamp(options.tag_size_mm * 0.2, 5.0, 9.0);
-    const double label_h = sheet.label_pt / kPtPerMm * 1.8;
-    sheet.gap_mm = std::max(cell, 4.0);  // never less than one quiet zone
-    const double gap = sheet.gap_mm;
+    box.label_h = sheet.label_pt / kPtPerMm * 1.8;
+    sheet.gap_mm = std::max(box.cell, 4.0);  // never less than one quiet zone
 
-    const auto place = [&](const TagSpec& spec, double x, double y) {
-        PlacedTag t;
-        t.spec = spec;
-        t.cells = compose(family, spec);
-        t.cell_mm = cell;
-        t.size_mm = options.tag_size_mm;
-        t.x_mm = x;
-        t.y_mm = y;
-        t.label = family.name() + "  " + to_string(spec) + "  " + format_mm(options.tag_size_mm) +
-                  (options.mode == TagMode::april ? "  AprilTag" : "");
-        return t;
-    };
-
-    if (options.per_tag) {
-        // A page just big enough for the tag, its label and a margin of one gap.
-        sheet.margin_mm = gap;
-        sheet.paper = {"tag", grid + 2 * gap, grid + label_h + 2 * gap};
-        for (const TagSpec& spec : specs) sheet.pages.push_back({{place(spec, gap, gap)}});
-        return sheet;
-    }
-
-    sheet.paper = options.paper;
-    if (options.landscape != (sheet.paper.width_mm > sheet.paper.height_mm))
-        std::swap(sheet.paper.width_mm, sheet.paper.height_mm);
-    sheet.footer_mm = kFooterMm;
-    const double usable_w = sheet.paper.width_mm - 2 * options.margin_mm;
-    const double usable_h = sheet.paper.height_mm - 2 * options.margin_mm - sheet.footer_mm;
-    const double pitch_x = grid + gap, pitch_y = grid + label_h + gap;
-    // Capped: paper is at most 100 m, but a grid that large is still no page.
-    const int cols = static_cast<int>(std::clamp(std::floor((usable_w + gap) / pitch_x), -1.0, 10000.0));
-    const int rows = static_cast<int>(std::clamp(std::floor((usable_h + gap) / pitch_y), -1.0, 10000.0));
-    if (cols < 1 || rows < 1 || usable_w < 60)
-        throw LayoutError("a " + format_mm(options.tag_size_mm) + " tag (" + format_mm(grid) +
-                          " with its quiet zone) does not fit on " + sheet.paper.name + " within " +
-                          format_mm(options.margin_mm) + " margins and the " + format_mm(sheet.footer_mm) + " footer",
-                          LayoutError::Reason::does_not_fit);
-
-    // Centre the block of used columns on the page.
-    const int used_cols = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(cols), specs.size()));
-    const double block_w = used_cols * grid + (used_cols - 1) * gap;
-    const double x0 = (sheet.paper.width_mm - block_w) / 2;
-    const double y0 = options.margin_mm;
-    const std::size_t per_page = static_cast<std::size_t>(cols * rows);
-    for (std::size_t i = 0; i < specs.size(); ++i) {
-        if (i % per_page == 0) sheet.pages.emplace_back();
-        const int slot = static_cast<int>(i % per_page);
-        sheet.pages.back().tags.push_back(place(specs[i], x0 + (slot % cols) * pitch_x, y0 + (slot / cols) * pitch_y));
-    }
+    const Placer place{family, options, box.cell};
+    if (options.per_tag) pages_per_tag(sheet, specs, box, place);
+    else pages_on_paper(sheet, specs, options, box, place);
     return sheet;
 }
 
