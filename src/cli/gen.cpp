@@ -243,11 +243,11 @@ void run(const Args& a) {
 // The flag that would fix what the library reports, where one would.
 std::string hint(const LayoutError& e) {
     switch (e.reason()) {
-        case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller tag or --per-tag)";
-        case LayoutError::Reason::cells_too_small: return " (raise --size or --dpi)";
-        case LayoutError::Reason::page_too_large: return ": lower --dpi";
-        case LayoutError::Reason::two_codes_in_april: return " (use --mode chroma)";
-        case LayoutError::Reason::other: break;
+    case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller tag or --per-tag)";
+    case LayoutError::Reason::cells_too_small: return " (raise --size or --dpi)";
+    case LayoutError::Reason::page_too_large: return ": lower --dpi";
+    case LayoutError::Reason::two_codes_in_april: return " (use --mode chroma)";
+    case LayoutError::Reason::other: break;
     }
     return "";
 }
