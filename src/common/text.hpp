@@ -3,6 +3,7 @@
 // compared, trimmed and listed alike in every message.
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -24,6 +25,14 @@ inline std::string_view trim(std::string_view s, std::string_view chars = " \t\n
     const std::size_t first = s.find_first_not_of(chars);
     if (first == std::string_view::npos) return {};
     return s.substr(first, s.find_last_not_of(chars) - first + 1);
+}
+
+// Up to three numbers into a message, printf style (the format's own
+// conversions decide how many are used).
+inline std::string format(const char* f, double a, double b = 0, double c = 0) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, f, a, b, c);
+    return buf;
 }
 
 // "a, b, c": the names a message lists after "known: ".

@@ -39,12 +39,8 @@ namespace {
 constexpr int kFormatVersion = 1;
 
 const char* space_name(DeviceSpace space) {
-    switch (space) {
-    case DeviceSpace::rgb: return "rgb";
-    case DeviceSpace::cmyk: return "cmyk";
-    case DeviceSpace::grey: return "grey";
-    }
-    return "rgb";
+    static constexpr const char* kNames[] = {"rgb", "cmyk", "grey"};  // DeviceSpace's order
+    return kNames[static_cast<int>(space)];
 }
 
 // A field the checks do not use never makes a manifest unreadable: it is

@@ -6,15 +6,10 @@
 
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
+#include "common/text.hpp"
 
 namespace chromatag::render {
 namespace {
-
-std::string fmt(const char* format, double v) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, format, v);
-    return buf;
-}
 
 // Cells: the quiet-zone colour under the whole grid, then one box per run of
 // equal cells in a row; PDF and SVG merge all boxes of an ink into one path.
@@ -56,7 +51,7 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
     // Scale bar with 10 mm ticks: the one check of the printer's scaling.
     const double bar = usable >= 110 ? 100 : 50;
     s.texts.push_back({left, top + 3, 6,
-                       fmt("%.0f mm: print at 100%% (no fit-to-page) and check this bar with a ruler", bar)});
+                       text::format("%.0f mm: print at 100%% (no fit-to-page) and check this bar with a ruler", bar)});
     s.boxes.push_back({left, top + 5, bar, 0.6, Ink::black});
     for (int i = 0; i <= static_cast<int>(bar / 10); ++i)
         s.boxes.push_back({left + i * 10 - (i == 0 ? 0 : i == static_cast<int>(bar / 10) ? 0.3 : 0.15), top + 4,
@@ -72,7 +67,7 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
         s.texts.push_back({x + 5, top + 12, 5, text});
     }
 
-    const std::string note = (sheet.mode == TagMode::april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + fmt("%.4g", sheet.tag_size_mm) +
+    const std::string note = (sheet.mode == TagMode::april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + text::format("%.4g", sheet.tag_size_mm) +
                              " mm = edge where the black and white borders meet.  Profile " + sheet.palette.profile.name() +
                              ".  Page " + std::to_string(page + 1) + "/" + std::to_string(sheet.pages.size()) +
                              ".  chromatag " + kVersion;

@@ -14,12 +14,8 @@
 namespace chromatag {
 
 const char* to_string(Illuminant illuminant) {
-    switch (illuminant) {
-    case Illuminant::d65: return "D65";
-    case Illuminant::a: return "A";
-    case Illuminant::f11: return "F11";
-    }
-    return "?";
+    static constexpr const char* kNames[] = {"D65", "A", "F11"};  // Illuminant's order
+    return kNames[static_cast<int>(illuminant)];
 }
 
 namespace simulate {

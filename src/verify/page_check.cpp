@@ -55,11 +55,11 @@ void measure(const Page& page, const Detection& d, double distance, const Verify
     r.margin_a = d.a.margin;
     if (d.b) r.hamming_b = d.b->hamming, r.margin_b = d.b->margin;
     if (r.centre_error_mm > o.centre_tolerance_mm)
-        r.problems.push_back(name + fmt(": centre %.2f mm from its stated place (allowed %.2f)", r.centre_error_mm, o.centre_tolerance_mm));
+        r.problems.push_back(name + format(": centre %.2f mm from its stated place (allowed %.2f)", r.centre_error_mm, o.centre_tolerance_mm));
     if (std::abs(r.size_error_mm) > size_tol)
-        r.problems.push_back(name + fmt(": edge %.2f mm, stated %.2f mm (allowed +-%.2f)", e.size_mm + r.size_error_mm, e.size_mm, size_tol));
+        r.problems.push_back(name + format(": edge %.2f mm, stated %.2f mm (allowed +-%.2f)", e.size_mm + r.size_error_mm, e.size_mm, size_tol));
     if (r.hamming_a > o.max_hamming || r.hamming_b > o.max_hamming)
-        r.problems.push_back(name + fmt(": decoded with %.0f+%.0f bits corrected (a*+b*); a file should need none",
+        r.problems.push_back(name + format(": decoded with %.0f+%.0f bits corrected (a*+b*); a file should need none",
                                         r.hamming_a, std::max(0, r.hamming_b)));
 }
 
@@ -142,7 +142,7 @@ void report_strangers(const Page& page, const std::vector<Detection>& found, con
             const Detection& d = found[i];
             problems.push_back("page " + std::to_string(page.index + 1) + ": unexpected tag " + std::to_string(d.a.id) +
                                (d.b ? ":" + std::to_string(d.b->id) : "") +
-                               fmt(" at (%.1f, %.1f) mm", d.centre.x / page.ppm, d.centre.y / page.ppm));
+                               format(" at (%.1f, %.1f) mm", d.centre.x / page.ppm, d.centre.y / page.ppm));
         }
 }
 

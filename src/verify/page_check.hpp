@@ -12,15 +12,11 @@
 
 #include "chromatag/detect.hpp"
 #include "chromatag/verify.hpp"
+#include "common/text.hpp"
 
 namespace chromatag::verify {
 
-// Up to three numbers into a message, printf style.
-inline std::string fmt(const char* format, double a, double b = 0, double c = 0) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, format, a, b, c);
-    return buf;
-}
+using text::format;
 
 // Sums of the colour of every cell, by its bits, to compare with the palette.
 struct CellColours {

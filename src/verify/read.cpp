@@ -12,12 +12,8 @@
 namespace chromatag {
 
 const char* to_string(FileKind kind) {
-    switch (kind) {
-    case FileKind::pdf: return "pdf";
-    case FileKind::svg: return "svg";
-    case FileKind::png: return "png";
-    }
-    return "?";
+    static constexpr const char* kNames[] = {"pdf", "svg", "png"};  // FileKind's order
+    return kNames[static_cast<int>(kind)];
 }
 
 namespace verify {

@@ -11,6 +11,7 @@
 #include "chromatag/simulate.hpp"
 #include "chromatag/verify.hpp"
 #include "io/workers.hpp"
+#include "common/text.hpp"
 #include "verify/files.hpp"
 #include "verify/page_check.hpp"
 
@@ -25,7 +26,7 @@ bool FileResult::ok() const {
 
 namespace {
 
-using verify::fmt;
+using text::format;
 
 // This thread's detector for a family and mode, built once for the run, not
 // once a file: building one builds libapriltag's decode table, too slow to
@@ -72,8 +73,8 @@ void check_page_size(const OutputFile& file, std::vector<std::string>& problems)
         problems.push_back("declares no page size of its own (PNG without pHYs, SVG without width and height)");
     else if (std::abs(file.declared_width_mm() - m.paper_width_mm) > 0.1 ||
              std::abs(file.declared_height_mm() - m.paper_height_mm) > 0.1)
-        problems.push_back(fmt("page is %.2f x %.2f mm", file.declared_width_mm(), file.declared_height_mm()) +
-                           fmt(" but its manifest says %.2f x %.2f mm", m.paper_width_mm, m.paper_height_mm));
+        problems.push_back(format("page is %.2f x %.2f mm", file.declared_width_mm(), file.declared_height_mm()) +
+                           format(" but its manifest says %.2f x %.2f mm", m.paper_width_mm, m.paper_height_mm));
 }
 
 // The profile the file embeds must be the one its manifest names (PNG
@@ -113,10 +114,10 @@ void check_palette(const Manifest& m, const verify::CellColours& colours, const 
         const Lab& t = m.palette[bits];
         result.palette_delta_e[bits] = std::sqrt((L[0] - t.L) * (L[0] - t.L) + (L[1] - t.a) * (L[1] - t.a) + (L[2] - t.b) * (L[2] - t.b));
         if (result.palette_delta_e[bits] > o.palette_tolerance)
-            result.problems.push_back(fmt("cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) +
-                                      fmt(" measure Lab (%.1f, %.1f, %.1f)", L[0], L[1], L[2]) +
-                                      fmt(" but the manifest's palette says (%.1f, %.1f, %.1f)", t.L, t.a, t.b) +
-                                      fmt(": off by %.1f", result.palette_delta_e[bits]));
+            result.problems.push_back(format("cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) +
+                                      format(" measure Lab (%.1f, %.1f, %.1f)", L[0], L[1], L[2]) +
+                                      format(" but the manifest's palette says (%.1f, %.1f, %.1f)", t.L, t.a, t.b) +
+                                      format(": off by %.1f", result.palette_delta_e[bits]));
     }
 }
 
