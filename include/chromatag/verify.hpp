@@ -21,6 +21,11 @@ namespace chromatag {
 enum class FileKind { pdf, svg, png };
 const char* to_string(FileKind kind);
 
+// The resolutions files are rendered at for checking: below, a cell is too
+// few pixels to measure; above, a page's raster outgrows memory.
+inline constexpr double kMinCheckDpi = 36, kMaxCheckDpi = 1200;
+inline bool check_dpi_in_range(double dpi) { return dpi >= kMinCheckDpi && dpi <= kMaxCheckDpi; }
+
 // A generator output opened for checking: its manifest, and its pages
 // rendered to 8-bit BGR sRGB at `dpi` — PDF by Ghostscript with DeviceCMYK
 // read through the file's OutputIntent profile (relative colorimetric, as

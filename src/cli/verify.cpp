@@ -173,7 +173,7 @@ int check_request(Request& r) {
         return cli::kInput;
     }
     r.options.simulate = simulate;
-    if (!(r.options.dpi >= 36 && r.options.dpi <= 1200)) {
+    if (!check_dpi_in_range(r.options.dpi)) {
         cli::error(kProgram, "--dpi " + std::to_string(r.options.dpi) + " out of range (36-1200)");
         return cli::kInput;
     }
