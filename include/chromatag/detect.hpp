@@ -2,7 +2,8 @@
 // Detection, the seed paper's method: the a* channel of the frame (by
 // default an opponent channel that is a* to first order, searched only where
 // it has contrast) goes to libapriltag; inside each quad found there the b*
-// code is decoded, and its rotation must be 180 degrees from the a* code's.
+// code is decoded, and it must be turned from the a* code as the family
+// says (180 degrees in every shipped family).
 // A tag whose b* code cannot be read is reported on code A alone unless
 // complete pairs are asked for. docs/method.md describes each stage.
 #include <array>
@@ -78,6 +79,7 @@ struct DetectorOptions {
     // find contrast, as rectangles aligned to its tiles (detect/regions.hpp):
     // the same detections, for less of the frame. Both modes (on grey in
     // april mode, where a natural scene has contrast almost everywhere).
+    // Off when quad_decimate is not a whole number (the tiles would not align).
     bool search_regions = true;
     double decode_sharpening = 0.25;
     int max_hamming = 2;  // bits corrected, per channel
@@ -115,10 +117,10 @@ struct Detection {
 
 // What the detector saw besides its detections, for diagnostics.
 struct DetectStats {
-    int quads_a = 0;          // codes libapriltag decoded on the a* (or opponent) channel
+    int quads_a = 0;          // codes libapriltag decoded on the search channel(s)
     int rejected_b = 0;       // of those, how many had no valid b* code and were dropped
     int a_only = 0;           // or were reported with code A alone
-    int rejected_rotation = 0;  // or a b* code not 180 degrees from a*
+    int rejected_rotation = 0;  // or a b* code not turned as the family says
     double searched = 0;        // share of the frame handed to libapriltag
 };
 

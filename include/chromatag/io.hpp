@@ -50,9 +50,9 @@ public:
     // cannot be written.
     void add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
     void add(const std::filesystem::path& path, const std::string& text);
-    // Renames every staged file into place. If one cannot be, the files this
-    // call already placed are removed again (without force they were new),
-    // and it throws.
+    // Renames every staged file into place. If one cannot be, then without
+    // force the files this call already placed are removed again (they were
+    // new; with force they stay), and it throws.
     std::vector<std::filesystem::path> commit();
 
 private:

@@ -63,7 +63,7 @@ struct Manifest {
     std::array<Lab, 4> palette{};                 // Lab targets, by cell bits
     std::array<std::vector<double>, 4> device{};  // the device values printed for them
     double contrast_a = 0, contrast_b = 0;
-    std::vector<std::vector<ManifestTag>> pages;  // numbered from 1 within the file
+    std::vector<std::vector<ManifestTag>> pages;  // in file order (the JSON numbers them from 1)
 };
 
 // The manifest of `count` pages of `sheet` from `first`, and of every page.

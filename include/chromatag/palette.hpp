@@ -43,8 +43,9 @@ struct GamutOptions {
     double ink_limit = 3.0;  // CMYK: largest total of the four inks (3.0 = 300%)
 };
 
-// What the device can print, as the camera sees it, on a coarse grid. RGB
-// and grey: the cube's surface at every fifth 8-bit value. CMYK: the whole
+// What the device can print, as the camera sees it, on a coarse grid. RGB:
+// the cube's surface at every fifth 8-bit value; grey: every fifth level.
+// CMYK: the whole
 // grid within the ink limit (the fourth ink lets colours inside the cube
 // reach the edges of a*b*), C, M and Y in 1/16 steps, K in 1/8.
 std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions& options = {});
@@ -52,9 +53,9 @@ std::vector<GamutSample> sample_gamut(const Profile& profile, const GamutOptions
 // The four samples that maximise the smaller of the a* and b* contrasts:
 // an exact sweep over the samples, O(n log n).
 Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& samples);
-// The generator's choice: the sweep on sample_gamut(), then again with the
-// finer grid (8-bit steps for RGB, 1/64 for C, M, Y and K) around each of
-// the four colours found.
+// The generator's choice: the sweep on sample_gamut(), then again, up to 8
+// rounds until it settles, with the finer grid (8-bit steps for RGB, 1/64
+// for C, M, Y and K) around each of the four colours found.
 Palette choose_palette(const Profile& profile, const GamutOptions& options = {});
 
 // The least contrast a ChromaTag palette needs on each axis, in Lab units:

@@ -38,19 +38,21 @@ struct OutputOptions {
     double dpi = 600;
     bool force = false;                 // replace existing files
     std::filesystem::path manifest;     // also write the whole manifest here, as JSON
-    int threads = 0;                    // raster threads; 0: one a core
+    int threads = 0;                    // files rendered side by side; 0: one a core
 };
 
-// Renders every requested format and commits them together: either all files
-// appear, or none does and no existing file is touched. Multi-page sheets get
-// one PDF and one SVG/PNG per page (basename-pN); per-tag sheets one file of
-// each format per tag, named by family and ids. Pages are rendered and
-// staged one at a time, so memory does not grow with their number.
-// Returns the paths written.
+// What write_sheet tells its caller as it goes: warnings, and progress
+// after each staged file.
 struct WriteHooks {
     std::function<void(const std::string&)> warn;                          // e.g. snapping changed a size
     std::function<void(std::size_t done, std::size_t total, const std::filesystem::path&)> progress;
 };
+// Renders every requested format and commits them together: without force,
+// either all files appear or none does. Multi-page sheets get one PDF and
+// one SVG/PNG per page (basename-pN); per-tag sheets one file of each
+// format per tag, named by family and ids. Each worker renders and stages
+// one file at a time (options.threads side by side), so memory grows with
+// the threads, not the pages. Returns the paths written.
 std::vector<std::filesystem::path> write_sheet(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks = {});
 

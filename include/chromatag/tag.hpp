@@ -1,5 +1,6 @@
 #pragma once
-// A ChromaTag: code A on the a* axis, code B (rotated 180 degrees) on b*.
+// A ChromaTag: code A on the a* axis, code B (turned as its family says:
+// 180 degrees in every shipped family) on b*.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -12,7 +13,7 @@ namespace chromatag {
 
 struct TagSpec {
     std::uint32_t a = 0;  // code drawn on a*
-    std::uint32_t b = 0;  // code drawn on b*, rotated 180 degrees
+    std::uint32_t b = 0;  // code drawn on b*, turned as the family says
     friend bool operator==(const TagSpec&, const TagSpec&) = default;
     friend auto operator<=>(const TagSpec&, const TagSpec&) = default;
 };

@@ -13,7 +13,8 @@ public:
 
 // "3cm", "30 mm", "1.5in", "72pt" to millimetres; a bare number is refused
 // (a length without a unit is a misprint waiting to happen). Throws
-// UnitError naming the text when it is unparsable or not positive.
+// UnitError naming the text when it is unparsable, or not positive (negative,
+// when `allow_zero`).
 // Lengths above 100 m are refused too (a typo, or an overflow waiting).
 double parse_length_mm(std::string_view text, bool allow_zero = false);
 

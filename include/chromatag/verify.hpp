@@ -65,7 +65,7 @@ struct CheckResult {
     std::vector<std::string> problems;  // one line each, empty when ok
 };
 
-// Ids only: every expected tag found exactly once with its id pair (b* as
+// Ids only: every expected tag found as many times as it is listed, with its id pair (b* as
 // the family turns it, which the detector enforces), nothing else found,
 // and no cell misread (hamming at most `max_hamming` on both channels).
 CheckResult check_detections(const std::vector<TagSpec>& expected, const std::vector<Detection>& found,
@@ -91,7 +91,7 @@ struct SimulationResult {
 struct TagResult {
     std::size_t page = 0;
     ManifestTag expected;
-    int found = 0;                       // detections with these ids near its place
+    int found = 0;                       // 1 when a detection with these ids was matched to it (the nearest unused one), else 0
     double centre_error_mm = -1;         // -1: not found
     double size_error_mm = -1;
     int hamming_a = -1, hamming_b = -1;

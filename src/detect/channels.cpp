@@ -17,7 +17,7 @@ namespace {
 // sRGB (IEC 61966-2-1) to CIELab under D65, with OpenCV's constants, reduced
 // to one chroma channel in fixed point: the detector needs b* of a few
 // thousand pixels a tag (and a* of the whole frame when asked for it), never
-// L*, and a full Lab conversion cost more than the quad detection itself.
+// L*, and a full Lab conversion costs more than the quad detection itself.
 // Within a level of the exact value (tests/test_channels.cpp).
 struct Tables {
     std::array<std::uint32_t, 256> linear{};  // 8-bit sRGB to linear light, 0..65535

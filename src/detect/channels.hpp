@@ -1,6 +1,7 @@
 #pragma once
-// The colour channels the detector looks at, in OpenCV's 8-bit Lab encoding
-// (a* + 128, b* + 128).
+// The colour channels the detector looks at, as 8-bit levels centred on
+// 128: a* and b* in OpenCV's Lab encoding (a* + 128, b* + 128), the
+// opponent channel and its lightness variant scaled likewise.
 #include <cstdint>
 
 #include <opencv2/core.hpp>
@@ -12,7 +13,8 @@ namespace chromatag::detect {
 // halved and centred on 128. One multiply-add a channel against a*'s table
 // lookups and cube roots; docs/method.md gives the fit and the measurements.
 cv::Mat opponent_channel(const cv::Mat& bgr, int threads = 1);
-// On `threads` threads (the detector's own count, so comparisons are fair).
+// CIELab a* of the frame (a* + 128), the seed paper's channel. Both on
+// `threads` threads (the detector's own count, so comparisons are fair).
 cv::Mat a_channel(const cv::Mat& bgr, int threads = 1);
 // One row of a channel: n BGR pixels in, n levels out.
 using ChannelRow = void (*)(const std::uint8_t* bgr, std::uint8_t* out, int n);

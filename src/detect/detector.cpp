@@ -24,7 +24,7 @@ namespace chromatag {
 namespace detect {
 
 // One libapriltag detector and the family copy it decodes with (each needs
-// its own: see Family::instance).
+// its own: see FamilyData::instance).
 struct Engine {
     FamilyData::Instance family;
     apriltag_detector_t* td = nullptr;

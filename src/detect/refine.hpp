@@ -14,7 +14,7 @@ namespace chromatag::detect {
 // four lines. Corners come in libapriltag's order (H at (-1,1), (1,1),
 // (1,-1), (-1,-1)), in its pixel convention (pixel i spans [i, i+1)).
 // Nothing when the tag is under 2 px a cell, an edge has too few steps, or a
-// corner would move by more than a quarter cell: the quad is then best left
+// corner would move by more than a quarter cell (and 1.5 px): the quad is then best left
 // as it was.
 std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& channel, const cv::Matx33d& H,
                                                          int width_at_border);

@@ -5,7 +5,7 @@
 
 namespace chromatag::verify {
 
-// MD5 of the built-in sRGB profile (what PNG and SVG proofs embed), once.
+// MD5 of the built-in sRGB profile (what a PNG proof of a non-RGB device embeds), once.
 const std::string& srgb_md5();
 std::string svg_manifest(const std::string& svg, const std::filesystem::path& path);
 std::string read_all(const std::filesystem::path& path);

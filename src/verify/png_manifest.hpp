@@ -13,12 +13,13 @@ namespace chromatag::verify {
 // The manifest's JSON text. Throws ReadError.
 std::string png_manifest(const std::filesystem::path& path);
 
-// The parts of it a test compares. Throws ReadError.
+// The parts of the manifest a test compares.
 struct PageManifest {
     std::string family;
     double tag_size_mm = 0;
     std::vector<TagSpec> tags;
 };
+// Throws ReadError.
 PageManifest read_png_manifest(const std::filesystem::path& png);
 
 }  // namespace chromatag::verify
