@@ -315,6 +315,15 @@ check "detect --size without intrinsics exits 2" rc_is 2
 check "detect --size without intrinsics says what is missing" stderr_has "fx"
 run "$DET" --size 3cm --fx 1000 --fy -5 --cx 1 --cy 1 "$SHEET"
 check "detect with a negative focal length exits 2" rc_is 2
+# Values libapriltag's pose code aborts on: refused, never a crash.
+for bad in "--cx inf" "--fx 1e-300" "--cx 1e300" "--fx inf"; do
+    # shellcheck disable=SC2086
+    run "$DET" --size 3cm --fx 900 --fy 900 --cx 640 --cy 360 $bad "$SHEET"
+    check "detect with intrinsics $bad exits 2" rc_is 2
+done
+run "$DET" --size 1e-300mm --fx 900 --fy 900 --cx 640 --cy 360 "$SHEET"
+check "detect with a tag size of 1e-300 mm exits 2" rc_is 2
+check "detect with a tag size of 1e-300 mm says the range" stderr_has_fixed "0.1 mm to 100 m"
 run "$DET" "$TMP"
 check "detect on a folder without images exits 3" rc_is 3
 mkdir -p "$TMP/frames" && cp "$SHEET" "$TMP/frames/f1.png" && cp "$SHEET" "$TMP/frames/f2.png"
@@ -328,6 +337,12 @@ check "detect --mode april on the ChromaTag sheet exits 0" rc_is 0
 # --- chromatag-verify ------------------------------------------------------------
 run "$VER" --version
 check "verify --version exits 0" rc_is 0
+# A manifest naming a family too long for a file name: unreadable (3), not a crash.
+LONGFAM=$(printf 'x%.0s' $(seq 300))
+sed "s/\"family\":\"tag36h11\"/\"family\":\"$LONGFAM\"/" "$OUT1/sheet.svg" > "$TMP/longfamily.svg"
+run "$VER" "$TMP/longfamily.svg"
+check "verify of a manifest with a 300-character family exits 3" rc_is 3
+check "verify of a manifest with a 300-character family says it is unknown" stderr_has_fixed "unknown family"
 run "$VER" --help
 check "verify --help has examples" stdout_has "Examples"
 run "$VER" "$OUT1/sheet.pdf" "$OUT1/sheet.svg" "$OUT1/sheet.png"

@@ -68,6 +68,9 @@ TEST(ChromaFamily, UnknownNameListsTheKnownOnes) {
         EXPECT_NE(std::string(e.what()).find("tagStandard41h12"), std::string::npos);
     }
     EXPECT_THROW(ChromaFamily::get("../families/tag36h11"), std::invalid_argument);
+    // Too long for a file name: unknown, not a file system error (which a
+    // manifest naming such a family once let escape).
+    EXPECT_THROW(ChromaFamily::get(std::string(300, 'x')), std::invalid_argument);
 }
 
 TEST(ChromaFamily, BadDefinitionsSayWhatIsWrong) {

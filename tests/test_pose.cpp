@@ -1,6 +1,8 @@
 // Pose and corners against synthetic renders with a known camera and pose.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstdio>
 
 #include "chromatag/detect.hpp"
@@ -132,4 +134,20 @@ TEST(Pose, RefusesBadIntrinsics) {
     o.camera = CameraIntrinsics{1000, 1000, 640, 360};
     o.tag_size_m = 0;
     EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    // Values libapriltag's pose code would abort on, or that are no camera.
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+    for (const CameraIntrinsics& k : {CameraIntrinsics{900, 900, inf, 1}, CameraIntrinsics{1e-300, 900, 640, 360},
+                                      CameraIntrinsics{900, 900, 1e300, 360}, CameraIntrinsics{inf, 900, 640, 360},
+                                      CameraIntrinsics{900, nan, 640, 360}}) {
+        o.camera = k;
+        o.tag_size_m = 0.03;
+        EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << k.fx << " " << k.fy << " " << k.cx;
+    }
+    o.camera = CameraIntrinsics{900, 900, 640, 360};
+    for (double size : {1e-303, inf, nan, 1e3}) {
+        o.tag_size_m = size;
+        EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << size;
+    }
+    o.tag_size_m = 0.03;
+    EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
 }

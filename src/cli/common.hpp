@@ -24,6 +24,20 @@ int parse(CLI::App& app, int argc, char** argv, const std::string& program);
 void error(const std::string& program, const std::string& message);
 void warning(const std::string& program, const std::string& message);
 
+// Runs a program's body; an exception nothing else caught is reported as
+// an internal error (kInternal), never a crash.
+template <typename Body>
+int guarded(const std::string& program, Body&& body) {
+    try {
+        return body();
+    } catch (const std::exception& e) {
+        error(program, std::string("internal error: ") + e.what());
+    } catch (...) {
+        error(program, "internal error");
+    }
+    return kInternal;
+}
+
 // A --json report as text. Strings that are not UTF-8 (a file name, or a
 // message quoting a broken file) have their bad bytes replaced by U+FFFD
 // rather than ending the program.

@@ -236,9 +236,11 @@ int main(int argc, char** argv) {
         cli::error(kProgram, e.what());
         return cli::kUsage;
     }
-    int exit_code = cli::kOk;
-    nlohmann::ordered_json report = nlohmann::ordered_json::array();
-    for (const std::string& path : args.images) detect_input(*detector, args, path, report, exit_code);
-    if (args.json) std::cout << cli::json_text(report) << "\n";
-    return exit_code;
+    return cli::guarded(kProgram, [&] {
+        int exit_code = cli::kOk;
+        nlohmann::ordered_json report = nlohmann::ordered_json::array();
+        for (const std::string& path : args.images) detect_input(*detector, args, path, report, exit_code);
+        if (args.json) std::cout << cli::json_text(report) << "\n";
+        return exit_code;
+    });
 }

@@ -219,5 +219,5 @@ int main(int argc, char** argv) {
         return cli::kOk;
     }
     if (const int code = check_request(request); code >= 0) return code;
-    return run(request);
+    return cli::guarded(kProgram, [&] { return run(request); });
 }

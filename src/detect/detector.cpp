@@ -53,6 +53,13 @@ struct Detector::Impl {
     std::vector<std::unique_ptr<detect::Engine>> engines;
 };
 
+namespace {
+// What a pose accepts: a camera's focal length and principal point in
+// pixels, and a tag's size.
+constexpr double kMinFocalPx = 1, kMaxCameraPx = 1e6;
+constexpr double kMinTagSizeM = 1e-4, kMaxTagSizeM = 100;
+}  // namespace
+
 Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
     if (options_.threads < 1) throw std::invalid_argument("detector threads must be at least 1");
@@ -64,10 +71,19 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
         throw std::invalid_argument("region contrast floor must be 0..255 levels");
     if (options_.upsample != 1 && options_.upsample != 2) throw std::invalid_argument("upsample must be 1 or 2");
     if (options_.camera) {
+        // Bounds, not only signs: libapriltag's pose code asserts (and
+        // aborts) on infinite or extreme values, and a finite 1e300 is no
+        // camera either.
         const CameraIntrinsics& k = *options_.camera;
-        if (!(k.fx > 0) || !(k.fy > 0) || !(k.cx > 0) || !(k.cy > 0))
-            throw std::invalid_argument("camera intrinsics fx, fy, cx and cy must all be positive");
-        if (!(options_.tag_size_m > 0)) throw std::invalid_argument("a pose needs the tag size (positive)");
+        const auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };  // false for NaN
+        if (!in(k.fx, kMinFocalPx, kMaxCameraPx) || !in(k.fy, kMinFocalPx, kMaxCameraPx))
+            throw std::invalid_argument("camera focal lengths fx and fy must be " + std::to_string(static_cast<int>(kMinFocalPx)) +
+                                        " to " + std::to_string(static_cast<int>(kMaxCameraPx)) + " pixels");
+        if (!(k.cx > 0 && k.cx <= kMaxCameraPx) || !(k.cy > 0 && k.cy <= kMaxCameraPx))
+            throw std::invalid_argument("camera principal point cx and cy must be positive and at most " +
+                                        std::to_string(static_cast<int>(kMaxCameraPx)) + " pixels");
+        if (!in(options_.tag_size_m, kMinTagSizeM, kMaxTagSizeM))
+            throw std::invalid_argument("a pose needs the tag size, 0.1 mm to 100 m");
     }
     impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, options_.threads));
     if (options_.search_regions && options_.threads > 1)

@@ -114,7 +114,8 @@ const ChromaFamily& ChromaFamily::get(std::string_view name) {
     if (auto it = loaded.find(name); it != loaded.end()) return *it->second;
     const bool plain = !name.empty() && name.find('/') == std::string_view::npos && name.find('.') == std::string_view::npos;
     const std::filesystem::path file = families_dir() / (std::string(name) + ".json");
-    if (!plain || !std::filesystem::exists(file)) {
+    std::error_code ec;  // a name too long for the file system is unknown, not an I/O failure
+    if (!plain || !std::filesystem::exists(file, ec)) {
         throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + text::joined(names()) + "; definitions in " +
                                     families_dir().string() + ")");
     }
