@@ -321,6 +321,8 @@ for bad in "--cx inf" "--fx 1e-300" "--cx 1e300" "--fx inf"; do
     run "$DET" --size 3cm --fx 900 --fy 900 --cx 640 --cy 360 $bad "$SHEET"
     check "detect with intrinsics $bad exits 2" rc_is 2
 done
+run "$DET" --decimate nan "$SHEET"
+check "detect --decimate nan exits 2" rc_is 2
 run "$DET" --size 1e-300mm --fx 900 --fy 900 --cx 640 --cy 360 "$SHEET"
 check "detect with a tag size of 1e-300 mm exits 2" rc_is 2
 check "detect with a tag size of 1e-300 mm says the range" stderr_has_fixed "0.1 mm to 100 m"
@@ -340,6 +342,10 @@ check "verify --version exits 0" rc_is 0
 # A manifest naming a family too long for a file name: unreadable (3), not a crash.
 LONGFAM=$(printf 'x%.0s' $(seq 300))
 sed "s/\"family\":\"tag36h11\"/\"family\":\"$LONGFAM\"/" "$OUT1/sheet.svg" > "$TMP/longfamily.svg"
+run "$VER" --seed -1 "$OUT1/sheet.png"
+check "verify --seed -1 exits 2" rc_is 2
+run "$VER" --simulate '' "$OUT1/sheet.png"
+check "verify --simulate '' exits 2" rc_is 2
 run "$VER" "$TMP/longfamily.svg"
 check "verify of a manifest with a 300-character family exits 3" rc_is 3
 check "verify of a manifest with a 300-character family says it is unknown" stderr_has_fixed "unknown family"

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/detect.hpp"
@@ -142,6 +144,25 @@ TEST(Detect, UpsampledSearchFindsTinyTags) {
     }
     far.upsample = 3;
     EXPECT_THROW(Detector(f, far), std::invalid_argument);
+}
+
+// A knob that is not a number in range is refused, NaN included (a range
+// check of two comparisons lets NaN through).
+TEST(Detect, RefusesKnobsOutOfRange) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const float nanf = std::numeric_limits<float>::quiet_NaN();
+    for (float d : {nanf, 0.5f, 9.0f, std::numeric_limits<float>::infinity()}) {
+        DetectorOptions o;
+        o.quad_decimate = d;
+        EXPECT_THROW(Detector(f, o), std::invalid_argument) << d;
+    }
+    DetectorOptions sigma;
+    sigma.quad_sigma = nanf;
+    EXPECT_THROW(Detector(f, sigma), std::invalid_argument);
+    DetectorOptions sharp;
+    sharp.decode_sharpening = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(Detector(f, sharp), std::invalid_argument);
+    EXPECT_NO_THROW(Detector(f, DetectorOptions{}));
 }
 
 // Overexposed, the SWOP palette's light inks clip and the opponent

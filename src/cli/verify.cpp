@@ -129,9 +129,14 @@ void add_options(CLI::App& app, Request& r) {
     VerifyOptions& o = r.options;
     app.add_option("files", r.files, "PDF, SVG and PNG files written by chromatag-gen");
     app.add_option("--dpi", o.dpi, "Resolution to render at (36-1200)")->capture_default_str();
-    app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)");
+    app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)")
+        ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("no preset named (see --presets)") : std::string(); },
+                               "PRESETS"));
     app.add_flag("--presets", r.list_presets, "List the simulation presets and exit");
-    app.add_option("--seed", o.seed, "Seed of every random draw in the simulation")->capture_default_str();
+    app.add_option("--seed", o.seed, "Seed of every random draw in the simulation (0 or more)")
+        ->check(CLI::Validator([](std::string& s) { return s.find('-') == std::string::npos ? std::string() : std::string("a seed is 0 or more"); },
+                               "SEED"))
+        ->capture_default_str();
     app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder");
     app.add_option("--max-hamming", o.max_hamming, "Bits a file may need corrected")->check(CLI::Range(0, 3))->capture_default_str();
     app.add_option("--threads", o.threads, "Threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();

@@ -70,6 +70,14 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
     if (options_.region_min_diff && (*options_.region_min_diff < 0 || *options_.region_min_diff > 255))
         throw std::invalid_argument("region contrast floor must be 0..255 levels");
     if (options_.upsample != 1 && options_.upsample != 2) throw std::invalid_argument("upsample must be 1 or 2");
+    // NaN passes a range test written as two comparisons that fail: these
+    // are written to pass only a number in range.
+    if (!(options_.quad_decimate >= 1 && options_.quad_decimate <= 8))
+        throw std::invalid_argument("quad decimation must be a number from 1 to 8");
+    if (!(options_.quad_sigma >= 0 && options_.quad_sigma <= 10))
+        throw std::invalid_argument("quad blur sigma must be a number from 0 to 10");
+    if (!(options_.decode_sharpening >= 0 && options_.decode_sharpening <= 10))
+        throw std::invalid_argument("decode sharpening must be a number from 0 to 10");
     if (options_.camera) {
         // Bounds, not only signs: libapriltag's pose code asserts (and
         // aborts) on infinite or extreme values, and a finite 1e300 is no
