@@ -342,6 +342,12 @@ check "verify --version exits 0" rc_is 0
 # A manifest naming a family too long for a file name: unreadable (3), not a crash.
 LONGFAM=$(printf 'x%.0s' $(seq 300))
 sed "s/\"family\":\"tag36h11\"/\"family\":\"$LONGFAM\"/" "$OUT1/sheet.svg" > "$TMP/longfamily.svg"
+run "$GEN" -q --out ''
+check "gen --out '' exits 2" rc_is 2
+check "gen --out '' says the folder is empty" stderr_has_fixed "no output folder given"
+run "$GEN" -q --out "$TMP/longname" --name "$(printf 'n%.0s' $(seq 300))"
+check "gen with a 300-character --name exits 2" rc_is 2
+check "gen with a 300-character --name writes nothing" test ! -e "$TMP/longname"
 run "$VER" --seed -1 "$OUT1/sheet.png"
 check "verify --seed -1 exits 2" rc_is 2
 run "$VER" --simulate '' "$OUT1/sheet.png"

@@ -187,6 +187,25 @@ TEST(OutputName, APlainFileNameOnly) {
     }
 }
 
+// Longer than page numbers and extensions leave room for in a file name:
+// refused with the limit, not left to the file system's own error.
+TEST(OutputName, ShortEnoughForItsFiles) {
+    EXPECT_NO_THROW(check_output_name(std::string(kMaxOutputName, 'n')));
+    try {
+        check_output_name(std::string(300, 'n'));
+        ADD_FAILURE() << "accepted a 300-byte name";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("300 bytes"), std::string::npos) << e.what();
+    }
+}
+
+TEST(WriteSheet, RefusesAnEmptyFolder) {
+    OutputOptions o;
+    o.dir = "";
+    EXPECT_THROW(check_output_folder(o.dir), std::invalid_argument);
+    EXPECT_THROW(write_sheet(sheet_of("12"), o), std::invalid_argument);
+}
+
 TEST(WriteSheet, RefusesABadNameBeforeWritingAnything) {
     TempDir dir;
     OutputOptions o;

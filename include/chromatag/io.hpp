@@ -32,9 +32,14 @@ private:
 };
 
 // A base name for output files must be a plain file name: not empty, no
-// folder in it, no leading dot (hidden, or a way up the tree). Throws
-// std::invalid_argument quoting the name.
+// folder in it, no leading dot (hidden, or a way up the tree), and short
+// enough that page numbers and extensions still fit a file name (at most
+// kMaxOutputName bytes). Throws std::invalid_argument quoting the name.
+inline constexpr std::size_t kMaxOutputName = 200;
 void check_output_name(std::string_view name);
+// An output folder must be named: an empty path is refused
+// (std::invalid_argument) rather than read as the current folder.
+void check_output_folder(const std::filesystem::path& dir);
 
 class AtomicFileSet {
 public:

@@ -155,6 +155,7 @@ Colours choose_colours(const Args& a) {
 // --palette: the chart written, the palette reported.
 void report_palette(const Args& a, const Colours& c) {
     check_output_name(a.basename);
+    check_output_folder(a.out_dir);
     ensure_directory(a.out_dir);
     AtomicFileSet files(a.force);
     files.add(std::filesystem::path(a.out_dir) / (a.basename + "-palette.png"),

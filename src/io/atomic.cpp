@@ -30,6 +30,14 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesyste
 void check_output_name(std::string_view name) {
     if (name.empty() || name.find('/') != std::string_view::npos || name.front() == '.')
         throw std::invalid_argument("bad output name '" + std::string(name) + "' (a plain file name, without folders)");
+    if (name.size() > kMaxOutputName)
+        throw std::invalid_argument("output name '" + std::string(name.substr(0, 40)) + "...' is " + std::to_string(name.size()) +
+                                    " bytes long; at most " + std::to_string(kMaxOutputName) +
+                                    " (a file name takes 255, and page numbers and extensions are added)");
+}
+
+void check_output_folder(const std::filesystem::path& dir) {
+    if (dir.empty()) throw std::invalid_argument("no output folder given (an empty path)");
 }
 
 void ensure_directory(const std::filesystem::path& dir) {

@@ -13,6 +13,7 @@ namespace {
 void check_request(const Sheet& sheet, const OutputOptions& options) {
     if (sheet.pages.empty()) throw OutputError("nothing to write: the sheet has no tags");
     check_output_name(options.basename);
+    check_output_folder(options.dir);
     if (options.formats.empty()) throw std::invalid_argument("no output format chosen");
     // Cells under two device dots print as mush, whichever the format.
     for (const Page& page : sheet.pages)
