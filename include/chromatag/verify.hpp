@@ -25,6 +25,10 @@ const char* to_string(FileKind kind);
 // few pixels to measure; above, a page's raster outgrows memory.
 inline constexpr double kMinCheckDpi = 36, kMaxCheckDpi = 1200;
 inline bool check_dpi_in_range(double dpi) { return dpi >= kMinCheckDpi && dpi <= kMaxCheckDpi; }
+// "36-1200", for messages.
+inline std::string check_dpi_range() {
+    return std::to_string(static_cast<int>(kMinCheckDpi)) + "-" + std::to_string(static_cast<int>(kMaxCheckDpi));
+}
 
 // A generator output opened for checking: its manifest, and its pages
 // rendered to 8-bit BGR sRGB at `dpi` — PDF by Ghostscript with DeviceCMYK

@@ -128,7 +128,7 @@ void describe(CLI::App& app) {
 void add_options(CLI::App& app, Request& r) {
     VerifyOptions& o = r.options;
     app.add_option("files", r.files, "PDF, SVG and PNG files written by chromatag-gen");
-    app.add_option("--dpi", o.dpi, "Resolution to render at (36-1200)")->capture_default_str();
+    app.add_option("--dpi", o.dpi, "Resolution to render at (" + check_dpi_range() + ")")->capture_default_str();
     app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)")
         ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("no preset named (see --presets)") : std::string(); },
                                "PRESETS"));
@@ -179,7 +179,7 @@ int check_request(Request& r) {
     }
     r.options.simulate = simulate;
     if (!check_dpi_in_range(r.options.dpi)) {
-        cli::error(kProgram, "--dpi " + std::to_string(r.options.dpi) + " out of range (36-1200)");
+        cli::error(kProgram, "--dpi " + std::to_string(r.options.dpi) + " out of range (" + check_dpi_range() + ")");
         return cli::kInput;
     }
     return -1;

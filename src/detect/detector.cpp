@@ -258,14 +258,14 @@ cv::Mat chroma_channel(const cv::Mat& bgr, detect::ChannelRow row, int step, int
     const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
     regions = {whole};
     cv::Mat channel;
+    const int row_step = 2 * step;  // the rows the region test computes
     if (step > 0) {
         channel = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));  // neutral where it is not computed
-        const int row_step = 2 * step;
         for (int y = 0; y < bgr.rows; y += row_step) row(bgr.ptr<std::uint8_t>(y), channel.ptr<std::uint8_t>(y), bgr.cols);
         regions = detect::regions_of(detect::tile_spans(channel, step, row_step) >= min_diff, bgr.size(), step, 0.5);
     }
     if (regions.size() == 1 && regions[0] == whole) return detect::whole_channel(bgr, row, threads);
-    for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel, 2 * step);
+    for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, row, channel, row_step);
     return channel;
 }
 

@@ -23,7 +23,7 @@ Manifest single_page_manifest(const std::string& json, const std::filesystem::pa
 }  // namespace verify
 
 std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
-    if (!check_dpi_in_range(dpi)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (36-1200)");
+    if (!check_dpi_in_range(dpi)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (" + check_dpi_range() + ")");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(path.string() + ": no such file");
     const std::string ext = text::lower_extension(path);
