@@ -49,6 +49,7 @@ add_library(chromatag
   src/layout/units.cpp
   src/layout/sheet.cpp
   src/layout/manifest.cpp
+  src/layout/manifest_read.cpp
   src/render/scene.cpp
   src/render/cairo_scene.cpp
   src/render/raster.cpp
@@ -75,8 +76,10 @@ add_library(chromatag
   src/verify/svg_file.cpp
   src/verify/pdf_file.cpp
   src/verify/page_check.cpp
+  src/verify/cells.cpp
   src/verify/annotate.cpp
   src/verify/verify.cpp
+  src/verify/set.cpp
   src/io/atomic.cpp
   src/io/cancel.cpp
   src/io/process.cpp

@@ -16,6 +16,8 @@ add_executable(chromatag-tests
   test_channels.cpp
   test_regions.cpp
   test_verify.cpp
+  test_soundness.cpp
+  test_manifest.cpp
   test_pose.cpp
   test_frames.cpp
 )
@@ -29,7 +31,7 @@ gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>)
 
-# The whole family, every format, every tag verified from the files.
+# Every id of every family verified from the files, each run as a set.
 add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify>)
-set_tests_properties(family_gate PROPERTIES TIMEOUT 600)
+set_tests_properties(family_gate PROPERTIES TIMEOUT 1500)

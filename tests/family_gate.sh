@@ -1,28 +1,74 @@
 #!/usr/bin/env bash
-# The CI gate: the whole tag36h11 family (587 tags) in all three formats,
-# every tag verified from each file and through the default simulation.
+# The CI gate: every id of tag36h11 in all three formats, for the srgb and
+# the swop profile (srgb also through the default simulation), and every id
+# of every other family libapriltag ships in SVG. Each run is verified as a
+# set against its own manifest (chromatag-verify --set): a missing or
+# doubled page fails it. The counts printed are counted from the verifier's
+# report, and must be the family's size in every format.
 #
-#   bash tests/family_gate.sh <chromatag-gen> <chromatag-verify>
+#   bash tests/family_gate.sh <chromatag-gen> <chromatag-verify> [family...]
 set -euo pipefail
 gen=$1 verify=$2
-out=$(mktemp -d "${TMPDIR:-/tmp}/chromatag-gate.XXXXXX")
-trap 'rm -rf -- "$out"' EXIT
+shift 2
+root=$(mktemp -d "${TMPDIR:-/tmp}/chromatag-gate.XXXXXX")
+trap 'rm -rf -- "$root"' EXIT
 
-start=$(date +%s.%N)
-"$gen" --ids all --family tag36h11 --size 3cm --out "$out" -q
-made=$(date +%s.%N)
-set +e
-"$verify" --simulate default "$out"/*.pdf "$out"/*.svg "$out"/*.png > "$out/report.txt"
-rc=$?
-set -e
-done=$(date +%s.%N)
+# Codes in each family libapriltag ships (its tagXXX.c), what `--ids all` prints.
+declare -A codes=(
+  [tag16h5]=30 [tag25h9]=35 [tag36h10]=2320 [tag36h11]=587 [tagCircle21h7]=38
+  [tagCircle49h12]=65535 [tagCustom48h12]=42211 [tagStandard41h12]=2115 [tagStandard52h13]=48714
+)
 
-files=$(ls "$out" | grep -c -E '\.(pdf|svg|png)$')
-passed=$(grep -c '^PASS' "$out/report.txt" || true)
-failed=$((files - passed))
-grep -v '^PASS' "$out/report.txt" | grep -v 'simulated' | head -40 || true
-grep 'simulated' "$out/report.txt" | sort | uniq -c | sort -rn | head -4 || true
-awk -v s="$start" -v m="$made" -v d="$done" -v f="$files" -v rc="$rc" \
-  'BEGIN { printf "generated 587 tags in %.1f s; verified %d files in %.1f s (exit %d)\n", m - s, f, d - m, rc }'
-echo "$passed passed, $failed failed"
-[ "$rc" -eq 0 ] && [ "$failed" -eq 0 ]
+failed=0
+# run NAME FAMILY FORMATS "GEN OPTIONS" "VERIFY OPTIONS"
+run() {
+  local name=$1 family=$2 formats=$3 gen_opts=$4 verify_opts=$5
+  local out="$root/$name" start made done rc
+  start=$(date +%s.%N)
+  # shellcheck disable=SC2086
+  "$gen" --ids all --family "$family" --format ${formats//,/ --format } --out "$out" --manifest "$root/$name.json" -q $gen_opts
+  made=$(date +%s.%N)
+  set +e
+  # shellcheck disable=SC2086
+  "$verify" --json --set "$root/$name.json" $verify_opts "$out"/* > "$root/$name.report.json"
+  rc=$?
+  set -e
+  done=$(date +%s.%N)
+  python3 - "$root/$name.report.json" "${codes[$family]}" "$formats" "$rc" "$name" \
+    "$(awk -v a="$start" -v b="$made" 'BEGIN { printf "%.1f", b - a }')" \
+    "$(awk -v a="$made" -v b="$done" 'BEGIN { printf "%.1f", b - a }')" <<'EOF' || failed=1
+import json, sys
+path, want, formats, rc, name, gen_s, verify_s = sys.argv[1:]
+want, rc, formats = int(want), int(rc), formats.split(",")
+report = json.load(open(path))
+proved = {f: set() for f in formats}
+problems = [p for p in report["set"]["problems"]]
+for f in report["files"]:
+    if not f["readable"]:
+        problems.append(f["file"] + ": " + f["error"])
+        continue
+    for t in f["tags"]:
+        if t["ok"]:
+            proved[f["kind"]].add((t["a"], t["b"]))
+        else:
+            problems += t["problems"]
+    problems += f["problems"]
+counts = " ".join(f"{f} {len(proved[f])}" for f in formats)
+ok = rc == 0 and report["set"]["ok"] and all(len(proved[f]) == want for f in formats)
+print(f"{'PASS' if ok else 'FAIL'} {name}: {want} ids, proved {counts}; generated in {gen_s} s, verified in {verify_s} s (exit {rc})")
+for p in problems[:20]:
+    print("    " + p)
+sys.exit(0 if ok else 1)
+EOF
+}
+
+if [ $# -gt 0 ]; then
+  for family in "$@"; do run "$family" "$family" svg "--size 2cm" ""; done
+else
+  run tag36h11-srgb tag36h11 pdf,svg,png "--size 3cm" "--simulate default"
+  run tag36h11-swop tag36h11 pdf,svg,png "--size 3cm --profile swop" ""
+  for family in tag16h5 tag25h9 tag36h10 tagCircle21h7 tagCircle49h12 tagCustom48h12 tagStandard41h12 tagStandard52h13; do
+    run "$family" "$family" svg "--size 2cm" ""
+  done
+fi
+exit $failed

@@ -45,6 +45,15 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// The run a file belongs to. Every file of one chromatag-gen run carries
+// the same set, so a verifier can tell a missing page or tag from one that
+// was never meant to be printed.
+struct ManifestSet {
+    std::string id;         // 16 hex digits from the run's content: equal runs, equal ids
+    std::size_t pages = 0;  // pages of the run: the PDF's pages, one SVG and one PNG each
+    std::string tags;       // every tag of the run in order, as an id list (tag.hpp), copies repeated
+};
+
 struct ManifestTag {
     TagSpec spec;
     double centre_x_mm = 0, centre_y_mm = 0, size_mm = 0;
@@ -63,8 +72,12 @@ struct Manifest {
     std::array<Lab, 4> palette{};                 // Lab targets, by cell bits
     std::array<std::vector<double>, 4> device{};  // the device values printed for them
     double contrast_a = 0, contrast_b = 0;
-    std::vector<std::vector<ManifestTag>> pages;  // in file order (the JSON numbers them from 1)
+    std::vector<std::vector<ManifestTag>> pages;  // in file order
+    std::vector<std::size_t> page_numbers;        // each page's number in the set, from 1
+    ManifestSet set;                              // no id: a version 1 manifest, from before sets
+    std::vector<std::string> formats;             // the run's own manifest (--manifest): what it wrote
 };
+
 
 // The manifest of `count` pages of `sheet` from `first`, and of every page.
 Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count);
@@ -76,9 +89,21 @@ std::string to_json(const Manifest& manifest);
 std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
 std::string manifest_json(const Sheet& sheet);
 
-// Parses a manifest as the writers emit it; throws ReadError prefixed
-// `where`. What the checks rely on must be there; the rest is taken when
-// present and of its type.
+// The newest layout of the JSON this release writes and reads.
+inline constexpr int kManifestVersion = 2;
+// The largest paper or tag a manifest may state, in mm: what a length on
+// the command line may be (units.hpp).
+inline constexpr double kMaxManifestMm = 100000;
+
+// Parses a manifest and checks every field before anything uses it: its
+// type, its range, and that the fields agree (each swatch's device values
+// fit the profile's space, each tag lies on its page, the pages are the
+// set's). Throws ReadError prefixed `where` and naming the field. Fields
+// no check relies on are taken when present and of their type.
 Manifest parse_manifest(const std::string& json, const std::string& where);
+
+// What only the family can tell: every tag's codes exist in it, and the
+// set's id list parses in it; returns that list. Throws ReadError.
+std::vector<TagSpec> check_manifest_family(const Manifest& manifest, const ChromaFamily& family, const std::string& where);
 
 }  // namespace chromatag

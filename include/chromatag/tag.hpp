@@ -32,6 +32,10 @@ public:
 // told to print.
 std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family);
 
+// `specs` as an id list in its shortest usual form ("0-586", "5:9,12"):
+// parse_tag_specs gives the same list back.
+std::string compact_id_list(const std::vector<TagSpec>& specs);
+
 // Bits of one cell of a composed tag.
 enum CellBits : std::uint8_t { kBitA = 1, kBitB = 2 };
 

@@ -29,12 +29,17 @@ inline bool check_dpi_in_range(double dpi) { return dpi >= kMinCheckDpi && dpi <
 inline std::string check_dpi_range() {
     return std::to_string(static_cast<int>(kMinCheckDpi)) + "-" + std::to_string(static_cast<int>(kMaxCheckDpi));
 }
+// A cell's span when its colour is checked, in pixels; and the largest page
+// rendered (600 MB as 8-bit BGR), whatever a file states.
+inline constexpr double kMinCellPixels = 6, kMaxCheckPixels = 2e8;
 
 // A generator output opened for checking: its manifest, and its pages
 // rendered to 8-bit BGR sRGB at `dpi` — PDF by Ghostscript with DeviceCMYK
 // read through the file's OutputIntent profile (relative colorimetric, as
 // the palette was predicted), SVG by librsvg, PNG through its embedded
-// profile and resampled to `dpi`.
+// profile and resampled to `dpi`. PDF and SVG pages are rendered finer when
+// `dpi` would give a cell fewer than kMinCellPixels (so every cell can be
+// told apart), and no page larger than kMaxCheckPixels is rendered.
 class OutputFile {
 public:
     // Throws ReadError naming the file and the problem.
@@ -48,12 +53,19 @@ public:
     std::size_t pages() const { return manifest_.pages.size(); }
     // MD5 of the profile the file embeds (PDF OutputIntent, PNG iCCP); empty for SVG.
     const std::string& embedded_profile_md5() const { return embedded_md5_; }
-    // The page size the file itself declares (PDF MediaBox, SVG width and
-    // height, PNG pixels over its pHYs resolution), in mm; 0 if it declares none.
-    double declared_width_mm() const { return declared_w_; }
-    double declared_height_mm() const { return declared_h_; }
-    // Page i rendered; throws ReadError.
+    // The size the file itself declares for page i (PDF MediaBox, SVG width
+    // and height, PNG pixels over its pHYs resolution), in mm; 0 x 0 if it
+    // declares none.
+    cv::Size2d declared_size_mm(std::size_t i) const { return i < declared_.size() ? declared_[i] : cv::Size2d(); }
+    // Page i rendered at dpi() at its own size (the declared one, else the
+    // manifest's), as a viewer would show it; throws ReadError.
     virtual cv::Mat page(std::size_t i) const = 0;
+    // Pixels a millimetre of the file's own pixels, for a file that has them
+    // (PNG), else 0: cells are then checked on the rendered page.
+    virtual double native_ppm() const { return 0; }
+    // The sRGB colour (BGR) of the file's own pixel (x, y) on page i, when
+    // native_ppm() > 0; false outside the page.
+    virtual bool native_pixel(std::size_t, int, int, cv::Vec3b&) const { return false; }
 
 protected:
     std::filesystem::path path_;
@@ -61,7 +73,7 @@ protected:
     Manifest manifest_;
     double dpi_ = 0;
     std::string embedded_md5_;
-    double declared_w_ = 0, declared_h_ = 0;
+    std::vector<cv::Size2d> declared_;  // by page
 };
 
 struct CheckResult {
@@ -80,7 +92,7 @@ struct VerifyOptions {
     int max_hamming = 0;               // a file straight from the generator has no misread cell
     double centre_tolerance_mm = 0.2;
     double size_tolerance_mm = 0.1;    // or one pixel, whichever is larger
-    double palette_tolerance = 8;      // Lab units between the measured cells and the manifest's targets
+    double palette_tolerance = 8;      // Lab units between a tag's cells and the manifest's targets
     std::vector<std::string> simulate;  // preset names (simulate.hpp)
     std::uint64_t seed = 1;
     int threads = 0;                   // 0: one a core
@@ -100,6 +112,8 @@ struct TagResult {
     double size_error_mm = -1;
     int hamming_a = -1, hamming_b = -1;
     double margin_a = 0, margin_b = 0;
+    int wrong_cells = -1;                // cells not the colour their code gives them; -1: not looked at (not found)
+    std::array<double, 4> palette_delta_e{-1, -1, -1, -1};  // the tag's cells of each bits value against the palette; -1: none
     std::vector<SimulationResult> simulations;
     std::vector<std::string> problems;
     bool ok() const { return problems.empty(); }
@@ -111,7 +125,9 @@ struct FileResult {
     std::string read_error;              // set when the file could not be read
     std::vector<std::string> problems;   // file-level: profile, palette, page size, strangers
     std::vector<TagResult> tags;
-    std::array<double, 4> palette_delta_e{-1, -1, -1, -1};
+    std::array<double, 4> palette_delta_e{-1, -1, -1, -1};  // the worst tag's, by bits value
+    Manifest manifest;                   // what the file says it carries, when readable
+    double dpi = 0;                      // what its pages were rendered at
     double seconds = 0;
     bool readable() const { return read_error.empty(); }
     bool ok() const;
@@ -131,5 +147,25 @@ using FileReport = std::function<void(std::size_t index, const FileResult& resul
 // in the order the files were given.
 std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
                                      const FileReport& report = {});
+
+// A whole run checked: its files against the manifest chromatag-gen
+// --manifest wrote for it.
+struct SetResult {
+    std::string id;
+    std::size_t pages = 0, tags = 0;   // in the run, each format
+    std::vector<std::string> formats;  // that it wrote
+    std::vector<std::string> problems; // missing, doubled or foreign pages; empty when every page is there once
+    bool ok() const { return problems.empty(); }
+};
+
+// The manifest of a run (--manifest), checked as parse_manifest checks a
+// file's, and that it is a run's: it names its formats, holds every page
+// of its set, and its pages hold the set's tags. Throws ReadError.
+Manifest read_run_manifest(const std::filesystem::path& path);
+
+// Whether `files` are the whole run: every page of the run in every format
+// it wrote, each exactly once, with the run's tags; no file of another run
+// or of a format it did not write. A file's own checks are in its result.
+SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
 
 }  // namespace chromatag

@@ -17,6 +17,7 @@
 #include "chromatag/verify.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
+#include "common/text.hpp"
 
 using namespace chromatag;
 
@@ -44,6 +45,8 @@ nlohmann::ordered_json tag_json(const TagResult& t) {
         j["size_error_mm"] = t.size_error_mm;
         j["hamming"] = {t.hamming_a, t.hamming_b};
         j["margin"] = {t.margin_a, t.margin_b};
+        j["wrong_cells"] = t.wrong_cells;
+        j["palette_delta_e"] = t.palette_delta_e;
     }
     for (const SimulationResult& s : t.simulations)
         j["simulations"].push_back({{"preset", s.preset}, {"capture", s.capture}, {"decoded", s.decoded}});
@@ -61,6 +64,9 @@ nlohmann::ordered_json file_json(const FileResult& r) {
         return j;
     }
     j["kind"] = to_string(r.kind);
+    j["dpi"] = r.dpi;
+    j["set"] = r.manifest.set.id;
+    j["pages"] = r.manifest.page_numbers;
     j["seconds"] = r.seconds;
     j["palette_delta_e"] = r.palette_delta_e;
     j["problems"] = r.problems;
@@ -103,8 +109,23 @@ void print_file(const FileResult& r) {
     for (const std::string& k : order) std::printf("            simulated %-50s %d/%d decoded\n", k.c_str(), sims[k].first, sims[k].second);
 }
 
+nlohmann::ordered_json set_json(const std::filesystem::path& path, const SetResult& s) {
+    return {{"manifest", path.string()}, {"id", s.id},     {"ok", s.ok()},          {"pages", s.pages},
+            {"tags", s.tags},            {"formats", s.formats}, {"problems", s.problems}};
+}
+
+void print_set(const std::filesystem::path& path, const SetResult& s, bool files_ok) {
+    std::printf("%-10s  %s (set %s): %zu pages, %zu tags, in %s%s\n", s.ok() && files_ok ? "SET PASS" : "SET FAIL", path.c_str(),
+                s.id.c_str(), s.pages, s.tags, text::joined(s.formats, ", ").c_str(),
+                s.ok() ? (files_ok ? ", every page there once" : ", every page there once, but a file failed") : "");
+    for (std::size_t i = 0; i < s.problems.size(); ++i)
+        if (i < 20) std::printf("            %s\n", s.problems[i].c_str());
+    if (s.problems.size() > 20) std::printf("            ... %zu more problems (see --json)\n", s.problems.size() - 20);
+}
+
 // What the command line asks for.
 struct Request {
+    std::string set;  // the run's manifest
     std::vector<std::string> files;
     std::string simulate;  // preset names, comma separated
     VerifyOptions options;
@@ -116,10 +137,12 @@ void describe(CLI::App& app) {
                "  chromatag-verify chromatag-out/sheet.pdf chromatag-out/sheet.svg chromatag-out/sheet.png\n"
                "  chromatag-verify --simulate default --json out/*.pdf > report.json\n"
                "  chromatag-verify --annotate checked/ --dpi 200 sheet.pdf\n"
+               "  chromatag-gen --ids all --out out --manifest run.json && chromatag-verify --set run.json out/*\n"
                "\nChecks: every tag found exactly once with its id pair (b* turned from a*), nothing else,\n"
                "no misread cell, edge within 0.1 mm (or a pixel) of its size, centre within 0.2 mm of its\n"
-               "place, the cells' colours within the tolerance of the manifest's palette, the embedded\n"
-               "profile the manifest's.\n"
+               "place, every cell the colour its code gives it, each tag's colours within the tolerance\n"
+               "of the manifest's palette, every page the size its manifest says, the embedded profile\n"
+               "the manifest's. With --set: every page of the run in every format it wrote, once.\n"
                "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
                "3 an input could not be read (a file: the others are still verified and reported;\n"
                "or an unknown preset or a DPI out of range).");
@@ -128,6 +151,7 @@ void describe(CLI::App& app) {
 void add_options(CLI::App& app, Request& r) {
     VerifyOptions& o = r.options;
     app.add_option("files", r.files, "PDF, SVG and PNG files written by chromatag-gen");
+    app.add_option("--set", r.set, "The run's manifest (chromatag-gen --manifest): fail unless the files are the whole run, each page once");
     app.add_option("--dpi", o.dpi, "Resolution to render at (" + check_dpi_range() + ")")->capture_default_str();
     app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)")
         ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("no preset named (see --presets)") : std::string(); },
@@ -196,14 +220,30 @@ int run(const Request& r) {
         if (!r.json) print_file(result);
         if (!result.readable()) cli::error(kProgram, result.read_error);
     };
+    Manifest run;
+    if (!r.set.empty()) {
+        try {
+            run = read_run_manifest(r.set);
+        } catch (const ReadError& e) {
+            cli::error(kProgram, std::string("--set: ") + e.what());
+            return cli::kInput;
+        }
+    }
     const std::vector<FileResult> results = verify_files(paths, r.options, report);
     stop_if_interrupted(guard);
     bool unreadable = false, failed = false;
-    nlohmann::ordered_json json = nlohmann::ordered_json::array();
+    nlohmann::ordered_json files = nlohmann::ordered_json::array();
     for (const FileResult& result : results) {
         unreadable |= !result.readable();
         failed |= result.readable() && !result.ok();
-        if (r.json) json.push_back(file_json(result));
+        if (r.json) files.push_back(file_json(result));
+    }
+    nlohmann::ordered_json json = files;
+    if (!r.set.empty()) {
+        const SetResult set = check_set(run, results);
+        failed |= !set.ok();
+        if (r.json) json = {{"set", set_json(r.set, set)}, {"files", files}};
+        else print_set(r.set, set, !unreadable && !failed);
     }
     if (r.json) std::cout << cli::json_text(json) << "\n";
     return unreadable ? cli::kInput : failed ? kFailed : cli::kOk;

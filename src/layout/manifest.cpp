@@ -1,5 +1,9 @@
-// The manifest of a sheet's pages, and its JSON both ways.
+// The manifest of a sheet's pages, and its JSON as the writers embed it
+// (manifest_read.cpp reads it back).
 #include "chromatag/manifest.hpp"
+
+#include <cstdint>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -35,24 +39,43 @@ std::vector<std::string> tag_mode_names() {
 
 namespace {
 
-// The layout of the JSON; readers accept any version so far.
-constexpr int kFormatVersion = 1;
-
 const char* space_name(DeviceSpace space) {
     static constexpr const char* kNames[] = {"rgb", "cmyk", "grey"};  // DeviceSpace's order
     return kNames[static_cast<int>(space)];
 }
 
-// A field the checks do not use never makes a manifest unreadable: it is
-// taken when present and of its type, else left as it was.
-template <class T>
-void take(const nlohmann::json& j, const char* key, T& out) {
-    const auto it = j.find(key);
-    if (it == j.end()) return;
-    try {
-        out = it->get<T>();
-    } catch (const nlohmann::json::type_error&) {
+// FNV-1a, 64 bits: tells runs apart; nothing depends on it being secret.
+std::string hex_hash(const std::string& text) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+    return out;
+}
+
+// The set of the whole sheet, the same whichever of its pages a file holds
+// and however a writer snaps them (positions are left out).
+ManifestSet set_of(const Sheet& sheet) {
+    std::vector<TagSpec> specs;
+    nlohmann::ordered_json run;
+    run["version"] = kManifestVersion;
+    run["family"] = sheet.family;
+    run["mode"] = to_string(sheet.mode);
+    run["tag_size_mm"] = sheet.tag_size_mm;
+    run["paper"] = {sheet.paper.name, sheet.paper.width_mm, sheet.paper.height_mm};
+    run["per_tag"] = sheet.per_tag;
+    run["profile"] = sheet.palette.profile.md5();
+    for (const Swatch& s : sheet.palette.swatches) run["device"].push_back(s.device);
+    for (const Page& page : sheet.pages) {
+        run["page_tags"].push_back(page.tags.size());
+        for (const PlacedTag& t : page.tags) specs.push_back(t.spec);
     }
+    ManifestSet set;
+    set.pages = sheet.pages.size();
+    set.tags = compact_id_list(specs);
+    run["tags"] = set.tags;
+    set.id = hex_hash(run.dump());
+    return set;
 }
 
 }  // namespace
@@ -85,7 +108,9 @@ Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count) {
         std::vector<ManifestTag> tags;
         for (const PlacedTag& t : sheet.pages[i].tags) tags.push_back({t.spec, t.centre_x_mm(), t.centre_y_mm(), t.size_mm});
         m.pages.push_back(std::move(tags));
+        m.page_numbers.push_back(i + 1);
     }
+    m.set = set_of(sheet);
     return m;
 }
 
@@ -93,7 +118,7 @@ std::string to_json(const Manifest& m) {
     using nlohmann::ordered_json;
     ordered_json j;
     j["format"] = kManifestKey;
-    j["version"] = kFormatVersion;
+    j["version"] = kManifestVersion;
     j["tool"] = m.tool;
     j["family"] = m.family;
     j["mode"] = to_string(m.mode);
@@ -108,12 +133,14 @@ std::string to_json(const Manifest& m) {
                             {"lab", {lab.L, lab.a, lab.b}}, {"device", m.device[static_cast<std::size_t>(bits)]}});
     }
     j["palette"] = {{"swatches", swatches}, {"contrast_a", m.contrast_a}, {"contrast_b", m.contrast_b}};
+    j["set"] = {{"id", m.set.id}, {"pages", m.set.pages}, {"tags", m.set.tags}};
+    if (!m.formats.empty()) j["formats"] = m.formats;
     ordered_json pages = ordered_json::array();
     for (std::size_t i = 0; i < m.pages.size(); ++i) {
         ordered_json tags = ordered_json::array();
         for (const ManifestTag& t : m.pages[i])
             tags.push_back({{"a", t.spec.a}, {"b", t.spec.b}, {"centre_mm", {t.centre_x_mm, t.centre_y_mm}}, {"size_mm", t.size_mm}});
-        pages.push_back({{"page", i + 1}, {"tags", tags}});
+        pages.push_back({{"page", i < m.page_numbers.size() ? m.page_numbers[i] : i + 1}, {"tags", tags}});
     }
     j["pages"] = pages;
     // A profile path need not be UTF-8; the manifest must be.
@@ -125,50 +152,5 @@ std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t cou
 }
 
 std::string manifest_json(const Sheet& sheet) { return to_json(manifest_of(sheet)); }
-
-Manifest parse_manifest(const std::string& json, const std::string& where) {
-    Manifest m;
-    try {
-        const auto j = nlohmann::json::parse(json);
-        if (j.value("format", "") != kManifestKey) throw ReadError(where + ": not a ChromaTag manifest");
-        take(j, "tool", m.tool);
-        m.family = j.at("family").get<std::string>();
-        // A word this reader does not know is read as ChromaTags.
-        if (const auto mode = j.find("mode"); mode != j.end())
-            m.mode = parse_tag_mode(mode->get<std::string>()).value_or(TagMode::chroma);
-        m.tag_size_mm = j.at("tag_size_mm").get<double>();
-        const auto& paper = j.at("paper");
-        take(paper, "name", m.paper_name);
-        m.paper_width_mm = paper.at("width_mm").get<double>();
-        m.paper_height_mm = paper.at("height_mm").get<double>();
-        take(j, "per_tag", m.per_tag);
-        const auto& p = j.at("profile");
-        m.profile_name = p.at("name").get<std::string>();
-        take(p, "source", m.profile_source);
-        m.profile_md5 = p.at("md5").get<std::string>();
-        m.profile_space = p.at("space").get<std::string>();
-        const auto& palette = j.at("palette");
-        for (const auto& s : palette.at("swatches")) {
-            const int bits = s.at("a_bit").get<int>() | (s.at("b_bit").get<int>() << 1);
-            const auto& lab = s.at("lab");
-            m.palette.at(static_cast<std::size_t>(bits)) = {lab.at(0).get<double>(), lab.at(1).get<double>(), lab.at(2).get<double>()};
-            take(s, "device", m.device.at(static_cast<std::size_t>(bits)));
-        }
-        take(palette, "contrast_a", m.contrast_a);
-        take(palette, "contrast_b", m.contrast_b);
-        for (const auto& page : j.at("pages")) {
-            std::vector<ManifestTag> tags;
-            for (const auto& t : page.at("tags"))
-                tags.push_back({{t.at("a").get<std::uint32_t>(), t.at("b").get<std::uint32_t>()},
-                                t.at("centre_mm").at(0).get<double>(), t.at("centre_mm").at(1).get<double>(),
-                                t.at("size_mm").get<double>()});
-            m.pages.push_back(std::move(tags));
-        }
-    } catch (const nlohmann::json::exception& e) {
-        throw ReadError(where + ": malformed ChromaTag manifest (" + e.what() + ")");
-    }
-    if (m.pages.empty()) throw ReadError(where + ": its manifest lists no page");
-    return m;
-}
 
 }  // namespace chromatag

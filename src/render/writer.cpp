@@ -95,7 +95,12 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
     });
 
     if (!options.manifest.empty()) stage(options.manifest, [&] {
-        const std::string m = manifest_json(sheet);
+        // The run's manifest also names the formats it wrote: what a check of the set expects.
+        Manifest run = manifest_of(sheet);
+        for (const Format f : {Format::pdf, Format::svg, Format::png})
+            if (std::find(options.formats.begin(), options.formats.end(), f) != options.formats.end())
+                run.formats.push_back(to_string(f));
+        const std::string m = to_json(run);
         return std::vector<std::uint8_t>(m.begin(), m.end());
     }());
     if (worst_snap > 0.005 && hooks.warn) {
@@ -111,6 +116,11 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
 }
 
 }  // namespace
+
+const char* to_string(Format format) {
+    static constexpr const char* kNames[] = {"pdf", "svg", "png"};  // Format's order
+    return kNames[static_cast<int>(format)];
+}
 
 std::vector<std::filesystem::path> write_sheet(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks) {

@@ -70,4 +70,18 @@ std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& 
     return specs;
 }
 
+std::string compact_id_list(const std::vector<TagSpec>& specs) {
+    std::string out;
+    for (std::size_t i = 0; i < specs.size();) {
+        std::size_t j = i;  // specs[i..j] one code each, counting up by one
+        while (specs[i].a == specs[i].b && j + 1 < specs.size() && specs[j + 1].a == specs[j + 1].b &&
+               specs[j + 1].a == specs[j].a + 1)
+            ++j;
+        if (!out.empty()) out += ',';
+        out += j > i ? std::to_string(specs[i].a) + "-" + std::to_string(specs[j].a) : to_string(specs[i]);
+        i = j + 1;
+    }
+    return out;
+}
+
 }  // namespace chromatag

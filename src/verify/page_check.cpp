@@ -63,20 +63,28 @@ void measure(const Page& page, const Detection& d, double distance, const Verify
                                         r.hamming_a, std::max(0, r.hamming_b)));
 }
 
-void sample_cells(const Page& page, const ManifestTag& t, CellColours& out) {
-    const CellGrid grid = compose(page.family, t.spec);
-    const double cell = t.size_mm / page.family.width_at_border();
-    const double x0 = t.centre_x_mm - cell * grid.width / 2, y0 = t.centre_y_mm - cell * grid.width / 2;
-    for (int y = 0; y < grid.width; ++y)
-        for (int x = 0; x < grid.width; ++x) {
-            const int px = static_cast<int>(std::floor((x0 + (x + 0.5) * cell) * page.ppm));
-            const int py = static_cast<int>(std::floor((y0 + (y + 0.5) * cell) * page.ppm));
-            if (px < 1 || py < 1 || px + 1 >= page.image.cols || py + 1 >= page.image.rows) continue;
-            const cv::Scalar m = cv::mean(page.image(cv::Rect(px - 1, py - 1, 3, 3)));
-            const std::size_t bits = grid.at(x, y);
-            out.sum[bits] += cv::Vec3d(m[0], m[1], m[2]);
-            ++out.n[bits];
-        }
+// The tag's cells: each the colour its code gives it, and (ChromaTags)
+// its colours within the tolerance of the palette's targets.
+void check_tag_cells(const Page& page, PagePixels& pixels, const Manifest& m, const VerifyOptions& o,
+                     const std::string& name, TagResult& r) {
+    const CellCheck cells = check_cells(pixels, page.family, m, r.expected);
+    r.wrong_cells = cells.wrong;
+    r.palette_delta_e = cells.delta_e;
+    if (cells.wrong > 0) {
+        std::string list;
+        for (const std::string& c : cells.wrong_cells) list += (list.empty() ? "" : "; ") + c;
+        r.problems.push_back(name + ": " + std::to_string(cells.wrong) + (cells.wrong == 1 ? " cell differs" : " cells differ") +
+                             " from its code (" + list + (cells.wrong > 3 ? "; ..." : "") + ")");
+    }
+    for (std::size_t bits = 0; bits < 4; ++bits) {
+        if (!(cells.delta_e[bits] > o.palette_tolerance)) continue;
+        const Lab& L = cells.measured[bits];
+        const Lab& t = m.palette[bits];
+        r.problems.push_back(name + format(": cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) +
+                             format(" measure Lab (%.1f, %.1f, %.1f)", L.L, L.a, L.b) +
+                             format(" but the manifest's palette says (%.1f, %.1f, %.1f)", t.L, t.a, t.b) +
+                             format(": off by %.1f", cells.delta_e[bits]) + format(" (allowed %.1f)", o.palette_tolerance));
+    }
 }
 
 // The tag with paper around it, and its size-square corners, for simulation.
@@ -114,9 +122,9 @@ void simulate_tag(const Page& page, Detector& detector, const VerifyOptions& o, 
 }
 
 // One manifest tag: matched to a detection (marked used), measured, its
-// cells sampled and put through the simulations.
-TagResult check_tag(const Page& page, const ManifestTag& e, const std::vector<Detection>& found, std::vector<bool>& used,
-                    Detector& detector, const VerifyOptions& o, CellColours& colours) {
+// cells checked, and put through the simulations.
+TagResult check_tag(const Page& page, const Manifest& m, const ManifestTag& e, const std::vector<Detection>& found,
+                    std::vector<bool>& used, Detector& detector, const VerifyOptions& o, PagePixels& pixels) {
     TagResult r;
     r.page = page.index;
     r.expected = e;
@@ -129,7 +137,7 @@ TagResult check_tag(const Page& page, const ManifestTag& e, const std::vector<De
     }
     used[static_cast<std::size_t>(best)] = true;
     measure(page, found[static_cast<std::size_t>(best)], distance, o, name, r);
-    if (page.mode != TagMode::april) sample_cells(page, e, colours);
+    check_tag_cells(page, pixels, m, o, name, r);
     simulate_tag(page, detector, o, name, r);
     return r;
 }
@@ -155,7 +163,11 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
     const std::vector<Detection> found = detector.detect(page.image);
     std::vector<bool> used(found.size(), false);
     PageOutcome out;
-    for (const ManifestTag& e : m.pages[index]) out.tags.push_back(check_tag(page, e, found, used, detector, o, out.colours));
+    PagePixels pixels(file, index, page.image, page.ppm);
+    for (const ManifestTag& e : m.pages[index]) out.tags.push_back(check_tag(page, m, e, found, used, detector, o, pixels));
+    // A page with nothing to check proves nothing, unless its set is meant to be empty.
+    if (m.pages[index].empty() && (m.set.id.empty() || !m.set.tags.empty()))
+        out.problems.push_back("page " + std::to_string(index + 1) + ": its manifest lists no tags");
     report_strangers(page, found, used, out.problems);
     if (!o.annotate.empty()) annotate_page(page.image, index, found, page.ppm, file.path(), o.annotate, out);
     return out;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -18,23 +19,41 @@ namespace chromatag::verify {
 
 using text::format;
 
-// Sums of the colour of every cell, by its bits, to compare with the palette.
-struct CellColours {
-    std::array<cv::Vec3d, 4> sum{};
-    std::array<long, 4> n{};
-    void add(const CellColours& o) {
-        for (std::size_t i = 0; i < 4; ++i) sum[i] += o.sum[i], n[i] += o.n[i];
-    }
-};
-
 struct PageOutcome {
     std::vector<TagResult> tags;
     std::vector<std::string> problems;  // the page's own: strangers, a picture not written
-    CellColours colours;
 };
 
+// A page's colours at points given in mm: the file's own pixels where it
+// has them (PNG, at its own resolution), else the page as rendered. Lab as
+// the camera sees sRGB, as the palette's targets were computed.
+class PagePixels {
+public:
+    PagePixels(const OutputFile& file, std::size_t index, const cv::Mat& rendered, double rendered_ppm);
+    // False off the page.
+    bool at(double x_mm, double y_mm, Lab& lab);
+
+private:
+    const OutputFile& file_;
+    std::size_t index_;
+    const cv::Mat& rendered_;
+    double ppm_ = 0;
+    CameraView camera_;
+    std::unordered_map<std::uint32_t, Lab> labs_;  // a page has few colours
+};
+
+// A tag's cells as the page shows them.
+struct CellCheck {
+    int wrong = 0;                           // cells not the colour the code gives them
+    std::vector<std::string> wrong_cells;    // the first few, described
+    std::array<Lab, 4> measured{};           // mean colour of the cells of each bits value
+    std::array<double, 4> delta_e{-1, -1, -1, -1};  // its distance to the palette's target; -1: none measured
+};
+CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Manifest& m, const ManifestTag& t);
+
 // Page `index` rendered, its tags detected and each checked against the
-// manifest: found once at its place and size, no cell misread, and still
+// manifest: found once at its place and size, no cell misread, every cell
+// the colour its code gives it, the tag's colours the palette's, and still
 // decoded through the simulations asked for. Throws ReadError if the page
 // cannot be rendered.
 PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFamily& family, Detector& detector,

@@ -5,8 +5,10 @@
 #include <qpdf/QPDF.hh>
 #include <qpdf/QPDFExc.hh>
 #include <qpdf/QPDFPageDocumentHelper.hh>
+#include <qpdf/QPDFPageObjectHelper.hh>
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -34,6 +36,9 @@ public:
         if (pdf_pages != manifest_.pages.size())
             throw ReadError(path.string() + ": has " + std::to_string(pdf_pages) + " pages, its manifest " +
                             std::to_string(manifest_.pages.size()));
+        dpi_ = verify::cell_dpi(manifest_, dpi, path);
+        // Every page at its own size, each within what is rendered.
+        for (std::size_t i = 0; i < pdf_pages; ++i) sizes_.push_back(verify::render_pixels(verify::own_size_mm(*this, i), dpi_, path, i));
         if (!dir_.create("chromatag-verify")) throw ReadError(path.string() + ": cannot make a temporary folder");
         render();
     }
@@ -44,12 +49,27 @@ public:
         const auto file = dir_ / ("part" + std::to_string(part) + "-" + std::to_string(i - first_page_[part] + 1) + ".png");
         cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
         if (img.empty()) throw ReadError(path_.string() + ": Ghostscript rendered no page " + std::to_string(i + 1));
-        const cv::Size want = verify::page_pixels(manifest_, dpi_);
-        if (img.size() != want) cv::resize(img, img, want, 0, 0, cv::INTER_AREA);
+        // Ghostscript rounds a page to pixels its own way; a pixel more or less is that, not another size.
+        const cv::Size want = sizes_.at(i);
+        if (std::abs(img.cols - want.width) > 1 || std::abs(img.rows - want.height) > 1)
+            throw ReadError(path_.string() + ": Ghostscript rendered page " + std::to_string(i + 1) + " at " +
+                            std::to_string(img.cols) + " x " + std::to_string(img.rows) + " pixels, not " +
+                            std::to_string(want.width) + " x " + std::to_string(want.height));
         return img;
     }
 
 private:
+    // A page's MediaBox in mm, turned as the page says; 0 x 0 if it has none.
+    static cv::Size2d page_size_mm(QPDFPageObjectHelper& page) {
+        QPDFObjectHandle box = page.getAttribute("/MediaBox", false);
+        if (!box.isRectangle()) return {};
+        const auto r = box.getArrayAsRectangle();
+        const cv::Size2d size(std::abs(r.urx - r.llx) / kPtPerMm, std::abs(r.ury - r.lly) / kPtPerMm);
+        QPDFObjectHandle rotate = page.getAttribute("/Rotate", false);
+        const bool turned = rotate.isInteger() && std::abs(rotate.getIntValue() / 90) % 2 == 1;
+        return turned ? cv::Size2d(size.height, size.width) : size;
+    }
+
     // The manifest's text, and what the file itself declares: its number
     // of pages, page size and output intent's profile.
     std::string read_document(std::size_t* pages) {
@@ -60,13 +80,7 @@ private:
             pdf.processFile(path.c_str());
             auto all = QPDFPageDocumentHelper(pdf).getAllPages();
             *pages = all.size();
-            if (!all.empty()) {
-                QPDFObjectHandle box = all.front().getAttribute("/MediaBox", false);
-                if (box.isRectangle()) {
-                    const auto r = box.getArrayAsRectangle();
-                    declared_w_ = (r.urx - r.llx) / kPtPerMm, declared_h_ = (r.ury - r.lly) / kPtPerMm;
-                }
-            }
+            for (QPDFPageObjectHelper& page : all) declared_.push_back(page_size_mm(page));
             // A file qpdf had to repair (truncated, damaged xref) is not what was written.
             if (pdf.anyWarnings()) throw ReadError(path.string() + ": damaged or truncated PDF");
             QPDFObjectHandle info = pdf.getTrailer().getKey("/Info");
@@ -92,9 +106,9 @@ private:
 
     // Every page into the folder. DeviceCMYK through the file's output
     // intent, relative colorimetric without black point compensation: the
-    // transform the palette was predicted with. Page size fixed to the
-    // manifest's, in points. Long files are split between two Ghostscripts,
-    // one a core.
+    // transform the palette was predicted with. Each page at its own
+    // MediaBox, as a viewer shows it. Long files are split between two
+    // Ghostscripts, one a core.
     void render() {
         const std::size_t n = manifest_.pages.size();
         const std::size_t parts = io::worker_count(0, std::min<std::size_t>(n, kMaxGhostscripts));
@@ -108,8 +122,6 @@ private:
                     "gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=png16m", "-dUsePDFX3Profile",
                     "-dRenderIntent=1", "-dBlackPtComp=0", "-dTextAlphaBits=4", "-dGraphicsAlphaBits=4",
                     "-r" + std::to_string(dpi_),
-                    "-dDEVICEWIDTHPOINTS=" + std::to_string(manifest_.paper_width_mm * kPtPerMm),
-                    "-dDEVICEHEIGHTPOINTS=" + std::to_string(manifest_.paper_height_mm * kPtPerMm), "-dFIXEDMEDIA",
                     "-dFirstPage=" + std::to_string(first + 1), "-dLastPage=" + std::to_string(last),
                     "-sOutputFile=" + (dir_ / ("part" + std::to_string(part) + "-%d.png")).string(),
                     std::filesystem::absolute(path_).string()},  // never read as a switch
@@ -135,6 +147,7 @@ private:
     }
 
     io::TempFolder dir_;
+    std::vector<cv::Size> sizes_;          // each page's pixels at dpi_
     std::vector<std::size_t> first_page_;  // first page of each Ghostscript's part
 };
 

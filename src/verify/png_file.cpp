@@ -33,7 +33,13 @@ struct DecodedPng {
     std::vector<unsigned char> icc;
     std::string manifest;             // the manifest text chunk, if any
     std::vector<png_bytep> rows;      // libpng's pointers into data
+    bool too_large = false;           // more pixels than are read
 };
+
+// The largest PNG read: what the generator can write (a byte an index),
+// and for a third party's RGB file the largest page the verifier renders.
+constexpr png_uint_32 kMaxPngSide = 200000;
+constexpr double kMaxPngIndices = 2e9;
 
 // The chunks libpng has gathered into `info`: after png_read_info those
 // before the pixels, after png_read_end those after them too.
@@ -100,7 +106,12 @@ bool decode_png(std::FILE* file, bool header_only, DecodedPng* out) {
     png_structp png = reader.png();
     png_infop info = reader.info();
     png_init_io(png, file);
+    png_set_user_limits(png, kMaxPngSide, kMaxPngSide);
     png_read_info(png, info);
+    // Checked before any pixel is allocated: a header can claim anything.
+    const double pixels = static_cast<double>(png_get_image_width(png, info)) * png_get_image_height(png, info);
+    out->too_large = pixels > (png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE ? kMaxPngIndices : kMaxCheckPixels);
+    if (out->too_large) return false;
     if (!header_only) {
         choose_layout(png, info, out);
         read_pixels(png, info, out);
@@ -122,6 +133,7 @@ DecodedPng decode_file(const std::filesystem::path& path, bool header_only, cons
     const bool ok = is_png && decode_png(f, header_only, &png);
     std::fclose(f);
     if (!is_png) throw ReadError(path.string() + ": not a PNG file");
+    if (png.too_large) throw ReadError(path.string() + ": has more pixels than the verifier reads");
     if (!ok) throw ReadError(path.string() + ": " + corrupt);
     if (png.manifest.empty()) throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
     return png;
@@ -191,37 +203,58 @@ cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
 class PngFile : public verify::Reader {
 public:
     PngFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::png, dpi) {
-        DecodedPng png = decode_file(path, false, "truncated or corrupt PNG");
-        manifest_ = verify::single_page_manifest(png.manifest, path, "PNG");
-        if (png.px_per_mm > 0) declared_w_ = png.width / png.px_per_mm, declared_h_ = png.height / png.px_per_mm;
-        const cv::Size want = verify::page_pixels(manifest_, dpi);
+        png_ = decode_file(path, false, "truncated or corrupt PNG");
+        manifest_ = verify::single_page_manifest(png_.manifest, path, "PNG");
+        if (png_.px_per_mm > 0) declared_ = {{png_.width / png_.px_per_mm, png_.height / png_.px_per_mm}};
+        const cv::Size want = verify::render_pixels(verify::own_size_mm(*this, 0), dpi, path, 0);
+        to_srgb(path);
         cv::Mat rgb;
-        if (png.indexed) {
-            rgb = indexed_to_rgb(png, want);
+        if (png_.indexed) {
+            rgb = indexed_to_rgb(png_, want);
         } else {
-            cv::Mat full(png.height, png.width, CV_8UC3, png.data.data());
+            const cv::Mat full(png_.height, png_.width, CV_8UC3, png_.data.data());
             if (full.size() == want) rgb = full.clone();
             else cv::resize(full, rgb, want, 0, 0, cv::INTER_AREA);
-        }
-        if (!png.icc.empty()) {
-            embedded_md5_ = icc_md5(png.icc);
-            // Through the embedded profile to sRGB, unless it is sRGB already.
-            if (embedded_md5_ != verify::srgb_md5()) to_srgb(png.icc, rgb, path);
         }
         cv::cvtColor(rgb, image_, cv::COLOR_RGB2BGR);
     }
     cv::Mat page(std::size_t) const override { return image_; }
 
+    double native_ppm() const override {
+        return png_.px_per_mm > 0 ? png_.px_per_mm : png_.width / manifest_.paper_width_mm;
+    }
+    bool native_pixel(std::size_t, int x, int y, cv::Vec3b& bgr) const override {
+        if (x < 0 || y < 0 || x >= png_.width || y >= png_.height) return false;
+        if (png_.indexed) {
+            const std::size_t row_bytes = png_.nibbles ? static_cast<std::size_t>(png_.width + 1) / 2 : static_cast<std::size_t>(png_.width);
+            const cv::Vec3b& rgb = png_.palette[static_cast<std::size_t>(index_at(png_, png_.data.data() + y * row_bytes, x))];
+            bgr = {rgb[2], rgb[1], rgb[0]};
+        } else {
+            const unsigned char* p = png_.data.data() + (static_cast<std::size_t>(y) * png_.width + x) * 3;
+            bgr = {p[2], p[1], p[0]};
+        }
+        return true;
+    }
+
 private:
-    static void to_srgb(const std::vector<unsigned char>& icc, cv::Mat& rgb, const std::filesystem::path& path) {
-        const io::LcmsProfile src(cmsOpenProfileFromMem(icc.data(), static_cast<cmsUInt32Number>(icc.size())));
+    // The file's colours through its embedded profile to sRGB, unless it is
+    // sRGB already: the palette of an indexed image, else every pixel.
+    void to_srgb(const std::filesystem::path& path) {
+        if (png_.icc.empty()) return;
+        embedded_md5_ = icc_md5(png_.icc);
+        if (embedded_md5_ == verify::srgb_md5()) return;
+        const io::LcmsProfile src(cmsOpenProfileFromMem(png_.icc.data(), static_cast<cmsUInt32Number>(png_.icc.size())));
         const io::LcmsProfile dst(cmsCreate_sRGBProfile());
         const io::LcmsTransform t(src && dst ? cmsCreateTransform(src.get(), TYPE_RGB_8, dst.get(), TYPE_RGB_8,
                                                                   INTENT_RELATIVE_COLORIMETRIC, 0)
                                              : nullptr);
         if (!t) throw ReadError(path.string() + ": its embedded ICC profile cannot be used");
-        cmsDoTransform(t.get(), rgb.data, rgb.data, static_cast<cmsUInt32Number>(rgb.total()));
+        if (png_.indexed)
+            cmsDoTransform(t.get(), png_.palette.data(), png_.palette.data(), static_cast<cmsUInt32Number>(png_.palette.size()));
+        else
+            cmsDoTransform(t.get(), png_.data.data(), png_.data.data(), static_cast<cmsUInt32Number>(png_.data.size() / 3));
     }
+    DecodedPng png_;
     cv::Mat image_;
 };
 

@@ -26,8 +26,15 @@ std::unique_ptr<OutputFile> open_png(const std::filesystem::path& path, double d
 std::unique_ptr<OutputFile> open_svg(const std::filesystem::path& path, double dpi);
 std::unique_ptr<OutputFile> open_pdf(const std::filesystem::path& path, double dpi);
 
-// The manifest's page at `dpi`, in whole pixels.
-cv::Size page_pixels(const Manifest& m, double dpi);
+// A page of `mm` at `dpi`, in whole pixels; throws ReadError naming the
+// file and page when that is no size or more than kMaxCheckPixels.
+cv::Size render_pixels(cv::Size2d mm, double dpi, const std::filesystem::path& path, std::size_t page);
+// The page's own size when the file declares one, else the manifest's.
+cv::Size2d own_size_mm(const OutputFile& file, std::size_t page);
+// `dpi`, or the finer resolution at which the manifest's smallest cell
+// spans kMinCellPixels (at most kMaxCheckDpi): what PDF and SVG pages are
+// rendered at. Throws ReadError for a family the toolkit does not have.
+double cell_dpi(const Manifest& m, double dpi, const std::filesystem::path& path);
 // The manifest of a PNG or SVG file, which holds one page; `kind` names
 // the format in the error.
 Manifest single_page_manifest(const std::string& json, const std::filesystem::path& path, const char* kind);

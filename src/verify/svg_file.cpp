@@ -16,6 +16,7 @@ public:
     SvgFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::svg, dpi) {
         svg_ = verify::read_all(path);
         manifest_ = verify::single_page_manifest(verify::svg_manifest(svg_, path), path, "SVG");
+        dpi_ = verify::cell_dpi(manifest_, dpi, path);
         io::GlibError error;
         const io::SvgDocument handle(
             rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), error.out()));
@@ -24,8 +25,8 @@ public:
         RsvgLength w{}, h{};
         RsvgRectangle box{};
         rsvg_handle_get_intrinsic_dimensions(handle.get(), &has_w, &w, &has_h, &h, &has_box, &box);
-        if (has_w && has_h) declared_w_ = to_mm(w), declared_h_ = to_mm(h);
-        const cv::Size size = verify::page_pixels(manifest_, dpi);
+        if (has_w && has_h) declared_ = {{to_mm(w), to_mm(h)}};
+        const cv::Size size = verify::render_pixels(verify::own_size_mm(*this, 0), dpi_, path, 0);
         const io::CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, size.height));
         io::CairoContext cr(cairo_create(surface.get()));
         cairo_set_source_rgb(cr.get(), 1, 1, 1);

@@ -1,10 +1,13 @@
 // One file: open, render, detect, check against its manifest; and a list of
 // files on the worker pool.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <tuple>
 #include <utility>
 
 #include "chromatag/manifest.hpp"
@@ -34,10 +37,42 @@ using text::format;
 Detector& thread_detector(const ChromaFamily& family, const DetectorOptions& options) {
     // Families live as long as the program (ChromaFamily::get), so their
     // addresses are keys.
-    thread_local std::map<std::pair<const ChromaFamily*, DetectMode>, std::unique_ptr<Detector>> detectors;
-    auto& d = detectors[{&family, options.mode}];
+    thread_local std::map<std::tuple<const ChromaFamily*, DetectMode, int>, std::unique_ptr<Detector>> detectors;
+    auto& d = detectors[{&family, options.mode, options.max_hamming}];
     if (!d) d = std::make_unique<Detector>(family, options);
     return *d;
+}
+
+// The profile a manifest names must be the one it describes: a preset is
+// loaded and compared (an SVG embeds no profile, so this is its only
+// check). A profile file is named by a path that may mean another file
+// here, so it is not.
+void check_named_profile(const Manifest& m, const std::filesystem::path& path) {
+    static std::mutex mutex;
+    static std::map<std::string, std::optional<Profile>> known;  // by name, loaded once a run
+    std::optional<Profile> profile;
+    {
+        std::lock_guard lock(mutex);
+        auto it = known.find(m.profile_name);
+        if (it == known.end()) {
+            std::optional<Profile> loaded;
+            const std::vector<std::string> presets = Profile::presets();
+            try {
+                if (m.profile_name == "srgb") loaded = Profile::srgb();
+                else if (std::find(presets.begin(), presets.end(), m.profile_name) != presets.end()) loaded = Profile::load(m.profile_name);
+            } catch (const ProfileError&) {
+            }
+            it = known.emplace(m.profile_name, std::move(loaded)).first;
+        }
+        profile = it->second;
+    }
+    if (!profile) return;
+    const std::string where = path.string() + ": manifest field profile.";
+    if (profile->md5() != m.profile_md5)
+        throw ReadError(where + "md5 is " + m.profile_md5 + " but profile " + m.profile_name + " is " + profile->md5());
+    const char* space = profile->space() == DeviceSpace::cmyk ? "cmyk" : profile->space() == DeviceSpace::grey ? "grey" : "rgb";
+    if (m.profile_space != space)
+        throw ReadError(where + "space is " + m.profile_space + " but profile " + m.profile_name + " is " + space);
 }
 
 // The file opened and its family and presets looked up; null, with the
@@ -58,23 +93,33 @@ std::unique_ptr<OutputFile> open_file(const std::filesystem::path& path, const V
     try {
         *family = &ChromaFamily::get(file->manifest().family);
         for (const std::string& p : o.simulate) simulation_preset(p);
+        check_manifest_family(file->manifest(), **family, path.string());
+        check_named_profile(file->manifest(), path);
+    } catch (const ReadError& e) {
+        result.read_error = e.what();
+        return nullptr;
     } catch (const std::invalid_argument& e) {
         result.read_error = path.string() + ": " + e.what();
         return nullptr;
     }
+    result.manifest = file->manifest();
+    result.dpi = file->dpi();
     return file;
 }
 
-// The page must be the size its manifest states: a file scaled for
-// printing ("fit to page") is not the sheet it says it is.
+// Every page must be the size its manifest states: a file scaled for
+// printing ("fit to page"), or one page of it, is not the sheet it says it is.
 void check_page_size(const OutputFile& file, std::vector<std::string>& problems) {
     const Manifest& m = file.manifest();
-    if (file.declared_width_mm() <= 0)
-        problems.push_back("declares no page size of its own (PNG without pHYs, SVG without width and height)");
-    else if (std::abs(file.declared_width_mm() - m.paper_width_mm) > 0.1 ||
-             std::abs(file.declared_height_mm() - m.paper_height_mm) > 0.1)
-        problems.push_back(format("page is %.2f x %.2f mm", file.declared_width_mm(), file.declared_height_mm()) +
-                           format(" but its manifest says %.2f x %.2f mm", m.paper_width_mm, m.paper_height_mm));
+    for (std::size_t i = 0; i < file.pages(); ++i) {
+        const cv::Size2d own = file.declared_size_mm(i);
+        const std::string page = file.pages() > 1 ? "page " + std::to_string(i + 1) + " " : "page ";
+        if (own.width <= 0)
+            problems.push_back(page + "declares no size of its own (PNG without pHYs, SVG without width and height)");
+        else if (std::abs(own.width - m.paper_width_mm) > 0.1 || std::abs(own.height - m.paper_height_mm) > 0.1)
+            problems.push_back(page + format("is %.2f x %.2f mm", own.width, own.height) +
+                               format(" but its manifest says %.2f x %.2f mm", m.paper_width_mm, m.paper_height_mm));
+    }
 }
 
 // The profile the file embeds must be the one its manifest names (PNG
@@ -93,6 +138,11 @@ std::vector<verify::PageOutcome> check_pages(const OutputFile& file, const Chrom
     std::vector<verify::PageOutcome> pages(file.pages());
     DetectorOptions dopt;
     dopt.mode = file.manifest().mode == TagMode::april ? DetectMode::april : DetectMode::chroma;
+    // A file should need no bit corrected: one bit more than allowed is
+    // enough to say how many it needed. A simulated capture may need two.
+    // libapriltag's table grows with the bits corrected: for the largest
+    // families two bits take gigabytes, one a few megabytes.
+    dopt.max_hamming = o.simulate.empty() ? std::min(o.max_hamming + 1, 3) : std::max(o.max_hamming, 2);
     io::on_workers(pages.size(), o.threads, [&] {
         return [&, detector = &thread_detector(family, dopt)](std::size_t i) {
             pages[i] = verify::check_page(file, i, family, *detector, o);
@@ -101,24 +151,11 @@ std::vector<verify::PageOutcome> check_pages(const OutputFile& file, const Chrom
     return pages;
 }
 
-// The cells as rendered against the palette the manifest states.
-void check_palette(const Manifest& m, const verify::CellColours& colours, const VerifyOptions& o, FileResult& result) {
-    const CameraView camera(Profile::srgb());
-    for (std::size_t bits = 0; bits < 4 && m.mode != TagMode::april; ++bits) {
-        if (colours.n[bits] == 0) continue;
-        // The mean colour as the camera's Lab, as the targets were computed.
-        const cv::Vec3d bgr = colours.sum[bits] / static_cast<double>(colours.n[bits]) / 255.0;
-        const double rgb[3] = {bgr[2], bgr[1], bgr[0]};
-        const Lab lab = camera.lab_of(rgb);
-        const cv::Vec3d L(lab.L, lab.a, lab.b);
-        const Lab& t = m.palette[bits];
-        result.palette_delta_e[bits] = std::sqrt((L[0] - t.L) * (L[0] - t.L) + (L[1] - t.a) * (L[1] - t.a) + (L[2] - t.b) * (L[2] - t.b));
-        if (result.palette_delta_e[bits] > o.palette_tolerance)
-            result.problems.push_back(format("cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) +
-                                      format(" measure Lab (%.1f, %.1f, %.1f)", L[0], L[1], L[2]) +
-                                      format(" but the manifest's palette says (%.1f, %.1f, %.1f)", t.L, t.a, t.b) +
-                                      format(": off by %.1f", result.palette_delta_e[bits]));
-    }
+// The worst tag's distance to the palette, by bits value: the file's summary.
+void summarise_palette(FileResult& result) {
+    for (const TagResult& t : result.tags)
+        for (std::size_t bits = 0; bits < 4; ++bits)
+            result.palette_delta_e[bits] = std::max(result.palette_delta_e[bits], t.palette_delta_e[bits]);
 }
 
 // Delivers results in the order of their files as they come in.
@@ -161,13 +198,11 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
         result.read_error = e.what();
         return result;
     }
-    verify::CellColours colours;
     for (verify::PageOutcome& p : pages) {
         result.tags.insert(result.tags.end(), p.tags.begin(), p.tags.end());
         result.problems.insert(result.problems.end(), p.problems.begin(), p.problems.end());
-        colours.add(p.colours);
     }
-    check_palette(file->manifest(), colours, o, result);
+    summarise_palette(result);
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
 }
