@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/chromatag-gen ] || bash scripts/setup.sh build
 gen=build/chromatag-gen
-$gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40
+$gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40 --manifest output-samples/example-12-40.json
 $gen -q --force --ids 12,40 --size 3cm --out output-samples --name example-12-40-swop --profile swop --format pdf,png
 for profile in srgb swop; do
   $gen -q --force --palette --profile $profile --out docs/images --name $profile > output-samples/palette-$profile.txt

@@ -410,6 +410,32 @@ check "verify: a DPI out of range exits 3 (could not be used)" rc_is 3
 check "verify: names the DPI" stderr_has "5000"
 run "$VER" --mode april 2>/dev/null
 check "verify: an unknown option exits 2" rc_is 2
+# A whole run, checked as a set against its own manifest.
+SET="$TMP/set"
+run "$GEN" --ids 0-59 --size 3cm --dpi "$DPI" --out "$SET" --manifest "$TMP/set.json" -q
+check "gen --manifest for a run of three pages exits 0" rc_is 0
+run "$VER" --set "$TMP/set.json" "$SET"/*
+check "verify --set on the whole run exits 0" rc_is 0
+check "verify --set says SET PASS" stdout_has "^SET PASS .*3 pages, 60 tags, in pdf, svg, png"
+rm "$SET/sheet-p2.svg"
+run "$VER" --set "$TMP/set.json" "$SET"/*
+check "verify --set with a page deleted exits 1" rc_is 1
+check "verify --set names the missing page" stdout_has "page 2 of 3 is missing in svg \\(tags 20-39\\)"
+run "$VER" --json --set "$TMP/set.json" "$SET"/* "$SET/sheet-p1.png"
+check "verify --set --json: a page given twice fails the set, in JSON" python3 -c '
+import json, sys
+r = json.load(sys.stdin)
+p = r["set"]["problems"]
+sys.exit(0 if not r["set"]["ok"] and "page 1 of 3 is in 2 png files" in p and len(r["files"]) == 7 else 1)
+' <"$TMP/stdout"
+run "$VER" --set "$SET/sheet-p1.png" "$SET/sheet-p1.png"
+check "verify --set with a file that is not a run's manifest exits 3" rc_is 3
+check "verify --set names it" stderr_has_fixed "--set: $SET/sheet-p1.png"
+# A manifest field that lies is named (exit 3), not read as 0.
+sed 's/"a":12,/"a":0.9,/' "$OUT1/sheet.svg" > "$TMP/fraction.svg"
+run "$VER" "$TMP/fraction.svg"
+check "verify of a manifest id 0.9 exits 3" rc_is 3
+check "verify of a manifest id 0.9 names the field" stderr_has_fixed "manifest field pages[0].tags[0].a is 0.9, not a whole number"
 # A terminated verifier takes its Ghostscripts with it.
 BIG="$TMP/big"
 "$GEN" --ids all,all --format pdf --out "$BIG" -q

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The CI gate: every id of tag36h11 in all three formats, for the srgb and
 # the swop profile (srgb also through the default simulation), and every id
-# of every other family libapriltag ships in SVG. Each run is verified as a
+# of every other family libapriltag ships: the small ones in all three
+# formats, the large ones in SVG at 1 cm (a page's render is most of the
+# time, so small tags keep 160 000 of them to a few minutes). Each run is verified as a
 # set against its own manifest (chromatag-verify --set): a missing or
 # doubled page fails it. The counts printed are counted from the verifier's
 # report, and must be the family's size in every format.
@@ -63,12 +65,13 @@ EOF
 }
 
 if [ $# -gt 0 ]; then
-  for family in "$@"; do run "$family" "$family" svg "--size 2cm" ""; done
+  for family in "$@"; do run "$family" "$family" svg "--size 1cm" ""; done
 else
   run tag36h11-srgb tag36h11 pdf,svg,png "--size 3cm" "--simulate default"
   run tag36h11-swop tag36h11 pdf,svg,png "--size 3cm --profile swop" ""
-  for family in tag16h5 tag25h9 tag36h10 tagCircle21h7 tagCircle49h12 tagCustom48h12 tagStandard41h12 tagStandard52h13; do
-    run "$family" "$family" svg "--size 2cm" ""
+  for family in tag16h5 tag25h9 tagCircle21h7; do run "$family" "$family" pdf,svg,png "--size 2cm" ""; done
+  for family in tag36h10 tagStandard41h12 tagCustom48h12 tagStandard52h13 tagCircle49h12; do
+    run "$family" "$family" svg "--size 1cm" ""
   done
 fi
 exit $failed

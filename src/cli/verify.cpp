@@ -115,8 +115,8 @@ nlohmann::ordered_json set_json(const std::filesystem::path& path, const SetResu
 }
 
 void print_set(const std::filesystem::path& path, const SetResult& s, bool files_ok) {
-    std::printf("%-10s  %s (set %s): %zu pages, %zu tags, in %s%s\n", s.ok() && files_ok ? "SET PASS" : "SET FAIL", path.c_str(),
-                s.id.c_str(), s.pages, s.tags, text::joined(s.formats, ", ").c_str(),
+    std::printf("%-10s  %s (set %s): %zu page%s, %zu tags, in %s%s\n", s.ok() && files_ok ? "SET PASS" : "SET FAIL", path.c_str(),
+                s.id.c_str(), s.pages, s.pages == 1 ? "" : "s", s.tags, text::joined(s.formats, ", ").c_str(),
                 s.ok() ? (files_ok ? ", every page there once" : ", every page there once, but a file failed") : "");
     for (std::size_t i = 0; i < s.problems.size(); ++i)
         if (i < 20) std::printf("            %s\n", s.problems[i].c_str());
