@@ -177,7 +177,12 @@ bad_case "--ink-limit 0%"     2 "0%"                         --profile swop --in
 bad_case "--ink-limit 500%"   2 "500%"                       --profile swop --ink-limit 500%
 bad_case "--ink-limit lots"   2 "lots"                       --profile swop --ink-limit lots
 bad_case "--name a/b"         2 "a/b"                        --name a/b
-bad_case "--ids 12,12 --per-tag" 4 "tag36h11-12"             --ids 12,12 --per-tag
+bad_case "--ids 12,12"         2 "id 12 is listed twice; pass --allow-copies" --ids 12,12
+bad_case "--ids all,all"       2 "id 0 is listed twice \(in 'all' and in 'all'\)" --ids all,all
+bad_case "--ids 0-5,3"         2 "id 3 is listed twice \(in '0-5' and in '3'\)" --ids 0-5,3
+bad_case "--ids 5:9,1,5:9"     2 "tag 5:9 is listed twice"    --ids 5:9,1,5:9
+bad_case "--ids 12,12:12"      2 "id 12 is listed twice"      --ids 12,12:12
+bad_case "--ids 12,12 --allow-copies --per-tag" 4 "tag36h11-12" --ids 12,12 --allow-copies --per-tag
 bad_case "--manifest onto the PDF" 4 "two outputs"             --force --manifest "$TMP/bad$((n + 1))/./sheet.pdf"
 bad_case "--palette --name ../x" 2 "../x"                     --palette --name ../x
 bad_case "--dpi nan"          2 "dpi|DPI"                    --dpi nan
@@ -202,6 +207,20 @@ tags = sorted((t["a"], t["b"]) for p in m["pages"] for t in p["tags"])
 sys.exit(0 if tags == [(5, 9), (12, 12)] and m["profile"]["name"] == "swop" else 1)
 ' "$TMP/manifest.json"
 
+# Copies on request: printed as listed, the manifest listing each, and verified.
+CP="$TMP/copies"
+run "$GEN" --dpi "$DPI" --out "$CP" --ids 12,5:9,12,9:5 --allow-copies --manifest "$TMP/copies.json"
+check "gen --allow-copies exits 0" rc_is 0
+check "gen --allow-copies: the manifest lists each tag as printed, in order" python3 -c '
+import json, sys
+m = json.load(open(sys.argv[1]))
+tags = [(t["a"], t["b"]) for p in m["pages"] for t in p["tags"]]
+sys.exit(0 if tags == [(12, 12), (5, 9), (12, 12), (9, 5)] else 1)
+' "$TMP/copies.json"
+run "$VER" "$CP/sheet.png" "$CP/sheet.svg"
+check "verify: a sheet with copies passes, every copy found" \
+    eval 'rc_is 0 && [ "$(grep -c "^PASS .*4/4 tags pass" "$TMP/stdout")" -eq 2 ]'
+
 run "$GEN" --palette --profile swop --out "$TMP/pal" --json
 check "gen --palette --json exits 0" rc_is 0
 check "gen --palette --json reports four swatches with CMYK values and the chart" python3 -c '
@@ -214,7 +233,7 @@ sys.exit(0 if ok and min(r["contrast_a"], r["contrast_b"]) > 72.9 and os.path.ge
 # An interrupted run leaves nothing behind, not even temporary files.
 INT="$TMP/interrupted"
 # Four copies of the family at 1200 dpi: several seconds of work on any machine.
-"$GEN" --ids all,all,all,all --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
+"$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
 pid=$!
 sleep 0.5
 kill -INT "$pid" 2>/dev/null
@@ -412,7 +431,7 @@ run "$VER" --mode april 2>/dev/null
 check "verify: an unknown option exits 2" rc_is 2
 # A terminated verifier takes its Ghostscripts with it.
 BIG="$TMP/big"
-"$GEN" --ids all,all --format pdf --out "$BIG" -q
+"$GEN" --ids all,all --allow-copies --format pdf --out "$BIG" -q
 mkdir -p "$TMP/vtmp"
 TMPDIR="$TMP/vtmp" "$VER" --dpi 600 "$BIG/sheet.pdf" >/dev/null 2>&1 &
 vpid=$!

@@ -272,7 +272,11 @@ TEST(Sheets, DuplicatePerTagNamesAreRefused) {
     TempDir dir;
     OutputOptions o;
     o.dir = dir / "out";
-    EXPECT_THROW(write_sheet(sheet_of("srgb", "12,12", true), o), OutputError);
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    SheetOptions so;
+    so.per_tag = true;
+    const Sheet twice = layout_sheet(f, parse_tag_specs("12,12", f, Copies::allow), palette_for("srgb"), so);
+    EXPECT_THROW(write_sheet(twice, o), OutputError);
     EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 

@@ -20,17 +20,36 @@ struct TagSpec {
 
 std::string to_string(const TagSpec& spec);  // "12" when a == b, else "12:40"
 
-// A malformed or out-of-range item of an id list.
+// A malformed or out-of-range item of an id list, or a tag listed twice.
+// The reason says which remedy applies, for a caller that knows the options
+// behind it (a command line names its flags).
 class SpecError : public std::invalid_argument {
 public:
-    using std::invalid_argument::invalid_argument;
+    enum class Reason {
+        other,
+        duplicate,  // one tag (the same code on a* and on b*) listed twice
+    };
+    explicit SpecError(const std::string& what, Reason reason = Reason::other)
+        : std::invalid_argument(what), reason_(reason) {}
+    Reason reason() const noexcept { return reason_; }
+
+private:
+    Reason reason_;
 };
 
-// Parses a comma list of items: N (code N on both axes), A:B, ranges N-M
-// (each code on both axes) and `all`. Throws SpecError naming the item and
-// the valid range. Duplicates are kept in order: a sheet prints what it is
-// told to print.
-std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family);
+// Whether an id list may name one tag more than once: copies of it printed.
+enum class Copies { refuse, allow };
+
+// Parses a comma list of items: N (code N on both axes, so N is N:N), A:B,
+// ranges N-M (each code on both axes) and `all`. Throws SpecError naming
+// the item and the valid range. A tag listed twice (12,12; all,all; 0-5,3)
+// is refused, naming it and the items it came from, unless copies are
+// allowed: then the tags are kept as listed, in order.
+std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family, Copies copies = Copies::refuse);
+
+// Throws SpecError (duplicate) naming the first tag of `specs` that is
+// listed a second time.
+void check_unique(const std::vector<TagSpec>& specs);
 
 // Bits of one cell of a composed tag.
 enum CellBits : std::uint8_t { kBitA = 1, kBitB = 2 };

@@ -12,6 +12,7 @@
 #include "chromatag/palette.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/sheet.hpp"
+#include "chromatag/tag.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
@@ -84,7 +85,7 @@ struct Args {
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     int threads = 0;
-    bool per_tag = false, force = false, json = false, palette_only = false, quiet = false;
+    bool per_tag = false, force = false, json = false, palette_only = false, quiet = false, allow_copies = false;
 };
 
 void add_options(CLI::App& app, Args& a) {
@@ -101,6 +102,7 @@ void add_options(CLI::App& app, Args& a) {
                "estimation wants); the quiet zone is drawn outside it.");
     app.add_option("--ids", a.ids, "Tags: N (code N on both axes), A:B, N-M, all; comma separated")
         ->capture_default_str();
+    app.add_flag("--allow-copies", a.allow_copies, "Print a tag listed more than once (12,12; all,all) as often as listed");
     app.add_option("--family", a.family_name, "AprilTag family (libapriltag's names)")->capture_default_str();
     app.add_option("--size", a.size_text, "Tag size with unit: mm, cm, in, pt")->capture_default_str();
     app.add_option("--paper", a.paper_name, "A3, A4, A5, Letter, Legal or WxH (e.g. 100x150mm)")->capture_default_str();
@@ -234,7 +236,7 @@ void run(const Args& a) {
         report_palette(a, colours);
         return;
     }
-    const std::vector<TagSpec> specs = parse_tag_specs(a.ids, family);
+    const std::vector<TagSpec> specs = parse_tag_specs(a.ids, family, a.allow_copies ? Copies::allow : Copies::refuse);
     check_codes_for_mode(specs, colours.mode);  // layout_sheet checks too; here the ids are reported before the sizes
     const Sheet sheet = lay_out(a, family, specs, colours);
     const std::vector<std::filesystem::path> written = write_sheet(sheet, output_options(a), write_hooks(a.quiet));
@@ -251,6 +253,10 @@ std::string hint(const LayoutError& e) {
     case LayoutError::Reason::other: break;
     }
     return "";
+}
+
+std::string hint(const SpecError& e) {
+    return e.reason() == SpecError::Reason::duplicate ? "; pass --allow-copies to print it more than once" : "";
 }
 
 std::string hint(const OutputError& e) {
@@ -279,6 +285,9 @@ int main(int argc, char** argv) {
         cli::error(kProgram, e.what());
         return cli::kOutput;
     } catch (const LayoutError& e) {
+        cli::error(kProgram, e.what() + hint(e));
+        return cli::kUsage;
+    } catch (const SpecError& e) {
         cli::error(kProgram, e.what() + hint(e));
         return cli::kUsage;
     } catch (const std::invalid_argument& e) {

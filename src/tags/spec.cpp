@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <charconv>
+#include <map>
 #include <string>
 
 #include "chromatag/tag.hpp"
@@ -33,16 +34,27 @@ std::uint32_t parse_id(std::string_view text, std::string_view item, const Chrom
     return static_cast<std::uint32_t>(value);
 }
 
+// "id 12" (the same code on both axes) or "tag 5:9".
+std::string tag_words(const TagSpec& spec) { return (spec.a == spec.b ? "id " : "tag ") + to_string(spec); }
+
+[[noreturn]] void fail_duplicate(const TagSpec& spec, std::string_view first, std::string_view second) {
+    std::string what = tag_words(spec) + " is listed twice";
+    if (first != to_string(spec) || second != to_string(spec))
+        what += " (in '" + std::string(first) + "' and in '" + std::string(second) + "')";
+    throw SpecError(what, SpecError::Reason::duplicate);
+}
+
 }  // namespace
 
 std::string to_string(const TagSpec& spec) {
     return spec.a == spec.b ? std::to_string(spec.a) : std::to_string(spec.a) + ":" + std::to_string(spec.b);
 }
 
-std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family) {
+std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family, Copies copies) {
     // An id alone goes on both axes, so it must be valid on both.
     const std::uint32_t both = std::min(family.a().size(), family.b().size());
     std::vector<TagSpec> specs;
+    std::vector<std::string_view> items;  // the item each spec came from, to name a duplicate's
     if (trim(text).empty()) throw SpecError("empty id list (items are N, A:B, N-M or all)");
     std::size_t start = 0;
     while (start <= text.size()) {
@@ -65,9 +77,21 @@ std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& 
             std::uint32_t id = parse_id(item, item, family, both);
             specs.push_back({id, id});
         }
+        items.resize(specs.size(), item);
         if (comma == text.size()) break;
     }
+    if (copies == Copies::refuse) {
+        std::map<TagSpec, std::size_t> first;
+        for (std::size_t i = 0; i < specs.size(); ++i)
+            if (auto [at, fresh] = first.emplace(specs[i], i); !fresh) fail_duplicate(specs[i], items[at->second], items[i]);
+    }
     return specs;
+}
+
+void check_unique(const std::vector<TagSpec>& specs) {
+    std::map<TagSpec, std::size_t> seen;
+    for (const TagSpec& s : specs)
+        if (++seen[s] == 2) throw SpecError(tag_words(s) + " is listed twice", SpecError::Reason::duplicate);
 }
 
 }  // namespace chromatag
