@@ -21,7 +21,8 @@ class OutputError : public std::runtime_error {
 public:
     enum class Reason {
         other,
-        exists,  // the file is there already and the set may not replace it
+        exists,       // the file is there already and the set may not replace it
+        not_regular,  // something other than a regular file is there (a FIFO, a link, a folder): never replaced
     };
     explicit OutputError(const std::string& what, Reason reason = Reason::other)
         : std::runtime_error(what), reason_(reason) {}
@@ -49,15 +50,18 @@ public:
     AtomicFileSet& operator=(const AtomicFileSet&) = delete;
 
     // Claims a path before anything is rendered for it: throws OutputError
-    // when it exists (without force) or is claimed twice, however spelt.
+    // when it exists (without force), is claimed twice, however spelt, or
+    // is anything but a regular file (a FIFO, a symbolic link, a folder, a
+    // device: with force too, since replacing one is never what was meant).
     void reserve(const std::filesystem::path& path);
     // Stages one file (reserving it if need be); throws OutputError when it
     // cannot be written.
     void add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
     void add(const std::filesystem::path& path, const std::string& text);
-    // Renames every staged file into place. If one cannot be, then without
-    // force the files this call already placed are removed again (they were
-    // new; with force they stay), and it throws.
+    // Renames every staged file into place, after checking again that no
+    // path has become anything but a regular file. If one cannot be placed,
+    // then without force the files this call already placed are removed
+    // again (they were new; with force they stay), and it throws.
     std::vector<std::filesystem::path> commit();
 
 private:

@@ -25,6 +25,25 @@ void write_all(int fd, std::span<const std::uint8_t> bytes, const std::filesyste
     }
 }
 
+// What stands at `path`, if it is not a regular file: "a FIFO", ...; empty
+// when nothing is there or a regular file is (or it cannot be looked at:
+// writing it will say why).
+std::string not_regular(const std::filesystem::path& path) {
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return {};
+    if (S_ISLNK(st.st_mode)) return "a symbolic link";
+    if (S_ISDIR(st.st_mode)) return "a folder";
+    if (S_ISFIFO(st.st_mode)) return "a FIFO";
+    if (S_ISSOCK(st.st_mode)) return "a socket";
+    return "a device";
+}
+
+void check_regular(const std::filesystem::path& path) {
+    if (const std::string what = not_regular(path); !what.empty())
+        throw OutputError(path.string() + " is " + what + ", not a regular file: it is never replaced",
+                          OutputError::Reason::not_regular);
+}
+
 }  // namespace
 
 void check_output_name(std::string_view name) {
@@ -63,6 +82,7 @@ void AtomicFileSet::reserve(const std::filesystem::path& path) {
     std::error_code ec;
     const std::filesystem::path key = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
     if (!claimed_.insert(ec ? path : key).second) throw OutputError("two outputs would be written to " + path.string());
+    check_regular(path);
     if (!force_ && std::filesystem::exists(path))
         throw OutputError(path.string() + " already exists", OutputError::Reason::exists);
 }
@@ -96,6 +116,8 @@ void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::
 
 std::vector<std::filesystem::path> AtomicFileSet::commit() {
     if (cancel_requested()) throw OutputError("interrupted: nothing was written");
+    // With force a rename replaces whatever is there: look again, all first.
+    for (const Staged& s : staged_) check_regular(s.final);
     std::vector<std::filesystem::path> done;
     for (const Staged& s : staged_) {
         // Without --force, refuse to replace a file that appeared meanwhile.
