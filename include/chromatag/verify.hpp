@@ -118,7 +118,8 @@ struct FileResult {
 };
 
 // Opens, renders, detects and checks one file. Never throws for a bad file:
-// a read failure is reported in the result.
+// a read failure is reported in the result. An annotated page that cannot
+// be written is an error of the run: OutputError (io.hpp) naming it.
 FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
 
 // Told of each file's result in the order the files were given, as soon as
@@ -128,7 +129,8 @@ using FileReport = std::function<void(std::size_t index, const FileResult& resul
 
 // verify_file for every file on options.threads: several files side by
 // side, one a thread, or a lone file's pages on them all. The results come
-// in the order the files were given.
+// in the order the files were given. The annotation folder, if asked for,
+// is made (or refused with OutputError) before any file is opened.
 std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
                                      const FileReport& report = {});
 

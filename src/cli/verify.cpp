@@ -122,7 +122,7 @@ void describe(CLI::App& app) {
                "profile the manifest's.\n"
                "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
                "3 an input could not be read (a file: the others are still verified and reported;\n"
-               "or an unknown preset or a DPI out of range).");
+               "or an unknown preset or a DPI out of range); 4 an annotated page could not be written.");
 }
 
 void add_options(CLI::App& app, Request& r) {
@@ -196,7 +196,15 @@ int run(const Request& r) {
         if (!r.json) print_file(result);
         if (!result.readable()) cli::error(kProgram, result.read_error);
     };
-    const std::vector<FileResult> results = verify_files(paths, r.options, report);
+    std::vector<FileResult> results;
+    try {
+        results = verify_files(paths, r.options, report);
+    } catch (const OutputError& e) {
+        // The run could not write what it was asked to: no verdict on the tags.
+        stop_if_interrupted(guard);
+        cli::error(kProgram, std::string("--annotate: ") + e.what());
+        return cli::kOutput;
+    }
     stop_if_interrupted(guard);
     bool unreadable = false, failed = false;
     nlohmann::ordered_json json = nlohmann::ordered_json::array();

@@ -1,11 +1,13 @@
 // Pictures of checked pages: what the detector found, and where the tags
 // that failed should be.
 #include <cmath>
-#include <exception>
+#include <cstdint>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "chromatag/io.hpp"
 #include "verify/page_check.hpp"
 
 namespace chromatag::verify {
@@ -52,18 +54,22 @@ void draw_failures(cv::Mat& img, const std::vector<TagResult>& tags, double ppm)
 void annotate_page(const cv::Mat& page, std::size_t index, const std::vector<Detection>& found, double ppm,
                    const std::filesystem::path& file, const std::filesystem::path& folder, PageOutcome& outcome) {
     const auto picture = folder / (annotation_name(file) + "-p" + std::to_string(index + 1) + ".png");
-    std::string why;
+    cv::Mat img = page.clone();
+    draw_detections(img, found);
+    draw_failures(img, outcome.tags, ppm);
+    std::vector<std::uint8_t> png;
     try {
-        std::filesystem::create_directories(folder);
-        cv::Mat img = page.clone();
-        draw_detections(img, found);
-        draw_failures(img, outcome.tags, ppm);
-        cv::imwrite(picture.string(), img);
-        if (!std::filesystem::exists(picture)) why = "not written";
-    } catch (const std::exception& e) {
-        why = e.what();
+        if (!cv::imencode(".png", img, png)) png.clear();
+    } catch (const cv::Exception& e) {
+        throw OutputError("cannot write the annotated page " + picture.string() + ": " + e.what());
     }
-    if (!why.empty()) outcome.problems.push_back("cannot write the annotated page " + picture.string() + ": " + why);
+    if (png.empty()) throw OutputError("cannot write the annotated page " + picture.string() + ": not encoded");
+    // Whole or not at all, and a picture of an earlier run replaced: the
+    // folder is this option's own.
+    ensure_directory(folder);
+    AtomicFileSet files(/*force=*/true);
+    files.add(picture, png);
+    files.commit();
 }
 
 }  // namespace chromatag::verify

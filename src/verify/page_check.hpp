@@ -29,7 +29,7 @@ struct CellColours {
 
 struct PageOutcome {
     std::vector<TagResult> tags;
-    std::vector<std::string> problems;  // the page's own: strangers, a picture not written
+    std::vector<std::string> problems;  // the page's own: strangers
     CellColours colours;
 };
 
@@ -41,8 +41,8 @@ PageOutcome check_page(const OutputFile& file, std::size_t index, const ChromaFa
                        const VerifyOptions& options);
 
 // The page with its detections, and the tags that failed, drawn into
-// `folder`. A picture that cannot be written is a problem of the run, not
-// of the file: it is added to the outcome's problems, never thrown.
+// `folder`. A picture that cannot be written is an error of the run, not a
+// problem of the file: it throws OutputError naming the picture.
 void annotate_page(const cv::Mat& page, std::size_t index, const std::vector<Detection>& found, double ppm,
                    const std::filesystem::path& file, const std::filesystem::path& folder, PageOutcome& outcome);
 

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <utility>
 
+#include "chromatag/io.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/simulate.hpp"
 #include "chromatag/verify.hpp"
@@ -157,6 +158,8 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
     std::vector<verify::PageOutcome> pages;
     try {
         pages = check_pages(*file, *family, o);
+    } catch (const OutputError&) {
+        throw;  // an annotated page not written: the run's error, not the file's
     } catch (const std::exception& e) {
         result.read_error = e.what();
         return result;
@@ -174,6 +177,7 @@ FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& o
 
 std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
                                      const FileReport& report) {
+    if (!options.annotate.empty()) ensure_directory(options.annotate);  // before any work
     VerifyOptions each = options;
     each.threads = io::threads_each(options.threads, paths.size());
     std::vector<FileResult> results(paths.size());
