@@ -18,6 +18,8 @@ add_executable(chromatag-tests
   test_verify.cpp
   test_pose.cpp
   test_frames.cpp
+  test_io.cpp
+  test_annotate.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

@@ -445,6 +445,26 @@ check "verify terminated: exits 143" rc_is 143
 # Its own temporary folder names its Ghostscripts (others may be running).
 check "verify terminated: leaves no Ghostscript running" eval '! pgrep -f "$TMP/vtmp/" >/dev/null'
 check "verify terminated: leaves no temporary folder" absent_or_empty "$TMP/vtmp"
+# Killed outright (no cleanup possible): its Ghostscripts die with it, and
+# the next run removes the folder it left.
+mkdir -p "$TMP/vkill"
+TMPDIR="$TMP/vkill" "$VER" --dpi 600 "$BIG/sheet.pdf" >/dev/null 2>&1 &
+vpid=$!
+for _ in $(seq 50); do pgrep -f "$TMP/vkill/" >/dev/null && break; sleep 0.1; done
+sleep 0.3
+kill -KILL "$vpid" 2>/dev/null
+wait "$vpid" 2>/dev/null
+RC=$?
+LAST_CMD="chromatag-verify --dpi 600 on 1174 tags, killed"
+check "verify killed: exits 137" rc_is 137
+for _ in $(seq 20); do pgrep -f "$TMP/vkill/" >/dev/null || break; sleep 0.1; done
+survivors=$(pgrep -f "$TMP/vkill/" | tr '\n' ' ')
+check "verify killed: leaves no Ghostscript running" test -z "$survivors"
+for p in $survivors; do kill -KILL "$p" 2>/dev/null; done
+check "verify killed: its temporary folder is left" eval '[ "$(ls -A "$TMP/vkill" | wc -l)" -eq 1 ]'
+run env TMPDIR="$TMP/vkill" "$VER" "$OUT1/sheet.pdf"
+check "verify after a killed run exits 0" rc_is 0
+check "verify after a killed run removes the folder it left" absent_or_empty "$TMP/vkill"
 
 # Verify an AprilTag sheet the same way.
 APR="$TMP/april"
