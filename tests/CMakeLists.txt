@@ -31,6 +31,12 @@ gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>)
 
+# Every row of the bad-input table (docs/errors.md): exit code, message, nothing written.
+add_test(NAME errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors_test.sh
+         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
+         ${PROJECT_SOURCE_DIR}/docs/errors.md)
+set_tests_properties(errors PROPERTIES TIMEOUT 600)
+
 # The whole family, every format, every tag verified from the files.
 add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify>)
