@@ -31,7 +31,7 @@ const Palette& palette(const char* profile = "srgb") {
 
 Sheet sheet_of(const char* ids, const char* profile = "srgb") {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
-    return layout_sheet(f, parse_tag_specs(ids, f), palette(profile), {});
+    return layout_sheet(f, parse_tag_specs(ids, f, Copies::allow), palette(profile), {});  // a mutation may print a copy
 }
 
 void save(const std::filesystem::path& p, const std::vector<std::uint8_t>& b) {
