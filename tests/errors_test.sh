@@ -105,11 +105,9 @@ FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING FILE TEXT_PNG EMPTY_PN
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG)
 
-# What the fixtures are: names, kinds, modes, sizes, link targets, contents.
-snapshot() {
-    (cd "$FX" && find . -printf '%p %y %m %s %l\n' | LC_ALL=C sort &&
-        find . -type f ! -perm -u=r -prune -o -type f -print0 | LC_ALL=C sort -z | xargs -0 md5sum 2>&1)
-}
+# What the fixtures are: names, kinds, modes, sizes, link targets, and
+# inodes and modification times (a file replaced or written to changes them).
+snapshot() { (cd "$FX" && find . -printf '%p %y %m %s %l %i %T@\n' | LC_ALL=C sort); }
 BEFORE=$(snapshot)
 
 # Root reads and writes whatever the permissions say: rows naming an
