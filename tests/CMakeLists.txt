@@ -20,6 +20,8 @@ add_executable(chromatag-tests
   test_manifest.cpp
   test_pose.cpp
   test_frames.cpp
+  test_io.cpp
+  test_annotate.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
@@ -30,6 +32,12 @@ gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The command-line programs end to end, bad input included.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>)
+
+# Every row of the bad-input table (docs/errors.md): exit code, message, nothing written.
+add_test(NAME errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors_test.sh
+         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
+         ${PROJECT_SOURCE_DIR}/docs/errors.md)
+set_tests_properties(errors PROPERTIES TIMEOUT 600)
 
 # Every id of every family verified from the files, each run as a set.
 add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh

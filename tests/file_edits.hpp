@@ -32,7 +32,7 @@ inline const Palette& palette(const char* profile = "srgb") {
 
 inline Sheet sheet_of(const char* ids, const char* profile = "srgb") {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
-    return layout_sheet(f, parse_tag_specs(ids, f), palette(profile), {});
+    return layout_sheet(f, parse_tag_specs(ids, f, Copies::allow), palette(profile), {});  // a mutation may print a copy
 }
 
 inline void save(const std::filesystem::path& p, const std::vector<std::uint8_t>& b) {

@@ -43,11 +43,11 @@ TEST(Manifest, RoundTripsWithItsSet) {
 TEST(Manifest, IdListsAreCompactedAndParseBack) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     for (const char* ids : {"0-586", "12,40", "5:9,100-120,3", "7,8,10,11,11", "1:1,2:3,4-5"}) {
-        const std::vector<TagSpec> specs = parse_tag_specs(ids, f);
-        EXPECT_EQ(parse_tag_specs(compact_id_list(specs), f), specs) << ids;
+        const std::vector<TagSpec> specs = parse_tag_specs(ids, f, Copies::allow);
+        EXPECT_EQ(parse_tag_specs(compact_id_list(specs), f, Copies::allow), specs) << ids;
     }
     EXPECT_EQ(compact_id_list(parse_tag_specs("all", f)), "0-586");
-    EXPECT_EQ(compact_id_list(parse_tag_specs("7,8,10,11,11", f)), "7-8,10-11,11");
+    EXPECT_EQ(compact_id_list(parse_tag_specs("7,8,10,11,11", f, Copies::allow)), "7-8,10-11,11");
 }
 
 TEST(Manifest, EveryLyingFieldIsNamed) {

@@ -248,7 +248,7 @@ std::vector<TagSpec> check_manifest_family(const Manifest& m, const ChromaFamily
         }
     if (m.set.id.empty() || m.set.tags.empty()) return {};
     try {
-        return parse_tag_specs(m.set.tags, family);
+        return parse_tag_specs(m.set.tags, family, Copies::allow);  // a run may print copies
     } catch (const SpecError& e) {
         f.fail("set.tags", std::string("is not an id list of ") + family.name() + " (" + e.what() + ")");
     }
