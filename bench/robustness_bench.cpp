@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
     std::string plot_file = "robustness-distance.png", hard_file = "robustness-hard.png";
     DetectorOptions co;  // the detector's defaults unless asked otherwise
     std::string profile = "srgb";  // the ChromaTags' palette
+    std::string only;              // one section: presets, distance or jpeg
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
@@ -177,8 +178,9 @@ int main(int argc, char** argv) {
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
+        else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg")) continue;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--profile P]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--profile P] [--only presets|distance|jpeg]\n");
             return 2;
         }
     }
@@ -201,10 +203,11 @@ int main(int argc, char** argv) {
 
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
                 "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n, profile.c_str());
-    std::printf("| preset | capture | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- |\n");
+    const auto section = [&](const char* name) { return only.empty() || only == name; };
     std::vector<std::string> hard_names;
     std::vector<std::array<double, 2>> hard_rates;
-    for (const SimPreset& p : simulation_presets()) {
+    if (section("presets")) std::printf("| preset | capture | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- |\n");
+    for (const SimPreset& p : section("presets") ? simulation_presets() : std::vector<SimPreset>{}) {
         if (p.name == "default" || p.name == "distance") continue;
         for (std::size_t c = 0; c < p.captures.size(); ++c) {
             const Rate rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
@@ -214,69 +217,76 @@ int main(int argc, char** argv) {
         }
     }
 
-    // Distance: a fine sweep of the edge, clean capture otherwise, each tag
-    // at its own roll and sub-pixel phase; the default detectors, and both
-    // given the full-resolution pass at twice the size (chromatag-detect --far).
-    DetectorOptions cfar = co, afar = ao;
-    cfar.quad_decimate = afar.quad_decimate = 1;
-    cfar.upsample = afar.upsample = 2;
-    Detector chroma_far(family, cfar), april_far(family, afar);
-    System far_systems[2] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints}, {"AprilTag, same pass", true, &april_far, systems[1].prints}};
-    System* sweep[4] = {&systems[0], &systems[1], &far_systems[0], &far_systems[1]};
-    std::vector<double> edges;
-    for (double e = 6; e <= 24; ++e) edges.push_back(e);
-    for (double e : {28.0, 32.0, 40.0, 48.0, 60.0}) edges.push_back(e);
-    std::vector<std::vector<double>> rates(4);
-    std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag | ChromaTag --far found | --far pair | AprilTag, same pass |\n"
-                "| --- | --- | --- | --- | --- | --- | --- |\n");
-    std::vector<double> far_pair;
-    for (double e : edges) {
-        Capture c;
-        c.name = "edge";
-        c.edge_px = e;
-        Rate r[4];
-        for (int k = 0; k < 4; ++k) r[k] = rate(*sweep[k], specs, c, 77, true), rates[static_cast<std::size_t>(k)].push_back(r[k].found);
-        far_pair.push_back(r[2].pair);
-        std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * r[0].found, 100 * r[0].pair,
-                    100 * r[1].found, 100 * r[2].found, 100 * r[2].pair, 100 * r[3].found);
-    }
-    // The smallest edge found in 90% of tags, and the one from which every
-    // larger edge is (a dip above it would otherwise hide).
-    double smallest[4] = {0, 0, 0, 0};
-    for (int k = 0; k < 4; ++k) {
-        double first = 0, from = 0;
+    if (section("distance")) {
+        // Distance: a fine sweep of the edge, clean capture otherwise, each tag
+        // at its own roll and sub-pixel phase; the default detectors, and both
+        // given the full-resolution pass at twice the size (chromatag-detect --far).
+        DetectorOptions cfar = co, afar = ao;
+        cfar.quad_decimate = afar.quad_decimate = 1;
+        cfar.upsample = afar.upsample = 2;
+        Detector chroma_far(family, cfar), april_far(family, afar);
+        System far_systems[2] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints}, {"AprilTag, same pass", true, &april_far, systems[1].prints}};
+        System* sweep[4] = {&systems[0], &systems[1], &far_systems[0], &far_systems[1]};
+        std::vector<double> edges;
+        for (double e = 6; e <= 24; ++e) edges.push_back(e);
+        for (double e : {28.0, 32.0, 40.0, 48.0, 60.0}) edges.push_back(e);
+        std::vector<std::vector<double>> rates(4);
+        std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag | ChromaTag --far found | --far pair | AprilTag, same pass |\n"
+                    "| --- | --- | --- | --- | --- | --- | --- |\n");
+        std::vector<double> far_pair;
+        for (double e : edges) {
+            Capture c;
+            c.name = "edge";
+            c.edge_px = e;
+            Rate r[4];
+            for (int k = 0; k < 4; ++k) r[k] = rate(*sweep[k], specs, c, 77, true), rates[static_cast<std::size_t>(k)].push_back(r[k].found);
+            far_pair.push_back(r[2].pair);
+            std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * r[0].found, 100 * r[0].pair,
+                        100 * r[1].found, 100 * r[2].found, 100 * r[2].pair, 100 * r[3].found);
+        }
+        // The smallest edge found in 90% of tags, and the one from which every
+        // larger edge is (a dip above it would otherwise hide).
+        double smallest[4] = {0, 0, 0, 0};
+        for (int k = 0; k < 4; ++k) {
+            double first = 0, from = 0;
+            for (std::size_t i = 0; i < edges.size(); ++i)
+                if (rates[static_cast<std::size_t>(k)][i] >= 0.9 && first == 0) first = edges[i];
+            for (std::size_t i = edges.size(); i-- > 0 && rates[static_cast<std::size_t>(k)][i] >= 0.9;) from = edges[i];
+            smallest[k] = first;
+            std::printf("\n%-20s smallest edge found in at least 90%% of tags: %.0f px; at least 90%% at every edge from %.0f px",
+                        sweep[k]->name, first, from);
+        }
+        std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6)", smallest[2] / smallest[1]);
         for (std::size_t i = 0; i < edges.size(); ++i)
-            if (rates[static_cast<std::size_t>(k)][i] >= 0.9 && first == 0) first = edges[i];
-        for (std::size_t i = edges.size(); i-- > 0 && rates[static_cast<std::size_t>(k)][i] >= 0.9;) from = edges[i];
-        smallest[k] = first;
-        std::printf("\n%-20s smallest edge found in at least 90%% of tags: %.0f px; at least 90%% at every edge from %.0f px",
-                    sweep[k]->name, first, from);
-    }
-    std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6)", smallest[2] / smallest[1]);
-    for (std::size_t i = 0; i < edges.size(); ++i)
-        if (edges[i] == smallest[2]) std::printf("; the pair read there in %.0f%% of tags", 100 * far_pair[i]);
-    std::printf("\n");
+            if (edges[i] == smallest[2]) std::printf("; the pair read there in %.0f%% of tags", 100 * far_pair[i]);
+        std::printf("\n");
 
-    // Small tags through JPEG 4:2:0, with and without a pixel of blur: where
-    // webcams (MJPEG) and phones live, and where the codec halves chroma.
-    // Each tag at its own roll and phase, then all of them axis-aligned with
-    // the centre on a pixel corner (the presets' placement, kind to small tags).
-    for (bool jitter : {true, false}) {
-        std::printf("\n%s\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n",
-                    jitter ? "JPEG 4:2:0 sweep, any roll and phase:" : "JPEG 4:2:0 sweep, axis-aligned, centre on a pixel corner:");
-        for (double blur : {0.0, 1.0})
-            for (int q : {60, 75, 90})
-                for (double e : {12.0, 16.0, 20.0, 24.0, 28.0, 32.0, 40.0, 48.0}) {
-                    Capture c;
-                    c.name = "jpeg sweep";
-                    c.edge_px = e, c.jpeg_quality = q, c.blur_sigma_px = blur;
-                    const Rate rc = rate(systems[0], specs, c, 500, jitter), ra = rate(systems[1], specs, c, 500, jitter);
-                    std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair,
-                                100 * ra.found, rc.found < ra.found ? " worse" : "");
-                }
+        plot(edges, rates, {"ChromaTag", "AprilTag", "ChromaTag --far", "AprilTag, same pass"}, plot_file.c_str());
+        std::printf("plot: %s\n", plot_file.c_str());
     }
-    plot(edges, rates, {"ChromaTag", "AprilTag", "ChromaTag --far", "AprilTag, same pass"}, plot_file.c_str());
-    plot_hard(hard_names, hard_rates, hard_file.c_str());
-    std::printf("plots: %s, %s\n", plot_file.c_str(), hard_file.c_str());
+    if (section("jpeg")) {
+        // Small tags through JPEG 4:2:0, with and without a pixel of blur: where
+        // webcams (MJPEG) and phones live, and where the codec halves chroma.
+        // Each tag at its own roll and phase, then all of them axis-aligned with
+        // the centre on a pixel corner (the presets' placement, kind to small tags).
+        for (bool jitter : {true, false}) {
+            std::printf("\n%s\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n",
+                        jitter ? "JPEG 4:2:0 sweep, any roll and phase:" : "JPEG 4:2:0 sweep, axis-aligned, centre on a pixel corner:");
+            for (double blur : {0.0, 1.0})
+                for (int q : {60, 75, 90})
+                    for (double e : {12.0, 16.0, 20.0, 24.0, 28.0, 32.0, 40.0, 48.0}) {
+                        Capture c;
+                        c.name = "jpeg sweep";
+                        c.edge_px = e, c.jpeg_quality = q, c.blur_sigma_px = blur;
+                        const Rate rc = rate(systems[0], specs, c, 500, jitter), ra = rate(systems[1], specs, c, 500, jitter);
+                        std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair,
+                                    100 * ra.found, rc.found < ra.found ? " worse" : "");
+                    }
+        }
+    }
+    if (section("presets")) {
+        plot_hard(hard_names, hard_rates, hard_file.c_str());
+        std::printf("plot: %s\n", hard_file.c_str());
+    }
     return 0;
 }
