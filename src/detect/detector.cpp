@@ -169,6 +169,8 @@ void shift(apriltag_detection_t* det, cv::Point at) {
 struct Found {
     std::vector<zarray_t*> lists;
     std::vector<apriltag_detection_t*> all;
+    // The regions where libapriltag formed quads and decoded none of them.
+    std::vector<cv::Rect> undecoded;
     // The same tag seen from two overlapping regions.
     bool has_twin(const apriltag_detection_t* det) const {
         return std::any_of(all.begin(), all.end(), [&](const apriltag_detection_t* o) {
@@ -196,11 +198,13 @@ void scale_down(apriltag_detection_t* det, double k) {
 // `upsample` times, bilinear), its results moved back into frame
 // coordinates. (`channel` by value: a header, whose pixels libapriltag
 // reads through a non-const pointer.)
-zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample) {
+// `undecoded` is set when libapriltag formed quads there but decoded none.
+zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample, bool& undecoded) {
     cv::Mat view = channel(r);
     if (upsample > 1) cv::resize(channel(r), view, {}, upsample, upsample, cv::INTER_LINEAR);
     image_u8_t im{view.cols, view.rows, static_cast<std::int32_t>(view.step[0]), view.data};
     zarray_t* z = apriltag_detector_detect(td, &im);
+    undecoded = td->nquads > 0 && zarray_size(z) == 0;
     for (int i = 0; i < zarray_size(z); ++i) {
         apriltag_detection_t* det = nullptr;
         zarray_get(z, i, &det);
@@ -221,7 +225,11 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
     Found found;
     const bool side_by_side = engines.size() > 1 && !(regions.size() == 1 && regions[0] == whole);
     if (!side_by_side) {
-        for (const cv::Rect& r : regions) found.lists.push_back(search_one(engines[0]->td, channel, r, upsample));
+        for (const cv::Rect& r : regions) {
+            bool undecoded = false;
+            found.lists.push_back(search_one(engines[0]->td, channel, r, upsample, undecoded));
+            if (undecoded) found.undecoded.push_back(r);
+        }
     } else {
         const std::size_t n = std::min(engines.size() - 1, regions.size());
         std::sort(regions.begin(), regions.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
@@ -233,13 +241,17 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
             load[k] += r.area();
         }
         std::vector<std::vector<zarray_t*>> lists(n);
+        std::vector<std::vector<cv::Rect>> undecoded(n);
         cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
             for (int k = range.start; k < range.end; ++k)
-                for (const cv::Rect& r : share[static_cast<std::size_t>(k)])
-                    lists[static_cast<std::size_t>(k)].push_back(
-                        search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r, upsample));
+                for (const cv::Rect& r : share[static_cast<std::size_t>(k)]) {
+                    bool u = false;
+                    lists[static_cast<std::size_t>(k)].push_back(search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r, upsample, u));
+                    if (u) undecoded[static_cast<std::size_t>(k)].push_back(r);
+                }
         }, static_cast<double>(n));
         for (const auto& l : lists) found.lists.insert(found.lists.end(), l.begin(), l.end());
+        for (const auto& u : undecoded) found.undecoded.insert(found.undecoded.end(), u.begin(), u.end());
     }
     for (zarray_t* z : found.lists)
         for (int i = 0; i < zarray_size(z); ++i) {
@@ -334,16 +346,21 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         channel = chroma_channel(bgr, row, regions_on ? step : 0, min_diff, options_.threads, regions);
     }
     DetectStats local;
-    // The second search of opponent_and_lightness, on the same regions.
-    const bool lightness = chroma && options_.channel == ChromaChannel::opponent_and_lightness;
-    cv::Mat second;
-    if (lightness) {
-        second = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));
-        for (const cv::Rect& r : regions) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
-    }
     const Found found = search(impl_->engines, channel, regions, options_.upsample, local);
-    DetectStats ignored;  // the same regions: searched once in the stats
-    const Found found_second = lightness ? search(impl_->engines, second, regions, options_.upsample, ignored) : Found();
+    // The second search on the lightness channel: every region for
+    // opponent_and_lightness; by default (retry_undecoded) only those where
+    // quads formed and none decoded, so it costs time where a tag was missed.
+    const bool lightness = chroma && options_.channel == ChromaChannel::opponent_and_lightness;
+    const bool retry = chroma && options_.channel == ChromaChannel::opponent && options_.retry_undecoded;
+    const std::vector<cv::Rect> again = lightness ? regions : retry ? found.undecoded : std::vector<cv::Rect>{};
+    cv::Mat second;
+    if (!again.empty()) {
+        second = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));
+        for (const cv::Rect& r : again) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
+    }
+    DetectStats ignored;  // regions searched again count once in the stats
+    const Found found_second = again.empty() ? Found() : search(impl_->engines, second, again, options_.upsample, ignored);
+    local.retried = static_cast<int>(retry ? again.size() : 0);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
