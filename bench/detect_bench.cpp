@@ -184,6 +184,7 @@ struct System {
     Tally tally;
     double searched = 0, worst = 0;
     std::string worst_photo;
+    int retried = 0, retried_frames = 0;  // regions searched again, and the frames they were in
 };
 
 }  // namespace
@@ -201,7 +202,7 @@ int main(int argc, char** argv) {
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     std::vector<int> floors = {90, 120, 150, 180, 210};  // AprilTag's floors tried for its fastest
     std::vector<int> chroma_floors;                      // ChromaTag's, likewise (none unless asked)
-    bool lab = true, far = false, lightness = false;
+    bool lab = true, far = false, lightness = false, retry = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -215,6 +216,7 @@ int main(int argc, char** argv) {
         else if (a == "--no-lab") lab = false;
         else if (a == "--far") far = true;
         else if (a == "--lightness") lightness = true;
+        else if (a == "--retry") retry = true;
         else if ((a == "--april-floors" || a == "--chroma-floors") && i + 1 < argc) {
             std::vector<int>& list_of = a == "--april-floors" ? floors : chroma_floors;
             list_of.clear();
@@ -225,7 +227,7 @@ int main(int argc, char** argv) {
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness]\n"
+                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness] [--retry]\n"
                                  "                              [--plot FILE.png] [--threads N]\n");
             return 2;
         }
@@ -264,6 +266,11 @@ int main(int argc, char** argv) {
         DetectorOptions o = co;
         o.min_white_black_diff = f;
         systems.push_back(make("Chroma " + std::to_string(f), o, false));
+    }
+    if (retry) {
+        DetectorOptions o = co;
+        o.retry_undecoded = true;  // chromatag-detect --retry-undecoded
+        systems.push_back(make("retry", o, false));
     }
     if (lab) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
@@ -329,7 +336,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> plotted;
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
-        for (System& s : systems) s.tally = {}, s.searched = 0, s.worst = 0, s.worst_photo.clear();
+        for (System& s : systems) s.tally = {}, s.searched = 0, s.worst = 0, s.worst_photo.clear(), s.retried = s.retried_frames = 0;
         Tally ts, tsl, tg;
         std::vector<double> frame_ms(systems.size());
         std::vector<std::vector<double>> per_frame(systems.size());
@@ -363,6 +370,7 @@ int main(int argc, char** argv) {
                 DetectStats st;
                 score(s.tally, s.detector->detect(s.april ? grey : scene, &st), tags, s.april);
                 s.searched += st.searched;
+                s.retried += st.retried, s.retried_frames += st.retried > 0;
             }
             cv::Mat scratch;
             std::vector<std::pair<Tally*, std::function<void()>>> jobs;
@@ -415,6 +423,10 @@ int main(int argc, char** argv) {
             if (!s.april)
                 std::printf("%4dx%-5d %-10s %9.2f   the worst frame's ratio to AprilTag tuned alike (%s)\n", size.width, size.height,
                             s.name.c_str(), s.worst, s.worst_photo.c_str());
+        for (const System& s : systems)
+            if (s.retried > 0)
+                std::printf("%4dx%-5d %-10s %9d   regions searched again (quads, none decoded), in %d of %d frames\n", size.width,
+                            size.height, s.name.c_str(), s.retried, s.retried_frames, s.tally.frames);
         std::printf("%4dx%-5d %-10s %9.2f   the opponent channel alone\n", size.width, size.height, "opponent",
                     1000 * ts.seconds / std::max(1, ts.frames));
         if (lab)

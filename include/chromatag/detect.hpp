@@ -89,12 +89,13 @@ struct DetectorOptions {
     // show a ChromaTag's (the quiet zone above the border). True: complete
     // pairs only.
     bool pairs_only = false;
-    // Chroma mode, opponent channel: a region where libapriltag formed quads
-    // but decoded none is searched again on the opponent channel less the
-    // luma (as opponent_and_lightness searches every region). A cast or
-    // clipped light inks can move one of code A's colours across the
-    // threshold; the luma keeps it apart. Costs time only where that happens.
-    bool retry_undecoded = true;
+    // Chroma mode: a region where libapriltag formed quads but decoded none
+    // is searched again on the opponent channel less the luma (as
+    // opponent_and_lightness searches every region). A cast or clipped light
+    // inks can move one of code A's colours across the threshold while the
+    // quad holds; the luma keeps it apart. Costs time only in such regions,
+    // but natural scenes have them too: off by default (docs/benchmarks.md).
+    bool retry_undecoded = false;
     // libapriltag searches each region at this many times its size (1 or 2):
     // 2, with quad_decimate 1, finds tags down to about a pixel a cell,
     // at four times the search's cost (the "far" setting: docs/method.md).
@@ -128,7 +129,7 @@ struct DetectStats {
     int a_only = 0;           // or were reported with code A alone
     int rejected_rotation = 0;  // or a b* code not turned as the family says
     double searched = 0;        // share of the frame handed to libapriltag
-    int retried = 0;            // regions searched again (retry_undecoded)
+    int retried = 0;            // regions searched again by retry_undecoded
 };
 
 class Detector {

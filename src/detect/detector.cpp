@@ -347,11 +347,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     }
     DetectStats local;
     const Found found = search(impl_->engines, channel, regions, options_.upsample, local);
-    // The second search on the lightness channel: every region for
-    // opponent_and_lightness; by default (retry_undecoded) only those where
-    // quads formed and none decoded, so it costs time where a tag was missed.
+    // The second search, on the lightness channel: every region for
+    // opponent_and_lightness; with retry_undecoded only those where quads
+    // formed and none decoded, so that it costs time where a tag was missed.
     const bool lightness = chroma && options_.channel == ChromaChannel::opponent_and_lightness;
-    const bool retry = chroma && options_.channel == ChromaChannel::opponent && options_.retry_undecoded;
+    const bool retry = chroma && !lightness && options_.retry_undecoded;
     const std::vector<cv::Rect> again = lightness ? regions : retry ? found.undecoded : std::vector<cv::Rect>{};
     cv::Mat second;
     if (!again.empty()) {
