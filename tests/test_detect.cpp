@@ -167,7 +167,9 @@ TEST(Detect, RefusesKnobsOutOfRange) {
 
 // Overexposed, the SWOP palette's light inks clip and the opponent
 // channel's gap between (a 1, b 1) and (a 0, b 1) closes; code A is still
-// on L*, which the second search of opponent_and_lightness reads.
+// on L*, which the second search of opponent_and_lightness reads, and so
+// does retry_undecoded where the opponent channel formed the quad but
+// could not decode it.
 TEST(Detect, LightnessSearchFindsOverexposedTags) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette swop = choose_palette(Profile::load("swop"));
@@ -175,9 +177,10 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     Capture c;
     c.edge_px = 120;
     c.exposure_ev = 2;
-    DetectorOptions both;
+    DetectorOptions both, retry;
     both.channel = ChromaChannel::opponent_and_lightness;
-    int opponent = 0, lightness = 0;
+    retry.retry_undecoded = true;
+    int opponent = 0, lightness = 0, retried = 0, retried_regions = 0;
     for (std::uint32_t id = 0; id < 6; ++id) {
         // As a white-balanced camera sees the print: the swatches' sRGB, not their CMYK.
         const CellGrid g = compose(f, {id * 50, id * 50 + 7});
@@ -190,17 +193,28 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
             }
         const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
         const SimFrame frame = simulate_capture(print, {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}}, c, id);
+        DetectStats stats;
         const auto found_by = [&](const DetectorOptions& o) {
-            for (const Detection& d : Detector(f, o).detect(frame.bgr))
+            for (const Detection& d : Detector(f, o).detect(frame.bgr, &stats))
                 if (d.a.id == static_cast<int>(id * 50)) return 1;
             return 0;
         };
-        opponent += found_by({});
+        const int by_opponent = found_by({});
+        opponent += by_opponent;
         lightness += found_by(both);
+        retried += found_by(retry);
+        retried_regions += stats.retried;
+        // Searched again only where the opponent channel decoded nothing.
+        if (by_opponent) {
+            EXPECT_EQ(stats.retried, 0) << id;
+        }
     }
-    std::printf("overexposed SWOP tags found: opponent %d of 6, opponent+lightness %d of 6\n", opponent, lightness);
+    std::printf("overexposed SWOP tags found: opponent %d of 6, opponent+lightness %d of 6, retry_undecoded %d of 6\n", opponent,
+                lightness, retried);
     EXPECT_LT(opponent, 6);
     EXPECT_EQ(lightness, 6);
+    EXPECT_EQ(retried, 6);
+    EXPECT_GE(retried_regions, 6 - opponent);
 }
 
 // A cast can move the colours of one a-bit along b* more than the other's:
