@@ -245,9 +245,10 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
         cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
             for (int k = range.start; k < range.end; ++k)
                 for (const cv::Rect& r : share[static_cast<std::size_t>(k)]) {
+                    const std::size_t e = static_cast<std::size_t>(k);
                     bool u = false;
-                    lists[static_cast<std::size_t>(k)].push_back(search_one(engines[static_cast<std::size_t>(k) + 1]->td, channel, r, upsample, u));
-                    if (u) undecoded[static_cast<std::size_t>(k)].push_back(r);
+                    lists[e].push_back(search_one(engines[e + 1]->td, channel, r, upsample, u));
+                    if (u) undecoded[e].push_back(r);
                 }
         }, static_cast<double>(n));
         for (const auto& l : lists) found.lists.insert(found.lists.end(), l.begin(), l.end());
