@@ -78,6 +78,32 @@ out += b'xref\n0 %d\n0000000000 65535 f \n' % (len(objs) + 1) + b''.join(b'%010d
 out += b'trailer\n<< /Size %d /Root 1 0 R >>\nstartxref\n%d\n%%%%EOF\n' % (len(objs) + 1, xref)
 open(sys.argv[3], 'wb').write(out)
 PY
+# Copies of $SHEET_SVG whose manifest lies in one field each, and the run's
+# manifest of the sheet and a file's manifest alone.
+LIE=$FX/lie
+mkdir -p "$LIE"
+python3 - "$SHEET_SVG" "$LIE" <<'PY'
+import html, json, re, sys
+svg = open(sys.argv[1]).read()
+m = re.search(r'(<metadata id="chromatag-manifest">)(.*?)(</metadata>)', svg, re.S)
+good = json.loads(html.unescape(m.group(2)))
+def tag(j, key, value): j["pages"][0]["tags"][0][key] = value
+lies = {
+    "fraction": lambda j: tag(j, "a", 0.9), "huge": lambda j: tag(j, "b", 4294967296), "code": lambda j: tag(j, "a", 587),
+    "mode": lambda j: j.update(mode="bogus"), "version": lambda j: j.update(version=99),
+    "space": lambda j: j["profile"].update(space="cmyk"), "md5": lambda j: j["profile"].update(md5="0" * 32),
+    "size": lambda j: j.update(tag_size_mm=-30), "paper": lambda j: j["paper"].update(height_mm=1e6),
+}
+for name, lie in lies.items():
+    j = json.loads(json.dumps(good))
+    lie(j)
+    text = json.dumps(j, separators=(",", ":")).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    open(f"{sys.argv[2]}/{name}.svg", "w").write(svg[:m.start(2)] + text + svg[m.end(2):])
+open(f"{sys.argv[2]}/file-manifest.json", "w").write(json.dumps(good))
+PY
+LIE_FRACTION=$LIE/fraction.svg LIE_HUGE=$LIE/huge.svg LIE_CODE=$LIE/code.svg LIE_MODE=$LIE/mode.svg
+LIE_VERSION=$LIE/version.svg LIE_SPACE=$LIE/space.svg LIE_MD5=$LIE/md5.svg LIE_SIZE=$LIE/size.svg LIE_PAPER=$LIE/paper.svg
+FILE_MANIFEST=$LIE/file-manifest.json
 NOT_ICC=$FX/text.icc
 printf 'not a profile at all, but long enough to pass a size test...............\n%.0s' 1 2 3 4 >"$NOT_ICC"
 MISSING_ICC=$FX/missing.icc
@@ -103,7 +129,8 @@ mkfifo "$ANNOTATE_FIFO/$(printf '%s' "${SHEET_PNG#/}" | tr '/ ' '__')-p1.png"
 LONG=$(printf 'x%.0s' $(seq 300))
 FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
-          LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG)
+          LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
+          LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST)
 
 # What the fixtures are: names, kinds, modes, sizes, link targets, and
 # inodes and modification times (a file replaced or written to changes them).
