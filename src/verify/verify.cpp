@@ -141,8 +141,8 @@ std::vector<verify::PageOutcome> check_pages(const OutputFile& file, const Chrom
     dopt.mode = file.manifest().mode == TagMode::april ? DetectMode::april : DetectMode::chroma;
     // A file should need no bit corrected: one bit more than allowed is
     // enough to say how many it needed. A simulated capture may need two.
-    // libapriltag's table grows with the bits corrected: for the largest
-    // families two bits take gigabytes, one a few megabytes.
+    // libapriltag's table grows with the bits corrected: for tagCircle49h12
+    // one bit takes about 0.2 GB, two would take about 4.
     dopt.max_hamming = o.simulate.empty() ? std::min(o.max_hamming + 1, 3) : std::max(o.max_hamming, 2);
     io::on_workers(pages.size(), o.threads, [&] {
         return [&, detector = &thread_detector(family, dopt)](std::size_t i) {
