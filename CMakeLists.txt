@@ -11,6 +11,23 @@ endif()
 
 option(CHROMATAG_WERROR "Treat compiler warnings as errors" OFF)
 option(CHROMATAG_TESTS "Build the test suite" ON)
+option(CHROMATAG_SANITIZE "Build everything with AddressSanitizer and UBSan; with clang, the fuzz targets too" OFF)
+
+# Sanitizers for every object, the library's included: a report ends the
+# run (no recovery), so a test sees it as a failure. With clang the objects
+# also carry libFuzzer's coverage hooks, and tests/fuzz/ is built.
+set(CHROMATAG_FUZZ OFF)
+if(CHROMATAG_SANITIZE)
+  set(CHROMATAG_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${CHROMATAG_SANITIZERS})
+  add_link_options(${CHROMATAG_SANITIZERS})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-fsanitize=fuzzer-no-link)
+    set(CHROMATAG_FUZZ ON)
+  else()
+    message(STATUS "CHROMATAG_SANITIZE: the fuzz targets need clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -24,6 +41,12 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(QPDF REQUIRED IMPORTED_TARGET libqpdf)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
+
+# qpdf before 11.4 cannot be compiled by clang in C++20: a header in front
+# of every file skips its JSON.hh (tests/qpdf_clang_cxx20.hpp says why).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND QPDF_VERSION VERSION_LESS 11.4)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_CURRENT_SOURCE_DIR}/tests/qpdf_clang_cxx20.hpp>)
+endif()
 
 set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

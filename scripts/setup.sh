@@ -4,7 +4,10 @@
 #   bash scripts/setup.sh run    install, build, write the example sheet
 #                                (IDs 12 and 40 at 3 cm) into chromatag-out/
 #   bash scripts/setup.sh test   install, build as CI does (warnings are
-#                                errors), run every test
+#                                errors), run every test; then build with
+#                                clang, ASan and UBSan in build-asan and run
+#                                the unit tests and the fuzz targets' corpora
+#                                under them (docs/fuzzing.md)
 #   bash scripts/setup.sh        install and build only
 #
 # Idempotent: installs only the Debian packages that are missing.
@@ -21,6 +24,7 @@ packages=(
   libpng-dev zlib1g-dev libqpdf-dev librsvg2-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   fonts-dejavu-core libgs-common icc-profiles-free
   ghostscript poppler-utils qpdf librsvg2-bin chromium opencv-doc python3
+  clang libclang-rt-14-dev
 )
 
 missing=()
@@ -46,5 +50,9 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir build --output-on-failure -j "$(nproc)"
+    cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHROMATAG_SANITIZE=ON -DCHROMATAG_BENCH=OFF -DCHROMATAG_WERROR=ON >/dev/null
+    cmake --build build-asan
+    ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -L 'unit|fuzz'
     ;;
 esac

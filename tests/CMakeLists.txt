@@ -23,7 +23,16 @@ target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
 target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG PkgConfig::QPDF PkgConfig::LCMS2 PkgConfig::ZLIB nlohmann_json::nlohmann_json)
 include(GoogleTest)
-gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Under the sanitizers: leaks of the Debian libraries themselves are not ours
+# (lsan.supp says which), and every report comes with its stack.
+set(CHROMATAG_SANITIZER_ENV "")
+if(CHROMATAG_SANITIZE)
+  set(CHROMATAG_SANITIZER_ENV
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1")
+endif()
+gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES LABELS unit ENVIRONMENT "${CHROMATAG_SANITIZER_ENV}")
 
 # The command-line programs end to end, bad input included.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
@@ -33,3 +42,8 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
 add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify>)
 set_tests_properties(family_gate PROPERTIES TIMEOUT 600)
+set_tests_properties(cli family_gate PROPERTIES LABELS cli)
+
+if(CHROMATAG_FUZZ)
+  add_subdirectory(fuzz)
+endif()
