@@ -18,6 +18,7 @@ add_executable(chromatag-tests
   test_verify.cpp
   test_pose.cpp
   test_frames.cpp
+  test_bad_inputs.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

@@ -149,7 +149,10 @@ Manifest parse_manifest(const std::string& json, const std::string& where) {
         m.profile_space = p.at("space").get<std::string>();
         const auto& palette = j.at("palette");
         for (const auto& s : palette.at("swatches")) {
-            const int bits = s.at("a_bit").get<int>() | (s.at("b_bit").get<int>() << 1);
+            const int a_bit = s.at("a_bit").get<int>(), b_bit = s.at("b_bit").get<int>();
+            if ((a_bit != 0 && a_bit != 1) || (b_bit != 0 && b_bit != 1))
+                throw ReadError(where + ": a palette swatch's a_bit and b_bit must be 0 or 1");
+            const int bits = a_bit | (b_bit << 1);
             const auto& lab = s.at("lab");
             m.palette.at(static_cast<std::size_t>(bits)) = {lab.at(0).get<double>(), lab.at(1).get<double>(), lab.at(2).get<double>()};
             take(s, "device", m.device.at(static_cast<std::size_t>(bits)));

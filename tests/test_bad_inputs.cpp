@@ -1,0 +1,62 @@
+// Inputs that once crashed a reader or parser (found by the fuzz targets,
+// tests/fuzz/; each is also in its target's corpus as regress-*): each is
+// now refused with the reader's own error, naming what is wrong.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "chromatag/manifest.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The manifest of a one-tag sheet as the generator writes it.
+std::string good_manifest() { return read_text("tests/fuzz/corpus/manifest/seed-srgb.json"); }
+
+// `json` with the first `from` replaced by `to`.
+std::string replaced(std::string json, const std::string& from, const std::string& to) {
+    const std::size_t at = json.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) json.replace(at, from.size(), to);
+    return json;
+}
+
+// The ReadError parse_manifest throws, or "" if it accepts the text.
+std::string manifest_error(const std::string& json) {
+    try {
+        parse_manifest(json, "sheet.png");
+    } catch (const ReadError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(BadInputs, TheGoodManifestReads) {
+    EXPECT_EQ(manifest_error(good_manifest()), "");
+}
+
+// A swatch's bits index the palette: a_bit 5 or b_bit 2 went past it
+// (std::out_of_range, not a ReadError), a negative b_bit was shifted.
+TEST(BadInputs, SwatchBitsOtherThanZeroOrOne) {
+    for (const auto& [from, to] : {std::pair{"\"a_bit\":1,\"b_bit\":0", "\"a_bit\":5,\"b_bit\":0"},
+                                   {"\"a_bit\":0,\"b_bit\":1", "\"a_bit\":0,\"b_bit\":2"},
+                                   {"\"a_bit\":0,\"b_bit\":1", "\"a_bit\":0,\"b_bit\":-1"}}) {
+        const std::string error = manifest_error(replaced(good_manifest(), from, to));
+        EXPECT_NE(error.find("sheet.png: "), std::string::npos) << to << ": " << error;
+        EXPECT_NE(error.find("a_bit and b_bit must be 0 or 1"), std::string::npos) << to << ": " << error;
+    }
+    EXPECT_NE(manifest_error(read_text("tests/fuzz/corpus/manifest/regress-swatch-bits.json")), "");
+}
+
