@@ -2,12 +2,14 @@
 // tests/fuzz/; each is also in its target's corpus as regress-*): each is
 // now refused with the reader's own error, naming what is wrong.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "chromatag/manifest.hpp"
+#include "chromatag/verify.hpp"
 
 using namespace chromatag;
 
@@ -41,6 +43,13 @@ std::string manifest_error(const std::string& json) {
     return "";
 }
 
+// The most memory this process has held so far, in MB.
+long peak_mb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_maxrss / 1024;
+}
+
 }  // namespace
 
 TEST(BadInputs, TheGoodManifestReads) {
@@ -60,3 +69,16 @@ TEST(BadInputs, SwatchBitsOtherThanZeroOrOne) {
     EXPECT_NE(manifest_error(read_text("tests/fuzz/corpus/manifest/regress-swatch-bits.json")), "");
 }
 
+// A 1.4 KB PNG whose text chunk states 1.2 GB: libpng allocated and cleared
+// that much before finding the file short. Refused before libpng reads it.
+TEST(BadInputs, PngChunkLongerThanTheFile) {
+    const long before = peak_mb();
+    try {
+        OutputFile::open("tests/fuzz/corpus/png/regress-chunk-length.png", 72);
+        ADD_FAILURE() << "opened";
+    } catch (const ReadError& e) {
+        EXPECT_NE(std::string(e.what()).find("regress-chunk-length.png: truncated or corrupt PNG"), std::string::npos)
+            << e.what();
+    }
+    EXPECT_LT(peak_mb() - before, 100) << "MB held at most while reading it";
+}

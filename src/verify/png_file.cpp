@@ -110,6 +110,24 @@ bool decode_png(std::FILE* file, bool header_only, DecodedPng* out) {
     return true;
 }
 
+// Whether every chunk up to IEND fits in the file as its length says:
+// libpng allocates (and clears) what a chunk states before reading it, a
+// gigabyte for a 1 KB file that says so.
+bool chunks_fit(std::FILE* f) {
+    if (std::fseek(f, 0, SEEK_END) != 0) return false;
+    const long size = std::ftell(f);
+    long at = 8;            // after the signature
+    unsigned char head[8];  // a chunk's length and type
+    while (at + 8 <= size) {
+        if (std::fseek(f, at, SEEK_SET) != 0 || std::fread(head, 1, 8, f) != 8) return false;
+        const long length = static_cast<long>(png_get_uint_32(head));
+        if (length > size - at - 12) return false;  // its data and CRC
+        if (std::memcmp(head + 4, "IEND", 4) == 0) break;
+        at += 12 + length;
+    }
+    return true;
+}
+
 // A PNG file decoded; throws ReadError, `corrupt` saying what a file
 // libpng refuses is.
 DecodedPng decode_file(const std::filesystem::path& path, bool header_only, const char* corrupt) {
@@ -117,9 +135,10 @@ DecodedPng decode_file(const std::filesystem::path& path, bool header_only, cons
     if (!f) throw ReadError(path.string() + ": cannot open: " + std::strerror(errno));
     unsigned char sig[8] = {};
     const bool is_png = std::fread(sig, 1, 8, f) == 8 && png_sig_cmp(sig, 0, 8) == 0;
+    const bool fits = is_png && chunks_fit(f);
     std::rewind(f);
     DecodedPng png;
-    const bool ok = is_png && decode_png(f, header_only, &png);
+    const bool ok = fits && decode_png(f, header_only, &png);
     std::fclose(f);
     if (!is_png) throw ReadError(path.string() + ": not a PNG file");
     if (!ok) throw ReadError(path.string() + ": " + corrupt);
