@@ -82,3 +82,16 @@ TEST(BadInputs, PngChunkLongerThanTheFile) {
     }
     EXPECT_LT(peak_mb() - before, 100) << "MB held at most while reading it";
 }
+
+// An iCCP chunk whose profile Little CMS cannot open: icc_md5's
+// std::runtime_error escaped OutputFile::open, which throws ReadError only.
+TEST(BadInputs, PngProfileThatIsNotIcc) {
+    try {
+        OutputFile::open("tests/fuzz/corpus/png/regress-icc-not-icc.png", 72);
+        ADD_FAILURE() << "opened";
+    } catch (const ReadError& e) {
+        EXPECT_NE(std::string(e.what()).find("regress-icc-not-icc.png: its embedded ICC profile cannot be used"),
+                  std::string::npos)
+            << e.what();
+    }
+}

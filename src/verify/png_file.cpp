@@ -223,7 +223,11 @@ public:
             else cv::resize(full, rgb, want, 0, 0, cv::INTER_AREA);
         }
         if (!png.icc.empty()) {
-            embedded_md5_ = icc_md5(png.icc);
+            try {
+                embedded_md5_ = icc_md5(png.icc);
+            } catch (const std::runtime_error& e) {  // not ICC
+                throw ReadError(path.string() + ": its embedded ICC profile cannot be used (" + e.what() + ")");
+            }
             // Through the embedded profile to sRGB, unless it is sRGB already.
             if (embedded_md5_ != verify::srgb_md5()) to_srgb(png.icc, rgb, path);
         }
