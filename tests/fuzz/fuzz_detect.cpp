@@ -26,11 +26,16 @@ namespace {
 
 constexpr int kMaxSide = 64;
 
-// Building a detector builds libapriltag's decode table: once an option set.
+// Building a detector builds libapriltag's decode table (megabytes): the
+// last few option sets' are kept.
+constexpr std::size_t kKept = 8;
+
 Detector& detector_for(std::uint8_t mode_bits, std::uint8_t family_bits) {
     static std::map<int, std::unique_ptr<Detector>> made;
     static const char* const kFamilies[] = {"tag36h11", "tag16h5", "tag25h9", "tag36h11"};
-    auto& d = made[(family_bits & 0x0f) << 8 | (mode_bits & 0xfc)];
+    const int key = (family_bits & 0x0f) << 8 | (mode_bits & 0xfc);
+    if (made.size() >= kKept && !made.count(key)) made.clear();
+    auto& d = made[key];
     if (!d) {
         DetectorOptions o;
         o.mode = mode_bits & 0x04 ? DetectMode::april : DetectMode::chroma;
