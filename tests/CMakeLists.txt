@@ -25,15 +25,26 @@ target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
 target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG PkgConfig::QPDF PkgConfig::LCMS2 PkgConfig::ZLIB nlohmann_json::nlohmann_json)
 include(GoogleTest)
 # Under the sanitizers: leaks of the Debian libraries themselves are not ours
-# (lsan.supp says which), and every report comes with its stack.
+# (lsan.supp says which), allocations record whole stacks (through the
+# libraries' own frames, which have no frame pointers), and every report
+# comes with its stack.
 set(CHROMATAG_SANITIZER_ENV "")
 if(CHROMATAG_SANITIZE)
   set(CHROMATAG_SANITIZER_ENV
       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+      "ASAN_OPTIONS=fast_unwind_on_malloc=0"
       "UBSAN_OPTIONS=print_stacktrace=1")
 endif()
-gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                     PROPERTIES LABELS unit ENVIRONMENT "${CHROMATAG_SANITIZER_ENV}")
+gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS unit)
+if(CHROMATAG_SANITIZE)
+  # gtest_discover_tests passes on one variable at most: the discovered
+  # tests get theirs from a script CTest runs after it has listed them.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake
+       "foreach(t IN LISTS chromatag-tests_TESTS)\n"
+       "  set_tests_properties(\"\${t}\" PROPERTIES ENVIRONMENT \"${CHROMATAG_SANITIZER_ENV}\")\n"
+       "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake)
+endif()
 
 # The command-line programs end to end, bad input included.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
