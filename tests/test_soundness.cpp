@@ -35,6 +35,21 @@ cv::Rect cell_box(const ManifestTag& t, int x, int y, double ppm) {
     return {a, b};
 }
 
+// Tags 0-3 at 2 cm as a 300 dpi PNG, read back as a third party would:
+// its pixels, its manifest and its first tag.
+struct FourTagPng {
+    explicit FourTagPng(const TempDir& dir) {
+        save(dir / "s.png", render_png(sheet_at("0-3", 20), 0, 300));
+        stated = verify::png_manifest(dir / "s.png");
+        first = parse_manifest(stated, "s.png").pages[0][0];
+        pixels = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR);
+    }
+    std::string stated;
+    ManifestTag first;
+    cv::Mat pixels;
+    double ppm = 300 / kMmPerInch;
+};
+
 std::size_t count(const std::string& text, const std::string& what) {
     std::size_t n = 0;
     for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -64,26 +79,22 @@ TEST(Soundness, RepaintedBorderCellFailsInEveryFormat) {
 // profile and resolution: the cell painted in the colour of the opposite bits.
 TEST(Soundness, RepaintedCellInARewrittenPngFails) {
     TempDir dir;
-    const Sheet s = sheet_at("0-3", 20);
-    save(dir / "s.png", render_png(s, 0, 300));
-    const std::string stated = verify::png_manifest(dir / "s.png");
-    const ManifestTag t = parse_manifest(stated, "s.png").pages[0][0];
-    const CellGrid grid = compose(ChromaFamily::get("tag36h11"), t.spec);
-    const double ppm = 300 / kMmPerInch;
-    cv::Mat img = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR);
+    const FourTagPng png(dir);
+    const CellGrid grid = compose(ChromaFamily::get("tag36h11"), png.first.spec);
+    cv::Mat img = png.pixels.clone();
     // A cell of the opposite bits to copy the colour from.
     const std::uint8_t want = grid.at(3, 8) ^ (kBitA | kBitB);
     cv::Vec3b colour;
     for (int y = 0; y < grid.width; ++y)
         for (int x = 0; x < grid.width; ++x)
-            if (grid.at(x, y) == want) colour = img.at<cv::Vec3b>(cell_box(t, x, y, ppm).tl() + cv::Point(3, 3));
-    img(cell_box(t, 3, 8, ppm)).setTo(colour);
-    write_png(dir / "r.png", img, stated, Profile::srgb().icc(), 300);
+            if (grid.at(x, y) == want) colour = img.at<cv::Vec3b>(cell_box(png.first, x, y, png.ppm).tl() + cv::Point(3, 3));
+    img(cell_box(png.first, 3, 8, png.ppm)).setTo(colour);
+    write_png(dir / "r.png", img, png.stated, Profile::srgb().icc(), 300);
     const FileResult r = verify_file(dir / "r.png", options());
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     // Unrepainted, the same rewrite passes: the failure is the cell's.
-    write_png(dir / "u.png", cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR), stated, Profile::srgb().icc(), 300);
+    write_png(dir / "u.png", png.pixels, png.stated, Profile::srgb().icc(), 300);
     EXPECT_TRUE(verify_file(dir / "u.png", options()).ok());
 }
 
@@ -92,16 +103,11 @@ TEST(Soundness, RepaintedCellInARewrittenPngFails) {
 // the four tags would hide it.
 TEST(Soundness, OneTagInWrongColoursFails) {
     TempDir dir;
-    const Sheet s = sheet_at("0-3", 20);
-    save(dir / "s.png", render_png(s, 0, 300));
-    const std::string stated = verify::png_manifest(dir / "s.png");
-    const ManifestTag t = parse_manifest(stated, "s.png").pages[0][0];
-    cv::Mat img = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR);
-    const double ppm = 300 / kMmPerInch;
-    const cv::Rect box = cell_box(t, 0, 0, ppm) | cell_box(t, 9, 9, ppm);
-    cv::Mat tag = img(box);
+    const FourTagPng png(dir);
+    cv::Mat img = png.pixels.clone();
+    cv::Mat tag = img(cell_box(png.first, 0, 0, png.ppm) | cell_box(png.first, 9, 9, png.ppm));
     cv::addWeighted(tag, 0.7, cv::Mat(tag.size(), tag.type(), cv::Scalar(128, 128, 128)), 0.3, 0, tag);
-    write_png(dir / "w.png", img, stated, Profile::srgb().icc(), 300);
+    write_png(dir / "w.png", img, png.stated, Profile::srgb().icc(), 300);
     const FileResult r = verify_file(dir / "w.png", options());
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].found, 1);
