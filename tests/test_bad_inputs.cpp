@@ -70,6 +70,17 @@ TEST(BadInputs, SwatchBitsOtherThanZeroOrOne) {
     EXPECT_NE(manifest_error(read_text("tests/fuzz/corpus/manifest/regress-swatch-bits.json")), "");
 }
 
+TEST(BadInputs, FamilyWholeNumbersOutOfRange) {
+    try {
+        ChromaFamily::load("tests/fuzz/corpus/family/regress-float-rotation.json");
+        ADD_FAILURE() << "loaded";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("regress-float-rotation.json: b_rotation_deg must be a whole number"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 // A 1.4 KB PNG whose text chunk states 1.2 GB: libpng allocated and cleared
 // that much before finding the file short. Refused before libpng reads it.
 TEST(BadInputs, PngChunkLongerThanTheFile) {

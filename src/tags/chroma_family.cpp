@@ -1,6 +1,7 @@
 #include "chromatag/chroma_family.hpp"
 #include "common/text.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -8,6 +9,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <utility>
 
 #ifndef CHROMATAG_FAMILIES_DIR
 #define CHROMATAG_FAMILIES_DIR "families"
@@ -44,6 +46,16 @@ int white_rings(const Family& f) {
     return rings;
 }
 
+// An int, else std::invalid_argument: get<int>() takes any number, and
+// casts a float outside int's range (1e300) with undefined behaviour.
+int whole_number(const nlohmann::json& j, const char* key) {
+    const nlohmann::json& v = j.at(key);
+    if (v.is_number_unsigned() && std::in_range<int>(v.get<std::uint64_t>())) return static_cast<int>(v.get<std::uint64_t>());
+    if (v.is_number_integer() && !v.is_number_unsigned() && std::in_range<int>(v.get<std::int64_t>()))
+        return static_cast<int>(v.get<std::int64_t>());
+    throw std::invalid_argument(std::string(key) + " must be a whole number");
+}
+
 }  // namespace
 
 ChromaFamily ChromaFamily::load(const std::filesystem::path& file) {
@@ -62,11 +74,11 @@ ChromaFamily ChromaFamily::load(const std::filesystem::path& file) {
         f.description_ = j.value("description", "");
         f.a_ = &Family::get(j.at("a_family").get<std::string>());
         f.b_ = &Family::get(j.at("b_family").get<std::string>());
-        const int degrees = j.at("b_rotation_deg").get<int>();
+        const int degrees = whole_number(j, "b_rotation_deg");
         if (degrees != 90 && degrees != 180 && degrees != 270)
             throw std::invalid_argument("b_rotation_deg must be 90, 180 or 270 (a turn is what tells the axes apart)");
         f.b_turns_ = degrees / 90;
-        f.quiet_zone_ = j.at("quiet_zone_cells").get<int>();
+        f.quiet_zone_ = whole_number(j, "quiet_zone_cells");
     } catch (const nlohmann::json::exception& e) {
         throw std::invalid_argument(where + ": " + e.what());
     } catch (const std::invalid_argument& e) {
