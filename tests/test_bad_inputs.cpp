@@ -81,6 +81,18 @@ TEST(BadInputs, FamilyWholeNumbersOutOfRange) {
     }
 }
 
+// An ICC file whose colour space is no signature Little CMS names: held in
+// its C++ enum, the value was undefined behaviour (UBSan fails this test
+// in the sanitizer build; the message was right either way).
+TEST(BadInputs, IccSignatureNoEnumHolds) {
+    try {
+        Profile::load("tests/fuzz/corpus/icc/regress-colour-space.icc");
+        ADD_FAILURE() << "loaded";
+    } catch (const ProfileError& e) {
+        EXPECT_NE(std::string(e.what()).find("is not RGB, CMYK or grey"), std::string::npos) << e.what();
+    }
+}
+
 // A 1.4 KB PNG whose text chunk states 1.2 GB: libpng allocated and cleared
 // that much before finding the file short. Refused before libpng reads it.
 TEST(BadInputs, PngChunkLongerThanTheFile) {

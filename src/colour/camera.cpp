@@ -125,7 +125,9 @@ std::string signature_text(cmsUInt32Number sig) {
     return trim(s);
 }
 
-std::string class_problem(cmsProfileClassSignature cls) {
+// Signatures are taken as plain numbers: a file may hold any four bytes,
+// and a C++ enum of Little CMS's signatures cannot hold every value.
+std::string class_problem(cmsUInt32Number cls) {
     const std::string need = "; an output or display profile is needed";
     switch (cls) {
     case cmsSigInputClass: return "is an input (scanner/camera) profile" + need;
@@ -199,10 +201,10 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
     if (!p) fail("corrupt ICC profile, Little CMS cannot open it" + quiet.take());
     auto* h = static_cast<cmsHPROFILE>(p.get());
 
-    const cmsProfileClassSignature cls = cmsGetDeviceClass(h);
+    const auto cls = static_cast<cmsUInt32Number>(cmsGetDeviceClass(h));
     if (cls != cmsSigOutputClass && cls != cmsSigDisplayClass) fail(class_problem(cls));
     DeviceSpace space{};
-    switch (const cmsColorSpaceSignature cs = cmsGetColorSpace(h)) {
+    switch (const auto cs = static_cast<cmsUInt32Number>(cmsGetColorSpace(h))) {
     case cmsSigRgbData: space = DeviceSpace::rgb; break;
     case cmsSigCmykData: space = DeviceSpace::cmyk; break;
     case cmsSigGrayData: space = DeviceSpace::grey; break;
