@@ -166,6 +166,18 @@ TEST(Soundness, ManifestPaperSizeDoesNotDecideTheRender) {
     r = verify_file(dir / "tall.svg", options());
     EXPECT_TRUE(r.readable()) << r.read_error;
     EXPECT_NE(problems(r).find("but its manifest says 210.00 x 100000.00 mm"), std::string::npos) << problems(r);
+    // An SVG 100 m wide and a centimetre tall: few pixels, but a side wider than Cairo draws.
+    std::string wide(svg.begin(), svg.end());
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"width=\"210mm\"", "width=\"100000mm\""},
+                                   {"height=\"297mm\"", "height=\"10mm\""}}) {
+        const auto at = wide.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        wide.replace(at, from.size(), to);
+    }
+    save(dir / "wide.svg", wide);
+    r = verify_file(dir / "wide.svg", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_NE(r.read_error.find("more than the verifier renders"), std::string::npos) << r.read_error;
     // A PDF page of 100 m a side is refused before Ghostscript runs.
     save(dir / "big.pdf", render_pdf(s));
     edit_pdf(dir / "big.pdf", [](QPDF& pdf) {

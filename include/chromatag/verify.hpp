@@ -30,8 +30,9 @@ inline std::string check_dpi_range() {
     return std::to_string(static_cast<int>(kMinCheckDpi)) + "-" + std::to_string(static_cast<int>(kMaxCheckDpi));
 }
 // A cell's span when its colour is checked, in pixels; and the largest page
-// rendered (600 MB as 8-bit BGR), whatever a file states.
-inline constexpr double kMinCellPixels = 6, kMaxCheckPixels = 2e8;
+// rendered (600 MB as 8-bit BGR; a side at most what a Cairo image surface
+// can be), whatever a file states.
+inline constexpr double kMinCellPixels = 6, kMaxCheckPixels = 2e8, kMaxCheckSide = 32767;
 
 // A generator output opened for checking: its manifest, and its pages
 // rendered to 8-bit BGR sRGB at `dpi` — PDF by Ghostscript with DeviceCMYK

@@ -14,10 +14,10 @@ cv::Size render_pixels(cv::Size2d mm, double dpi, const std::filesystem::path& p
     const double ppm = dpi / kMmPerInch, w = std::round(mm.width * ppm), h = std::round(mm.height * ppm);
     const std::string at = path.string() + ": page " + std::to_string(page + 1);
     if (!(w >= 1 && h >= 1)) throw ReadError(at + text::format(" is %g x %g mm, too small to render", mm.width, mm.height));
-    if (w * h > kMaxCheckPixels)
+    if (w * h > kMaxCheckPixels || w > kMaxCheckSide || h > kMaxCheckSide)
         throw ReadError(at + text::format(" is %g x %g mm", mm.width, mm.height) +
                         text::format(": %g pixels at %g dpi, more than the verifier renders", w * h, dpi) +
-                        text::format(" (%g; try a lower --dpi)", kMaxCheckPixels));
+                        text::format(" (%g, %g a side; try a lower --dpi)", kMaxCheckPixels, kMaxCheckSide));
     return {static_cast<int>(w), static_cast<int>(h)};
 }
 
