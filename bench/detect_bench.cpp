@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     std::vector<int> floors = {90, 120, 150, 180, 210};  // AprilTag's floors tried for its fastest
     std::vector<int> chroma_floors;                      // ChromaTag's, likewise (none unless asked)
-    bool lab = true, far = false, lightness = false, retry = false;
+    bool lab = true, far = false, lightness = false, once = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
         else if (a == "--no-lab") lab = false;
         else if (a == "--far") far = true;
         else if (a == "--lightness") lightness = true;
-        else if (a == "--retry") retry = true;
+        else if (a == "--no-retry") once = true;
         else if ((a == "--april-floors" || a == "--chroma-floors") && i + 1 < argc) {
             std::vector<int>& list_of = a == "--april-floors" ? floors : chroma_floors;
             list_of.clear();
@@ -227,7 +227,7 @@ int main(int argc, char** argv) {
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness] [--retry]\n"
+                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness] [--no-retry]\n"
                                  "                              [--plot FILE.png] [--threads N]\n");
             return 2;
         }
@@ -267,10 +267,10 @@ int main(int argc, char** argv) {
         o.min_white_black_diff = f;
         systems.push_back(make("Chroma " + std::to_string(f), o, false));
     }
-    if (retry) {
+    if (once) {
         DetectorOptions o = co;
-        o.retry_undecoded = true;  // chromatag-detect --retry-undecoded
-        systems.push_back(make("retry", o, false));
+        o.retry_undecoded = false;  // chromatag-detect --no-retry-undecoded
+        systems.push_back(make("no retry", o, false));
     }
     if (lab) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector

@@ -77,16 +77,16 @@ bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
 int main(int argc, char** argv) {
     std::string data = bench::kPhotoFolder;
     std::vector<cv::Size> sizes = {cv::Size(1280, 720), cv::Size(1920, 1080)};
-    bool quick = false, lightness = false, retry = false;
+    bool quick = false, lightness = false, once = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
         else if (a == "--sizes" && i + 1 < argc && parse_sizes(argv[++i], sizes)) continue;
         else if (a == "--quick") quick = true;
         else if (a == "--lightness") lightness = true;
-        else if (a == "--retry") retry = true;
+        else if (a == "--no-retry") once = true;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-false [--data DIR] [--sizes 720,1080] [--quick] [--lightness] [--retry]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-false [--data DIR] [--sizes 720,1080] [--quick] [--lightness] [--no-retry]\n");
             return 2;
         }
     }
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     DetectorOptions co;  // the defaults: chroma mode, code-A-only tags reported
     if (lightness) co.channel = ChromaChannel::opponent_and_lightness;  // --channel opponent+lightness
-    co.retry_undecoded = retry;                                          // --retry-undecoded
+    co.retry_undecoded = !once;                                          // --no-retry-undecoded
     co.max_hamming = 2;
     DetectorOptions ao;
     ao.mode = DetectMode::april;
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                 "AprilTag: april mode on the grey frame. Every detection is false.\n\n",
                 photos.size(), data.c_str(),
                 quick ? "as they are" : "as they are and through every capture of the presets but distance and default",
-                lightness ? " but the channel, opponent+lightness" : retry ? " and --retry-undecoded" : "");
+                lightness ? " but the channel, opponent+lightness" : once ? " but --no-retry-undecoded" : "");
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> found;
     std::vector<Row> totals;

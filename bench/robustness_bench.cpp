@@ -177,11 +177,11 @@ int main(int argc, char** argv) {
         else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
-        else if (a == "--retry") co.retry_undecoded = true;
+        else if (a == "--no-retry") co.retry_undecoded = false;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg")) continue;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--retry] [--profile P] [--only presets|distance|jpeg]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--profile P] [--only presets|distance|jpeg]\n");
             return 2;
         }
     }

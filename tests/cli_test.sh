@@ -287,8 +287,8 @@ dets = json.load(sys.stdin)[0]["detections"]
 pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)
 sys.exit(0 if pairs == [(12, 12), (40, 40)] else 1)
 ' <"$TMP/stdout" 2>/dev/null
-run "$DET" --retry-undecoded --json "$SHEET"
-check "detect --retry-undecoded reports 12:12 and 40:40 once each" python3 -c '
+run "$DET" --no-retry-undecoded --json "$SHEET"
+check "detect --no-retry-undecoded reports 12:12 and 40:40 once each" python3 -c '
 import json, sys
 dets = json.load(sys.stdin)[0]["detections"]
 pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)

@@ -177,9 +177,9 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     Capture c;
     c.edge_px = 120;
     c.exposure_ev = 2;
-    DetectorOptions both, retry;
+    DetectorOptions once, both, retry;  // retry: the default
+    once.retry_undecoded = false;
     both.channel = ChromaChannel::opponent_and_lightness;
-    retry.retry_undecoded = true;
     int opponent = 0, lightness = 0, retried = 0, retried_regions = 0;
     for (std::uint32_t id = 0; id < 6; ++id) {
         // As a white-balanced camera sees the print: the swatches' sRGB, not their CMYK.
@@ -199,7 +199,7 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
                 if (d.a.id == static_cast<int>(id * 50)) return 1;
             return 0;
         };
-        const int by_opponent = found_by({});
+        const int by_opponent = found_by(once);
         opponent += by_opponent;
         lightness += found_by(both);
         retried += found_by(retry);

@@ -117,9 +117,9 @@ void add_options(CLI::App& app, Args& a) {
                    "Contrast a part of the frame needs to be searched at all (default: the --min-diff floor)")
         ->check(CLI::Range(0, 255));
     app.add_flag("--pairs-only", a.pairs_only, "Report only tags whose code B was read too");
-    app.add_flag("--retry-undecoded", a.options.retry_undecoded,
+    app.add_flag("--retry-undecoded,!--no-retry-undecoded", a.options.retry_undecoded,
                  "Search again, on the opponent channel less the luma, the regions where quads formed and none decoded\n"
-                 "(casts, overexposure; costs time in scenes that form such quads)");
+                 "(casts, overexposure; on by default; --no-retry-undecoded searches each region once)");
     app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
     app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast");
     app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
