@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(chromatag VERSION 0.1.0 LANGUAGES C CXX
+project(chromatag VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Colour fiducial markers carrying two AprilTag codes on the a* and b* axes")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -9,8 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 option(CHROMATAG_WERROR "Treat compiler warnings as errors" OFF)
 option(CHROMATAG_TESTS "Build the test suite" ON)
+option(CHROMATAG_BENCH "Build the benchmarks" OFF)
+option(BUILD_SHARED_LIBS "Build libchromatag as a shared library (OFF: static)" ON)
 option(CHROMATAG_SANITIZE "Build everything with AddressSanitizer and UBSan; with clang, the fuzz targets too" OFF)
 
 # Sanitizers for every object, the library's included: a report ends the
@@ -63,6 +68,7 @@ configure_file(include/chromatag/version.hpp.in
 
 # The toolkit: one library, one folder per stage.
 add_library(chromatag
+  src/io/data_dir.cpp
   src/tags/family.cpp
   src/tags/chroma_family.cpp
   src/tags/spec.cpp
@@ -109,19 +115,32 @@ add_library(chromatag
   src/io/temp_folder.cpp
   src/io/workers.cpp
 )
+add_library(ChromaTag::chromatag ALIAS chromatag)
+# While the major version is 0 a minor release may change the ABI: the
+# SONAME carries both (libchromatag.so.0.2).
+set_target_properties(chromatag PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  POSITION_INDEPENDENT_CODE ON)
 target_include_directories(chromatag
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
           $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(chromatag PRIVATE ${CHROMATAG_WARNINGS})
-target_compile_definitions(chromatag PRIVATE
-  CHROMATAG_FAMILIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/families"
-  CHROMATAG_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
+# Data (src/io/data_dir.cpp): the source tree's for a build-tree run, else
+# the install's, found from the library's or the program's own folder.
+file(RELATIVE_PATH CHROMATAG_LIB_TO_DATA "/p/${CMAKE_INSTALL_LIBDIR}" "/p/${CMAKE_INSTALL_DATADIR}/chromatag")
+file(RELATIVE_PATH CHROMATAG_BIN_TO_DATA "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_DATADIR}/chromatag")
+set_property(SOURCE src/io/data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  CHROMATAG_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  CHROMATAG_LIB_TO_DATA="${CHROMATAG_LIB_TO_DATA}"
+  CHROMATAG_BIN_TO_DATA="${CHROMATAG_BIN_TO_DATA}")
 target_link_libraries(chromatag
   PUBLIC  ${OpenCV_LIBS}
   PRIVATE apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
-          PkgConfig::QPDF PkgConfig::RSVG PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_include_directories(chromatag SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+          PkgConfig::QPDF PkgConfig::RSVG PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(chromatag SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 
 # Command-line programs: thin layers over the library.
 foreach(tool gen detect verify)
@@ -132,7 +151,38 @@ foreach(tool gen detect verify)
   target_link_libraries(chromatag-${tool} PRIVATE CLI11::CLI11)
 endforeach()
 
-option(CHROMATAG_BENCH "Build the benchmarks" ON)
+# Install: programs, library, headers, data, and the CMake and pkg-config
+# files that find them (docs/library.md). Relocatable: the programs find
+# the library, and both the data, relative to where they are installed.
+file(RELATIVE_PATH CHROMATAG_BIN_TO_LIB "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(chromatag-gen chromatag-detect chromatag-verify PROPERTIES INSTALL_RPATH "$ORIGIN/${CHROMATAG_BIN_TO_LIB}")
+install(TARGETS chromatag-gen chromatag-detect chromatag-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS chromatag EXPORT ChromaTagTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/chromatag DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/chromatag)
+install(DIRECTORY families/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chromatag/families FILES_MATCHING PATTERN "*.json")
+install(DIRECTORY profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chromatag/profiles FILES_MATCHING PATTERN "*.json" PATTERN "*.md")
+
+set(CHROMATAG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ChromaTag)
+install(EXPORT ChromaTagTargets NAMESPACE ChromaTag:: DESTINATION ${CHROMATAG_CMAKE_DIR})
+if(BUILD_SHARED_LIBS)
+  set(CHROMATAG_STATIC OFF)
+else()
+  set(CHROMATAG_STATIC ON)
+endif()
+configure_package_config_file(cmake/ChromaTagConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ChromaTagConfig.cmake
+  INSTALL_DESTINATION ${CHROMATAG_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ChromaTagConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ChromaTagConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/ChromaTagConfigVersion.cmake
+  DESTINATION ${CHROMATAG_CMAKE_DIR})
+# pkg-config: the prefix is found from the .pc file's own folder.
+file(RELATIVE_PATH CHROMATAG_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+configure_file(cmake/chromatag.pc.in ${CMAKE_CURRENT_BINARY_DIR}/chromatag.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/chromatag.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 if(CHROMATAG_BENCH)
   add_subdirectory(bench)
 endif()

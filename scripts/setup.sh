@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for the ChromaTag toolkit and builds it.
 #
-#   bash scripts/setup.sh run    install, build, write the example sheet
+#   bash scripts/setup.sh run    install, build the three programs (and the
+#                                library) only, write the example sheet
 #                                (IDs 12 and 40 at 3 cm) into chromatag-out/
-#   bash scripts/setup.sh test   install, build as CI does (warnings are
-#                                errors), run every test; then build with
-#                                clang, ASan and UBSan in build-asan and run
-#                                the unit tests and the fuzz targets' corpora
-#                                under them (docs/fuzzing.md)
-#   bash scripts/setup.sh        install and build only
+#   bash scripts/setup.sh test   install, build everything as CI does
+#                                (warnings are errors; benchmarks and the
+#                                Python module too), run every test; then
+#                                build with clang, ASan and UBSan in
+#                                build-asan and run the unit tests and the
+#                                fuzz targets' corpora under them
+#                                (docs/fuzzing.md)
+#   bash scripts/setup.sh        install and build the library, programs and tests
 #
 # Idempotent: installs only the Debian packages that are missing.
 set -euo pipefail
@@ -25,6 +28,7 @@ packages=(
   fonts-dejavu-core libgs-common icc-profiles-free
   ghostscript poppler-utils qpdf librsvg2-bin chromium opencv-doc python3
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()
@@ -39,10 +43,18 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-werror=OFF
-[ "$mode" = test ] && werror=ON
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCHROMATAG_WERROR=$werror >/dev/null
-cmake --build build
+# Each mode states every option it relies on, so that modes run one after
+# another in the same build folder do not inherit each other's.
+case "$mode" in
+  test)  options=(-DCHROMATAG_WERROR=ON -DCHROMATAG_BENCH=ON -DCHROMATAG_PYTHON=ON) ;;
+  *)     options=(-DCHROMATAG_WERROR=OFF) ;;
+esac
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${options[@]}" >/dev/null
+if [ "$mode" = run ]; then
+  cmake --build build --target chromatag-gen chromatag-detect chromatag-verify
+else
+  cmake --build build
+fi
 
 case "$mode" in
   run)

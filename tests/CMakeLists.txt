@@ -23,6 +23,7 @@ add_executable(chromatag-tests
   test_io.cpp
   test_annotate.cpp
   test_bad_inputs.cpp
+  test_data.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
@@ -65,6 +66,12 @@ add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.s
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify>)
 set_tests_properties(family_gate PROPERTIES TIMEOUT 1500)
 set_tests_properties(cli family_gate PROPERTIES LABELS cli)
+
+# Installed into a fresh prefix and used from another project, with
+# find_package and with pkg-config (tests/consumer/).
+add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh
+         ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/output-samples/example-12-40.png)
+set_tests_properties(consumer PROPERTIES LABELS install TIMEOUT 600)
 
 if(CHROMATAG_FUZZ)
   add_subdirectory(fuzz)

@@ -80,6 +80,8 @@ TEST(Manifest, EveryLyingFieldIsNamed) {
         {"manifest field paper is missing", [](json& j) { j.erase("paper"); }},
         {"manifest field formats[0] is not pdf, svg or png", [](json& j) { j["formats"] = {"tiff"}; }},
         {"not a ChromaTag manifest", [](json& j) { j["format"] = "other"; }},
+        {"not a ChromaTag manifest", [](json& j) { j["format"] = 66665; }},  // found by the manifest fuzz target
+        {"not a ChromaTag manifest", [](json& j) { j.erase("format"); }},
     };
     for (const Case& c : cases) {
         json j = good();

@@ -12,13 +12,10 @@
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
+#include "chromatag/data.hpp"
 #include "colour/profile_data.hpp"
 #include "common/text.hpp"
 #include "io/handles.hpp"
-
-#ifndef CHROMATAG_PROFILES_DIR
-#define CHROMATAG_PROFILES_DIR "profiles"
-#endif
 
 namespace chromatag {
 namespace {
@@ -235,10 +232,7 @@ CheckedFile check_icc_file(const std::string& path, const std::string& what, con
     return out;
 }
 
-fs::path presets_dir() {
-    const char* env = std::getenv("CHROMATAG_PROFILES");
-    return (env && *env) ? fs::path(env) : fs::path(CHROMATAG_PROFILES_DIR);
-}
+fs::path presets_dir() { return data_dir("profiles").dir; }
 
 std::string joined(const std::vector<std::string>& names) {
     std::string s;
@@ -305,7 +299,8 @@ Profile Profile::load(std::string_view name_or_path) {
         return p;
     }
 
-    const fs::path dir = presets_dir();
+    const DataDir found = data_dir("profiles");
+    const fs::path& dir = found.dir;
     const fs::path file = dir / (arg + ".json");
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
@@ -313,7 +308,7 @@ Profile Profile::load(std::string_view name_or_path) {
         throw ProfileError("unknown profile preset '" + arg + "'; " +
                            (names.empty() ? "no presets found in " + dir.string()
                                           : "available: " + joined(names) + " (in " + dir.string() + ")") +
-                           "; or give the path of an ICC file");
+                           "; or give the path of an ICC file (" + describe_search(found) + ")");
     }
     const std::string what = "preset '" + arg + "' (" + file.string() + ")";
     nlohmann::json j;

@@ -189,7 +189,9 @@ void read_pages(const Fields& f, const json& j, Manifest& m) {
 
 Manifest read(const Fields& f, const json& j) {
     Manifest m;
-    if (!j.is_object() || j.value("format", "") != kManifestKey) throw ReadError("not a ChromaTag manifest");
+    // Not value("format", ""): it throws json's own type_error when the field is not a string.
+    const auto format = j.is_object() ? j.find("format") : j.end();
+    if (format == j.end() || !format->is_string() || *format != kManifestKey) throw ReadError("not a ChromaTag manifest");
     const int version = static_cast<int>(f.whole(j, "version", 1, kManifestVersion));
     f.optional(j, "tool", m.tool);
     m.family = f.text(j, "family");

@@ -1,4 +1,5 @@
 #include "chromatag/chroma_family.hpp"
+#include "chromatag/data.hpp"
 #include "common/text.hpp"
 
 #include <cstdint>
@@ -11,17 +12,10 @@
 #include <stdexcept>
 #include <utility>
 
-#ifndef CHROMATAG_FAMILIES_DIR
-#define CHROMATAG_FAMILIES_DIR "families"
-#endif
-
 namespace chromatag {
 namespace {
 
-std::filesystem::path families_dir() {
-    const char* env = std::getenv("CHROMATAG_FAMILIES");
-    return env && *env ? env : CHROMATAG_FAMILIES_DIR;
-}
+std::filesystem::path families_dir() { return data_dir("families").dir; }
 
 // Cells libapriltag draws the same in every code: not a data bit.
 std::vector<bool> fixed_cells(const Family& f) {
@@ -125,11 +119,12 @@ const ChromaFamily& ChromaFamily::get(std::string_view name) {
     std::lock_guard lock(mutex);
     if (auto it = loaded.find(name); it != loaded.end()) return *it->second;
     const bool plain = !name.empty() && name.find('/') == std::string_view::npos && name.find('.') == std::string_view::npos;
-    const std::filesystem::path file = families_dir() / (std::string(name) + ".json");
+    const DataDir dir = data_dir("families");
+    const std::filesystem::path file = dir.dir / (std::string(name) + ".json");
     std::error_code ec;  // a name too long for the file system is unknown, not an I/O failure
     if (!plain || !std::filesystem::exists(file, ec)) {
         throw std::invalid_argument("unknown family '" + std::string(name) + "' (known: " + text::joined(names()) + "; definitions in " +
-                                    families_dir().string() + ")");
+                                    dir.dir.string() + "; " + describe_search(dir) + ")");
     }
     auto f = std::make_unique<ChromaFamily>(load(file));
     return *loaded.emplace(std::string(name), std::move(f)).first->second;
