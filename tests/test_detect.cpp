@@ -261,6 +261,30 @@ TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
     EXPECT_TRUE(Detector(f).detect(bgr).empty());
 }
 
+// Cells much larger than libapriltag's threshold tiles: the region around
+// the border's edges leaves out the white ring its decoder samples, so the
+// region is searched again grown (found by a clean 600 dpi print, whose
+// tags the region search missed and the whole frame found).
+TEST(Detect, AprilModeFindsTagsWithLargeCells) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    for (int px : {16, 40, 80}) {
+        const CellGrid code = f.a().render(99);
+        const int margin = 3 * px;
+        cv::Mat grey(10 * px + 2 * margin, 10 * px + 2 * margin, CV_8UC1, cv::Scalar(255));
+        for (int y = 0; y < 10; ++y)
+            for (int x = 0; x < 10; ++x) grey(cv::Rect(margin + x * px, margin + y * px, px, px)).setTo(code.at(x, y) ? 255 : 0);
+        DetectorOptions regions, whole;
+        regions.mode = whole.mode = DetectMode::april;
+        whole.search_regions = false;
+        const auto by_regions = Detector(f, regions).detect(grey), by_whole = Detector(f, whole).detect(grey);
+        ASSERT_EQ(by_whole.size(), 1u) << px;
+        ASSERT_EQ(by_regions.size(), 1u) << px;
+        EXPECT_EQ(by_regions[0].a.id, 99) << px;
+        // The same place to a fraction of a pixel (libapriltag refines edges within what it was given).
+        for (int k = 0; k < 4; ++k) EXPECT_LT(cv::norm(by_regions[0].corners[k] - by_whole[0].corners[k]), 0.25) << px;
+    }
+}
+
 TEST(Detect, RejectsFramesItCannotUse) {
     Detector det(ChromaFamily::get("tag36h11"));
     EXPECT_THROW(det.detect(cv::Mat()), std::invalid_argument);

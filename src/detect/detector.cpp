@@ -362,6 +362,16 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     DetectStats ignored;  // regions searched again count once in the stats
     const Found found_second = again.empty() ? Found() : search(impl_->engines, second, again, options_.upsample, ignored);
     local.retried = static_cast<int>(retry ? again.size() : 0);
+    // April mode: a region holds the black border's edges and a tile
+    // around them, but libapriltag's decoder also samples the white ring half
+    // a cell outside the border; where cells are larger than about two
+    // tiles that lies outside the region, and the quad fails to decode. Such
+    // a region is searched once more, grown by a quarter of its size.
+    std::vector<cv::Rect> grown;
+    if (!chroma)
+        for (const cv::Rect& r : found.undecoded)
+            if (const cv::Rect g = detect::grown_region(r, whole, step, 0.25); g != r) grown.push_back(g);
+    const Found found_grown = grown.empty() ? Found() : search(impl_->engines, channel, grown, options_.upsample, ignored);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
@@ -377,6 +387,9 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     for (apriltag_detection_t* det : found_second.all)
         if (!seen(det))
             if (auto d = accept(det, family_, options_, &b_star, second, local)) out.push_back(std::move(*d));
+    for (apriltag_detection_t* det : found_grown.all)
+        if (!seen(det))
+            if (auto d = accept(det, family_, options_, nullptr, channel, local)) out.push_back(std::move(*d));
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);

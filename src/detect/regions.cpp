@@ -1,6 +1,7 @@
 #include "detect/regions.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -125,6 +126,12 @@ std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int de
     for (const cv::Rect& r : rects) area += r.area();
     if (area >= whole_frame_at * whole.area()) return {whole};
     return rects;
+}
+
+cv::Rect grown_region(const cv::Rect& region, const cv::Rect& frame, int decimate, double share) {
+    const int tile = kTile * decimate;
+    const int by = static_cast<int>(std::ceil(share * std::max(region.width, region.height) / tile)) * tile;
+    return cv::Rect(region.x - by, region.y - by, region.width + 2 * by, region.height + 2 * by) & frame;
 }
 
 std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options) {

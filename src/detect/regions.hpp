@@ -22,6 +22,11 @@ struct RegionOptions {
 // hold the same tag.
 std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options);
 
+// `region` grown on every side by `share` of its larger side, in whole
+// threshold tiles (so that libapriltag still thresholds it as it would the
+// whole frame), within `frame`.
+cv::Rect grown_region(const cv::Rect& region, const cv::Rect& frame, int decimate, double share);
+
 // Its two steps. The span of levels in each threshold tile's 3x3
 // neighbourhood of tiles (one pixel a tile), from every `row_step`-th row
 // and every column: with row_step = decimate, a span at least libapriltag's,
