@@ -141,3 +141,8 @@ if(CHROMATAG_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+option(CHROMATAG_PYTHON "Build the Python module (pybind11)" OFF)
+if(CHROMATAG_PYTHON)
+  add_subdirectory(src/python)
+endif()

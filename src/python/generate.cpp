@@ -1,0 +1,184 @@
+// generate(): sheets written as chromatag-gen writes them, by the same
+// library calls in the same order, returning their manifest.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "chromatag/io.hpp"
+#include "chromatag/manifest.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/render.hpp"
+#include "chromatag/sheet.hpp"
+#include "chromatag/tag.hpp"
+#include "chromatag/units.hpp"
+
+namespace chromatag::python {
+namespace {
+
+struct Request {
+    std::string ids, family, size, paper, margin, orientation, profile, mode;
+    double ink_limit = 300;  // percent
+    bool per_tag = false, allow_copies = false, force = false;
+    std::optional<std::filesystem::path> manifest;
+    int threads = 0;
+    std::filesystem::path out;
+    std::string name;
+    std::vector<Format> formats;
+    double dpi = 600;
+};
+
+// "300%", "300" or 300: percent of one ink. chromatag-gen's --ink-limit
+// parser lives in the program, so the number is Python's to read.
+double ink_percent(py::handle value) {
+    const std::string bad_text = "bad ink limit " + py::repr(value).cast<std::string>() +
+                                 " (a percentage above 0 and at most 400, e.g. '300%')";
+    double v = 0;
+    if (py::isinstance<py::str>(value)) {
+        std::string t = value.cast<std::string>();
+        if (!t.empty() && t.back() == '%') t.pop_back();
+        try {
+            v = py::float_(py::str(t)).cast<double>();
+        } catch (const py::error_already_set&) {
+            throw py::value_error(bad_text);
+        }
+    } else {
+        v = finite_number(value, "ink_limit");
+    }
+    if (!(v > 0 && v <= 400)) throw py::value_error(bad_text);
+    return v;
+}
+
+// The remedy in this function's own argument names, as chromatag-gen names its flags.
+std::string hint(const LayoutError& e) {
+    switch (e.reason()) {
+    case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller size or per_tag=True)";
+    case LayoutError::Reason::cells_too_small: return " (raise size or dpi)";
+    case LayoutError::Reason::page_too_large: return ": lower dpi";
+    case LayoutError::Reason::two_codes_in_april: return " (use mode='chroma')";
+    case LayoutError::Reason::other: break;
+    }
+    return "";
+}
+
+// Runs without the GIL: nothing here touches Python.
+std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::vector<std::string>& warnings) {
+    const ChromaFamily& family = ChromaFamily::get(r.family);
+    const Profile profile = Profile::load(r.profile);
+    GamutOptions gamut;
+    gamut.ink_limit = r.ink_limit / 100;
+    const TagMode mode = *parse_tag_mode(r.mode);
+    const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
+    if (mode == TagMode::chroma) check_chroma_contrast(palette);
+    std::vector<TagSpec> specs;
+    try {
+        specs = parse_tag_specs(r.ids, family, r.allow_copies ? Copies::allow : Copies::refuse);
+    } catch (const SpecError& e) {
+        if (e.reason() != SpecError::Reason::duplicate) throw;
+        throw SpecError(std::string(e.what()) + "; pass allow_copies=True to print it more than once", e.reason());
+    }
+    try {
+        check_codes_for_mode(specs, mode);
+        SheetOptions so;
+        so.paper = paper_by_name(r.paper);
+        so.landscape = r.orientation == "landscape";
+        so.per_tag = r.per_tag;
+        so.mode = mode;
+        so.tag_size_mm = parse_length_mm(r.size);
+        so.margin_mm = parse_length_mm(r.margin, /*allow_zero=*/true);
+        sheet = layout_sheet(family, specs, palette, so);
+
+        OutputOptions oo;
+        oo.dir = r.out;
+        oo.basename = r.name;
+        oo.dpi = r.dpi;
+        oo.force = r.force;
+        if (r.manifest) oo.manifest = *r.manifest;
+        oo.threads = r.threads;
+        oo.formats = r.formats;
+        std::mutex mutex;
+        WriteHooks hooks;
+        hooks.warn = [&](const std::string& m) {
+            const std::lock_guard lock(mutex);
+            warnings.push_back(m);
+        };
+        return write_sheet(sheet, oo, hooks);
+    } catch (const LayoutError& e) {
+        throw LayoutError(e.what() + hint(e), e.reason());
+    } catch (const OutputError& e) {
+        if (e.reason() != OutputError::Reason::exists) throw;
+        throw OutputError(std::string(e.what()) + " (pass force=True to replace it)", e.reason());
+    }
+}
+
+py::dict generate(const std::string& ids, const std::string& family, const std::string& size, const std::string& paper,
+                  const std::string& margin, const std::string& orientation, const std::string& profile,
+                  py::handle ink_limit, const std::string& mode, bool per_tag, bool allow_copies,
+                  const std::optional<std::filesystem::path>& manifest, py::handle threads, const std::filesystem::path& out,
+                  const std::string& name, py::handle formats, py::handle dpi, bool force) {
+    // What chromatag-gen's parser refuses before anything runs.
+    Request r;
+    r.ids = ids, r.family = family, r.size = size, r.paper = paper, r.margin = margin;
+    r.orientation = orientation, r.profile = profile, r.mode = mode;
+    if (orientation != "portrait" && orientation != "landscape")
+        throw py::value_error("orientation must be 'portrait' or 'landscape' (got '" + orientation + "')");
+    if (!parse_tag_mode(mode)) throw py::value_error("mode must be 'chroma' or 'april' (got '" + mode + "')");
+    r.ink_limit = ink_percent(ink_limit);
+    r.threads = static_cast<int>(whole_number(threads, "threads", 0, 64));
+    r.dpi = finite_number(dpi, "dpi");
+    if (!(r.dpi >= 36 && r.dpi <= 2400)) throw py::value_error("dpi must be from 36 to 2400 (got " + py::repr(dpi).cast<std::string>() + ")");
+    for (const std::string& f : string_list(formats, "formats")) {
+        if (f == "pdf") r.formats.push_back(Format::pdf);
+        else if (f == "svg") r.formats.push_back(Format::svg);
+        else if (f == "png") r.formats.push_back(Format::png);
+        else throw py::value_error("formats: '" + f + "' is not one of pdf, svg, png");
+    }
+    r.per_tag = per_tag, r.allow_copies = allow_copies, r.force = force;
+    r.manifest = manifest, r.out = out, r.name = name;
+
+    Sheet sheet;
+    std::vector<std::string> warnings;
+    std::vector<std::filesystem::path> written;
+    {
+        py::gil_scoped_release release;
+        written = write(r, sheet, warnings);
+    }
+    // Raised only after the files are in place: a warning turned error says so, nothing is undone.
+    for (const std::string& w : warnings)
+        if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) < 0) throw py::error_already_set();
+    py::dict result = py::module_::import("json").attr("loads")(text(to_json(manifest_of(sheet))));
+    py::list files;
+    for (const auto& p : written) files.append(py::cast(p).attr("__fspath__")());
+    result["files"] = files;
+    return result;
+}
+
+}  // namespace
+
+void bind_generate(py::module_& m) {
+    m.def("generate", &generate, py::arg("ids") = "12,40", py::kw_only(), py::arg("family") = "tag36h11",
+          py::arg("size") = "3cm", py::arg("paper") = "A4", py::arg("margin") = "10mm", py::arg("orientation") = "portrait",
+          py::arg("profile") = "srgb", py::arg("ink_limit") = "300%", py::arg("mode") = "chroma", py::arg("per_tag") = false,
+          py::arg("allow_copies") = false, py::arg("manifest") = py::none(), py::arg("threads") = 0,
+          py::arg("out") = "chromatag-out", py::arg("name") = "sheet",
+          py::arg("formats") = py::make_tuple("pdf", "svg", "png"), py::arg("dpi") = 600, py::arg("force") = false,
+          "generate(ids='12,40', *, family='tag36h11', size='3cm', paper='A4', margin='10mm',\n"
+          "         orientation='portrait', profile='srgb', ink_limit='300%', mode='chroma', per_tag=False,\n"
+          "         allow_copies=False, manifest=None, threads=0, out='chromatag-out', name='sheet',\n"
+          "         formats=('pdf', 'svg', 'png'), dpi=600, force=False) -> dict\n\n"
+          "Writes sheets as chromatag-gen does, with its options' names and defaults (formats is\n"
+          "--format, a sequence or a comma list; out is --out). Either every file appears or none\n"
+          "does. Returns the manifest the files carry (every page) as a dict, with one key added:\n"
+          "'files', the paths written. Bad arguments raise ValueError (TypeError for a wrong type)\n"
+          "before anything is written; a file that exists without force=True raises FileExistsError,\n"
+          "one that cannot be written OSError. Warnings (a PNG's tag size moved by snapping cells to\n"
+          "pixels) come as UserWarning. The GIL is released while the sheets are laid out and drawn.");
+}
+
+}  // namespace chromatag::python
