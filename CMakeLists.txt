@@ -77,6 +77,7 @@ add_library(chromatag
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
+  src/layout/request.cpp
   src/layout/manifest.cpp
   src/layout/manifest_read.cpp
   src/render/scene.cpp
@@ -109,6 +110,7 @@ add_library(chromatag
   src/verify/annotate.cpp
   src/verify/verify.cpp
   src/verify/set.cpp
+  src/verify/report.cpp
   src/io/atomic.cpp
   src/io/cancel.cpp
   src/io/process.cpp

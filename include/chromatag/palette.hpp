@@ -43,6 +43,10 @@ struct GamutOptions {
     double ink_limit = 3.0;  // CMYK: largest total of the four inks (3.0 = 300%)
 };
 
+// "300%" or "300" as an ink limit (3.0); throws std::invalid_argument naming
+// the text unless it is a percentage above 0 and at most 400.
+double parse_ink_limit(const std::string& text);
+
 // What the device can print, as the camera sees it, on a coarse grid. RGB:
 // the cube's surface at every fifth 8-bit value; grey: every fifth level.
 // CMYK: the whole

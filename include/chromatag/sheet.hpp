@@ -86,6 +86,36 @@ private:
 // Throws LayoutError (two_codes_in_april) naming the first that does not.
 void check_codes_for_mode(const std::vector<TagSpec>& specs, TagMode mode);
 
+// A sheet as a user asks for one, in words and lengths with units (what
+// chromatag-gen's options and the Python module's generate() take);
+// make_sheet() turns it into the family, palette and layout. One place for
+// the order of the steps, so that both report the same first error.
+struct SheetRequest {
+    std::string ids = "12,40";   // parse_tag_specs
+    std::string family = "tag36h11";
+    std::string size = "3cm";    // parse_length_mm
+    std::string paper = "A4";    // paper_by_name
+    std::string margin = "10mm";
+    std::string profile = "srgb";  // Profile::load: a preset or an ICC file
+    GamutOptions gamut;          // the ink limit
+    TagMode mode = TagMode::chroma;
+    bool landscape = false, per_tag = false;
+    Copies copies = Copies::refuse;
+};
+
+// The request's profile and palette: black and white in april mode, else
+// the chroma palette, checked for contrast (PaletteError).
+struct SheetColours {
+    Profile profile;
+    Palette palette;
+};
+SheetColours request_colours(const SheetRequest& request);
+
+// The family, the colours, the ids, then the layout, in that order; throws
+// what each step throws (std::invalid_argument for an unknown family,
+// ProfileError, PaletteError, SpecError, LayoutError).
+Sheet make_sheet(const SheetRequest& request);
+
 // Packs the tags in a grid, row by row, as many pages as they need, with
 // gaps at least one quiet zone wide. Throws LayoutError when a tag cannot
 // fit, or when check_codes_for_mode refuses the specs.

@@ -171,4 +171,9 @@ Manifest read_run_manifest(const std::filesystem::path& path);
 // or of a format it did not write. A file's own checks are in its result.
 SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
 
+// The reports as JSON text, in the fields chromatag-verify --json prints
+// (docs/verify.md); text that is not UTF-8 is replaced, not refused.
+std::string to_json(const FileResult& result);
+std::string to_json(const SetResult& result, const std::filesystem::path& manifest);
+
 }  // namespace chromatag

@@ -23,22 +23,6 @@ namespace {
 
 const char* kProgram = "chromatag-gen";
 
-// "300%" or "300" to 300; throws std::invalid_argument naming the text.
-double parse_percent(const std::string& text) {
-    std::string t = text;
-    if (!t.empty() && t.back() == '%') t.pop_back();
-    std::size_t used = 0;
-    double v = 0;
-    try {
-        v = std::stod(t, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (used == 0 || used != t.size() || !(v > 0) || v > 400)
-        throw std::invalid_argument("bad ink limit '" + text + "' (a percentage above 0 and at most 400, e.g. 300%)");
-    return v;
-}
-
 // How far the camera's clipping to sRGB moves each printed colour (Lab
 // units): 0 when the camera records the print as it is.
 double gamut_distance(const Palette& p, const Swatch& s) {
@@ -135,33 +119,32 @@ void add_options(CLI::App& app, Args& a) {
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
 }
 
-// The device, its gamut within the ink limit, and the four colours the mode
-// draws with.
-struct Colours {
-    Profile profile;
-    GamutOptions gamut;
-    TagMode mode;
-    Palette palette;
-};
-
-Colours choose_colours(const Args& a) {
-    const Profile profile = Profile::load(a.profile_name);
-    GamutOptions gamut;
-    gamut.ink_limit = parse_percent(a.ink_text) / 100;
-    const TagMode mode = *parse_tag_mode(a.mode_text);  // --mode admits only the modes' words
-    const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
-    if (mode == TagMode::chroma) check_chroma_contrast(palette);
-    return {profile, gamut, mode, palette};
+// The sheet the arguments describe, in the library's terms.
+SheetRequest request_of(const Args& a) {
+    SheetRequest r;
+    r.ids = a.ids;
+    r.family = a.family_name;
+    r.size = a.size_text;
+    r.paper = a.paper_name;
+    r.margin = a.margin_text;
+    r.profile = a.profile_name;
+    r.gamut.ink_limit = parse_ink_limit(a.ink_text);
+    r.mode = *parse_tag_mode(a.mode_text);  // --mode admits only the modes' words
+    r.landscape = a.orientation == "landscape";
+    r.per_tag = a.per_tag;
+    r.copies = a.allow_copies ? Copies::allow : Copies::refuse;
+    return r;
 }
 
 // --palette: the chart written, the palette reported.
-void report_palette(const Args& a, const Colours& c) {
+void report_palette(const Args& a, const SheetRequest& r) {
+    const SheetColours c = request_colours(r);
     check_output_name(a.basename);
     check_output_folder(a.out_dir);
     ensure_directory(a.out_dir);
     AtomicFileSet files(a.force);
     files.add(std::filesystem::path(a.out_dir) / (a.basename + "-palette.png"),
-              render_palette_chart(c.palette, sample_gamut(c.profile, c.gamut)));
+              render_palette_chart(c.palette, sample_gamut(c.profile, r.gamut)));
     const auto written = files.commit();
     if (a.json) {
         auto j = palette_json(c.palette);
@@ -171,17 +154,6 @@ void report_palette(const Args& a, const Colours& c) {
         print_palette(c.palette);
         if (!a.quiet) std::printf("chart: %s\n", written.front().c_str());
     }
-}
-
-Sheet lay_out(const Args& a, const ChromaFamily& family, const std::vector<TagSpec>& specs, const Colours& c) {
-    SheetOptions so;
-    so.paper = paper_by_name(a.paper_name);
-    so.landscape = a.orientation == "landscape";
-    so.per_tag = a.per_tag;
-    so.mode = c.mode;
-    so.tag_size_mm = parse_length_mm(a.size_text);
-    so.margin_mm = parse_length_mm(a.margin_text, /*allow_zero=*/true);
-    return layout_sheet(family, specs, c.palette, so);
 }
 
 OutputOptions output_options(const Args& a) {
@@ -230,17 +202,17 @@ void report_sheet(const Args& a, const Sheet& sheet, std::size_t tags,
 }
 
 void run(const Args& a) {
-    const ChromaFamily& family = ChromaFamily::get(a.family_name);
-    const Colours colours = choose_colours(a);
+    const SheetRequest request = request_of(a);
     if (a.palette_only) {
-        report_palette(a, colours);
+        ChromaFamily::get(request.family);  // an unknown family is an error with --palette too
+        report_palette(a, request);
         return;
     }
-    const std::vector<TagSpec> specs = parse_tag_specs(a.ids, family, a.allow_copies ? Copies::allow : Copies::refuse);
-    check_codes_for_mode(specs, colours.mode);  // layout_sheet checks too; here the ids are reported before the sizes
-    const Sheet sheet = lay_out(a, family, specs, colours);
+    const Sheet sheet = make_sheet(request);
     const std::vector<std::filesystem::path> written = write_sheet(sheet, output_options(a), write_hooks(a.quiet));
-    report_sheet(a, sheet, specs.size(), written);
+    std::size_t tags = 0;
+    for (const Page& p : sheet.pages) tags += p.tags.size();
+    report_sheet(a, sheet, tags, written);
 }
 
 // The flag that would fix what the library reports, where one would.

@@ -31,50 +31,6 @@ void stop_if_interrupted(const CancelGuard& guard) {
 }
 constexpr int kFailed = 1;  // a tag failed a check (cli::kInput: an input could not be read)
 
-nlohmann::ordered_json tag_json(const TagResult& t) {
-    nlohmann::ordered_json j;
-    j["page"] = t.page + 1;
-    j["a"] = t.expected.spec.a;
-    j["b"] = t.expected.spec.b;
-    j["ok"] = t.ok();
-    j["found"] = t.found;
-    j["centre_mm"] = {t.expected.centre_x_mm, t.expected.centre_y_mm};
-    j["size_mm"] = t.expected.size_mm;
-    if (t.found) {
-        j["centre_error_mm"] = t.centre_error_mm;
-        j["size_error_mm"] = t.size_error_mm;
-        j["hamming"] = {t.hamming_a, t.hamming_b};
-        j["margin"] = {t.margin_a, t.margin_b};
-        j["wrong_cells"] = t.wrong_cells;
-        j["palette_delta_e"] = t.palette_delta_e;
-    }
-    for (const SimulationResult& s : t.simulations)
-        j["simulations"].push_back({{"preset", s.preset}, {"capture", s.capture}, {"decoded", s.decoded}});
-    j["problems"] = t.problems;
-    return j;
-}
-
-nlohmann::ordered_json file_json(const FileResult& r) {
-    nlohmann::ordered_json j;
-    j["file"] = r.path.string();
-    j["readable"] = r.readable();
-    j["ok"] = r.ok();
-    if (!r.readable()) {
-        j["error"] = r.read_error;
-        return j;
-    }
-    j["kind"] = to_string(r.kind);
-    j["dpi"] = r.dpi;
-    j["set"] = r.manifest.set.id;
-    j["pages"] = r.manifest.page_numbers;
-    j["seconds"] = r.seconds;
-    j["palette_delta_e"] = r.palette_delta_e;
-    j["problems"] = r.problems;
-    j["tags"] = nlohmann::ordered_json::array();
-    for (const TagResult& t : r.tags) j["tags"].push_back(tag_json(t));
-    return j;
-}
-
 void print_file(const FileResult& r) {
     if (!r.readable()) {
         std::printf("UNREADABLE  %s\n            %s\n", r.path.c_str(), r.read_error.c_str());
@@ -107,11 +63,6 @@ void print_file(const FileResult& r) {
             ok += s.decoded, ++all;
         }
     for (const std::string& k : order) std::printf("            simulated %-50s %d/%d decoded\n", k.c_str(), sims[k].first, sims[k].second);
-}
-
-nlohmann::ordered_json set_json(const std::filesystem::path& path, const SetResult& s) {
-    return {{"manifest", path.string()}, {"id", s.id},     {"ok", s.ok()},          {"pages", s.pages},
-            {"tags", s.tags},            {"formats", s.formats}, {"problems", s.problems}};
 }
 
 void print_set(const std::filesystem::path& path, const SetResult& s, bool files_ok) {
@@ -244,13 +195,13 @@ int run(const Request& r) {
     for (const FileResult& result : results) {
         unreadable |= !result.readable();
         failed |= result.readable() && !result.ok();
-        if (r.json) files.push_back(file_json(result));
+        if (r.json) files.push_back(nlohmann::ordered_json::parse(to_json(result)));
     }
     nlohmann::ordered_json json = files;
     if (!r.set.empty()) {
         const SetResult set = check_set(run, results);
         failed |= !set.ok();
-        if (r.json) json = {{"set", set_json(r.set, set)}, {"files", files}};
+        if (r.json) json = {{"set", nlohmann::ordered_json::parse(to_json(set, r.set))}, {"files", files}};
         else print_set(r.set, set, !unreadable && !failed);
     }
     if (r.json) std::cout << cli::json_text(json) << "\n";

@@ -127,6 +127,21 @@ Palette choose_palette(const Profile& profile, const std::vector<GamutSample>& s
     return p;
 }
 
+double parse_ink_limit(const std::string& text) {
+    std::string t = text;
+    if (!t.empty() && t.back() == '%') t.pop_back();
+    std::size_t used = 0;
+    double v = 0;
+    try {
+        v = std::stod(t, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used == 0 || used != t.size() || !(v > 0) || v > 400)
+        throw std::invalid_argument("bad ink limit '" + text + "' (a percentage above 0 and at most 400, e.g. 300%)");
+    return v / 100;
+}
+
 Palette choose_palette(const Profile& profile, int levels) {
     return choose_palette(profile, sample_gamut_surface(profile, levels));
 }

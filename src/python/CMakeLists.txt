@@ -13,9 +13,6 @@ find_package(pybind11 CONFIG REQUIRED)
 set(CHROMATAG_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
     "Where the Python module is installed, relative to the prefix")
 
-# The library goes into a shared module, static or shared itself.
-set_target_properties(chromatag PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 # NO_EXTRAS: no LTO (the library it links has none) and no strip step.
 pybind11_add_module(chromatag_python NO_EXTRAS
   module.cpp

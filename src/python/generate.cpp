@@ -23,9 +23,8 @@ namespace chromatag::python {
 namespace {
 
 struct Request {
-    std::string ids, family, size, paper, margin, orientation, profile, mode;
-    double ink_limit = 300;  // percent
-    bool per_tag = false, allow_copies = false, force = false;
+    SheetRequest sheet;
+    bool force = false;
     std::optional<std::filesystem::path> manifest;
     int threads = 0;
     std::filesystem::path out;
@@ -34,25 +33,13 @@ struct Request {
     double dpi = 600;
 };
 
-// "300%", "300" or 300: percent of one ink. chromatag-gen's --ink-limit
-// parser lives in the program, so the number is Python's to read.
-double ink_percent(py::handle value) {
-    const std::string bad_text = "bad ink limit " + py::repr(value).cast<std::string>() +
-                                 " (a percentage above 0 and at most 400, e.g. '300%')";
-    double v = 0;
-    if (py::isinstance<py::str>(value)) {
-        std::string t = value.cast<std::string>();
-        if (!t.empty() && t.back() == '%') t.pop_back();
-        try {
-            v = py::float_(py::str(t)).cast<double>();
-        } catch (const py::error_already_set&) {
-            throw py::value_error(bad_text);
-        }
-    } else {
-        v = finite_number(value, "ink_limit");
-    }
-    if (!(v > 0 && v <= 400)) throw py::value_error(bad_text);
-    return v;
+// "300%", "300" or 300: percent of one ink, as a fraction (3.0).
+double ink_limit_of(py::handle value) {
+    if (py::isinstance<py::str>(value)) return parse_ink_limit(value.cast<std::string>());
+    const double v = finite_number(value, "ink_limit");
+    if (!(v > 0 && v <= 400))
+        throw py::value_error("bad ink limit " + py::repr(value).cast<std::string>() + " (a percentage above 0 and at most 400, e.g. '300%')");
+    return v / 100;
 }
 
 // The remedy in this function's own argument names, as chromatag-gen names its flags.
@@ -69,30 +56,8 @@ std::string hint(const LayoutError& e) {
 
 // Runs without the GIL: nothing here touches Python.
 std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::vector<std::string>& warnings) {
-    const ChromaFamily& family = ChromaFamily::get(r.family);
-    const Profile profile = Profile::load(r.profile);
-    GamutOptions gamut;
-    gamut.ink_limit = r.ink_limit / 100;
-    const TagMode mode = *parse_tag_mode(r.mode);
-    const Palette palette = mode == TagMode::april ? black_and_white_palette(profile) : choose_palette(profile, gamut);
-    if (mode == TagMode::chroma) check_chroma_contrast(palette);
-    std::vector<TagSpec> specs;
     try {
-        specs = parse_tag_specs(r.ids, family, r.allow_copies ? Copies::allow : Copies::refuse);
-    } catch (const SpecError& e) {
-        if (e.reason() != SpecError::Reason::duplicate) throw;
-        throw SpecError(std::string(e.what()) + "; pass allow_copies=True to print it more than once", e.reason());
-    }
-    try {
-        check_codes_for_mode(specs, mode);
-        SheetOptions so;
-        so.paper = paper_by_name(r.paper);
-        so.landscape = r.orientation == "landscape";
-        so.per_tag = r.per_tag;
-        so.mode = mode;
-        so.tag_size_mm = parse_length_mm(r.size);
-        so.margin_mm = parse_length_mm(r.margin, /*allow_zero=*/true);
-        sheet = layout_sheet(family, specs, palette, so);
+        sheet = make_sheet(r.sheet);
 
         OutputOptions oo;
         oo.dir = r.out;
@@ -109,6 +74,9 @@ std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::ve
             warnings.push_back(m);
         };
         return write_sheet(sheet, oo, hooks);
+    } catch (const SpecError& e) {
+        if (e.reason() != SpecError::Reason::duplicate) throw;
+        throw SpecError(std::string(e.what()) + "; pass allow_copies=True to print it more than once", e.reason());
     } catch (const LayoutError& e) {
         throw LayoutError(e.what() + hint(e), e.reason());
     } catch (const OutputError& e) {
@@ -124,12 +92,15 @@ py::dict generate(const std::string& ids, const std::string& family, const std::
                   const std::string& name, py::handle formats, py::handle dpi, bool force) {
     // What chromatag-gen's parser refuses before anything runs.
     Request r;
-    r.ids = ids, r.family = family, r.size = size, r.paper = paper, r.margin = margin;
-    r.orientation = orientation, r.profile = profile, r.mode = mode;
+    r.sheet.ids = ids, r.sheet.family = family, r.sheet.size = size, r.sheet.paper = paper, r.sheet.margin = margin;
+    r.sheet.profile = profile;
     if (orientation != "portrait" && orientation != "landscape")
         throw py::value_error("orientation must be 'portrait' or 'landscape' (got '" + orientation + "')");
-    if (!parse_tag_mode(mode)) throw py::value_error("mode must be 'chroma' or 'april' (got '" + mode + "')");
-    r.ink_limit = ink_percent(ink_limit);
+    r.sheet.landscape = orientation == "landscape";
+    const std::optional<TagMode> tag_mode = parse_tag_mode(mode);
+    if (!tag_mode) throw py::value_error("mode must be 'chroma' or 'april' (got '" + mode + "')");
+    r.sheet.mode = *tag_mode;
+    r.sheet.gamut.ink_limit = ink_limit_of(ink_limit);
     r.threads = static_cast<int>(whole_number(threads, "threads", 0, 64));
     r.dpi = finite_number(dpi, "dpi");
     if (!(r.dpi >= 36 && r.dpi <= 2400)) throw py::value_error("dpi must be from 36 to 2400 (got " + py::repr(dpi).cast<std::string>() + ")");
@@ -139,7 +110,7 @@ py::dict generate(const std::string& ids, const std::string& family, const std::
         else if (f == "png") r.formats.push_back(Format::png);
         else throw py::value_error("formats: '" + f + "' is not one of pdf, svg, png");
     }
-    r.per_tag = per_tag, r.allow_copies = allow_copies, r.force = force;
+    r.sheet.per_tag = per_tag, r.sheet.copies = allow_copies ? Copies::allow : Copies::refuse, r.force = force;
     r.manifest = manifest, r.out = out, r.name = name;
 
     Sheet sheet;

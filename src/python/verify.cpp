@@ -18,92 +18,8 @@
 namespace chromatag::python {
 namespace {
 
-py::list texts(const std::vector<std::string>& lines) {
-    py::list out;
-    for (const std::string& l : lines) out.append(text(l));
-    return out;
-}
-
-py::list numbers(const std::array<double, 4>& v) { return py::cast(std::vector<double>(v.begin(), v.end())); }
-
-// Lists, not tuples, so that a report compares equal to the program's JSON.
-template <typename T>
-py::list pair(T first, T second) {
-    py::list l;
-    l.append(first);
-    l.append(second);
-    return l;
-}
-
-py::str path_text(const std::filesystem::path& p) { return py::cast(p).attr("__fspath__")(); }
-
-// The library has no JSON of its results: chromatag-verify's report is
-// built in the program, so its fields are built here alike.
-py::dict tag_dict(const TagResult& t) {
-    py::dict j;
-    j["page"] = t.page + 1;
-    j["a"] = t.expected.spec.a;
-    j["b"] = t.expected.spec.b;
-    j["ok"] = t.ok();
-    j["found"] = t.found;
-    j["centre_mm"] = pair(t.expected.centre_x_mm, t.expected.centre_y_mm);
-    j["size_mm"] = t.expected.size_mm;
-    if (t.found) {
-        j["centre_error_mm"] = t.centre_error_mm;
-        j["size_error_mm"] = t.size_error_mm;
-        j["hamming"] = pair(t.hamming_a, t.hamming_b);
-        j["margin"] = pair(t.margin_a, t.margin_b);
-        j["wrong_cells"] = t.wrong_cells;
-        j["palette_delta_e"] = numbers(t.palette_delta_e);
-    }
-    if (!t.simulations.empty()) {  // as in --json: no key without a simulation
-        py::list sims;
-        for (const SimulationResult& s : t.simulations) {
-            py::dict d;
-            d["preset"] = text(s.preset);
-            d["capture"] = text(s.capture);
-            d["decoded"] = s.decoded;
-            sims.append(d);
-        }
-        j["simulations"] = sims;
-    }
-    j["problems"] = texts(t.problems);
-    return j;
-}
-
-py::dict file_dict(const FileResult& r) {
-    py::dict j;
-    j["file"] = path_text(r.path);
-    j["readable"] = r.readable();
-    j["ok"] = r.ok();
-    if (!r.readable()) {
-        j["error"] = text(r.read_error);
-        return j;
-    }
-    j["kind"] = to_string(r.kind);
-    j["dpi"] = r.dpi;
-    j["set"] = text(r.manifest.set.id);
-    j["pages"] = py::cast(r.manifest.page_numbers);
-    j["seconds"] = r.seconds;
-    j["palette_delta_e"] = numbers(r.palette_delta_e);
-    j["problems"] = texts(r.problems);
-    py::list tags;
-    for (const TagResult& t : r.tags) tags.append(tag_dict(t));
-    j["tags"] = tags;
-    return j;
-}
-
-py::dict set_dict(const std::filesystem::path& path, const SetResult& s) {
-    py::dict j;
-    j["manifest"] = path_text(path);
-    j["id"] = text(s.id);
-    j["ok"] = s.ok();
-    j["pages"] = s.pages;
-    j["tags"] = s.tags;
-    j["formats"] = texts(s.formats);
-    j["problems"] = texts(s.problems);
-    return j;
-}
+// The library's JSON of a report, as chromatag-verify --json prints it.
+py::object parsed(const std::string& json_text) { return py::module_::import("json").attr("loads")(text(json_text)); }
 
 std::vector<std::filesystem::path> path_list(py::handle value) {
     const auto one = [&](py::handle v) {
@@ -168,11 +84,11 @@ py::dict verify(py::handle paths, py::handle simulate, const std::optional<std::
     py::list file_list;
     for (const FileResult& r : results) {
         ok = ok && r.readable() && r.ok();
-        file_list.append(file_dict(r));
+        file_list.append(parsed(to_json(r)));
     }
     py::dict report;
     report["ok"] = ok && (!set_result || set_result->ok());
-    if (set_result) report["set"] = set_dict(*set, *set_result);
+    if (set_result) report["set"] = parsed(to_json(*set_result, *set));
     report["files"] = file_list;
     return report;
 }
