@@ -70,6 +70,31 @@ rc=$?
 check "the consumer's unknown family is an error (exit 2)" test "$rc" = 2
 check "an unknown family names the installed families folder" grep -qF "$P/share/chromatag/families" "$TMP/unknown.out"
 
+# The Python module, when built, where Debian's python3 finds it under the
+# prefix: it reads the sheet as the C++ consumer does, with the install's data.
+PYDIR=$P/lib/python3/dist-packages
+if grep -q '^CHROMATAG_PYTHON:BOOL=ON' "$BUILD/CMakeCache.txt"; then
+    check "installs the Python module into lib/python3/dist-packages" sh -c 'ls "$1"/chromatag*.so' _ "$PYDIR"
+    check "the installed Python module reads ids 12 and 40 from the sheet, version $VERSION" \
+        env PYTHONPATH="$PYDIR" /usr/bin/python3 -c '
+import sys, chromatag
+assert chromatag.__version__ == sys.argv[2], chromatag.__version__
+name, frame = next(chromatag.frames(sys.argv[1]))
+ids = sorted((d.a.id, d.b.id) for d in chromatag.Detector().detect(frame))
+assert ids == [(12, 12), (40, 40)], ids
+' "$SHEET" "$VERSION"
+    check "the installed Python module names the installed families folder for an unknown family" \
+        env PYTHONPATH="$PYDIR" /usr/bin/python3 -c '
+import sys, chromatag
+try:
+    chromatag.Detector("nosuchfamily")
+except ValueError as e:
+    assert sys.argv[1] in str(e), str(e)
+else:
+    sys.exit("no error")
+' "$P/share/chromatag/families"
+fi
+
 # The programs, moved with their prefix, use its data, not the source tree's.
 M=$TMP/moved
 mv "$P" "$M"
