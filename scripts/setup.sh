@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for the ChromaTag toolkit and builds it.
 #
-#   bash scripts/setup.sh run    install, build the three programs (and the
-#                                library) only, write the example sheet
-#                                (IDs 12 and 40 at 3 cm) into chromatag-out/
+#   bash scripts/setup.sh run    install, build the library and chromatag-gen
+#                                only, write the example sheet (IDs 12 and
+#                                40 at 3 cm) into chromatag-out/
 #   bash scripts/setup.sh test   install, build everything as CI does
 #                                (warnings are errors; benchmarks and the
 #                                Python module too), run every test; then
@@ -51,7 +51,7 @@ case "$mode" in
 esac
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${options[@]}" >/dev/null
 if [ "$mode" = run ]; then
-  cmake --build build --target chromatag-gen chromatag-detect chromatag-verify
+  cmake --build build --target chromatag-gen  # what the example sheet needs; the rest: cmake --build build
 else
   cmake --build build
 fi
@@ -59,6 +59,7 @@ fi
 case "$mode" in
   run)
     build/chromatag-gen --out chromatag-out --force
+    echo "setup: built chromatag-gen; 'cmake --build build' builds chromatag-detect, chromatag-verify and the tests"
     ;;
   test)
     ctest --test-dir build --output-on-failure -j "$(nproc)"
