@@ -182,6 +182,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ChromaTagConfig.cmake ${CMAKE_CURRENT_
   DESTINATION ${CHROMATAG_CMAKE_DIR})
 # pkg-config: the prefix is found from the .pc file's own folder.
 file(RELATIVE_PATH CHROMATAG_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" CHROMATAG_PC_TO_PREFIX "${CHROMATAG_PC_TO_PREFIX}")
 configure_file(cmake/chromatag.pc.in ${CMAKE_CURRENT_BINARY_DIR}/chromatag.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/chromatag.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

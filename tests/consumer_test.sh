@@ -44,28 +44,38 @@ if [ -f "$LIBDIR/libchromatag.so" ]; then
         sh -c 'objdump -p "$1/libchromatag.so" | grep -q "SONAME *libchromatag.so.$2"' _ "$LIBDIR" "${VERSION%.*}"
 fi
 
+# A static libchromatag needs what it links privately (pkg-config --static).
+PC_STATIC=""
+[ -f "$LIBDIR/libchromatag.so" ] || PC_STATIC=--static
+
 # find_package
 check "the consumer configures with find_package(ChromaTag)" \
     cmake -S "$SRC/tests/consumer" -B "$TMP/by-cmake" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$P"
 check "the consumer builds against the install (find_package)" cmake --build "$TMP/by-cmake"
 "$TMP/by-cmake/detect_sheet" "$SHEET" >"$TMP/by-cmake.out" 2>&1
 check "find_package consumer prints ids 12 and 40 with their codes B" ids_are_12_40 "$TMP/by-cmake.out"
-check "find_package consumer links the installed library" \
-    sh -c 'ldd "$1" | grep -q "$2/libchromatag"' _ "$TMP/by-cmake/detect_sheet" "$LIBDIR"
+if [ -z "$PC_STATIC" ]; then
+    check "find_package consumer links the installed library" \
+        sh -c 'ldd "$1" | grep -q "$2/libchromatag"' _ "$TMP/by-cmake/detect_sheet" "$LIBDIR"
+fi
 
 # pkg-config
 export PKG_CONFIG_PATH=$LIBDIR/pkgconfig
 check "pkg-config --modversion chromatag is the programs' version" test "$(pkg-config --modversion chromatag)" = "$VERSION"
 check "the consumer builds with pkg-config" sh -c \
-    'c++ -std=c++20 -O1 "$1" -o "$2" $(pkg-config --cflags --libs chromatag) -Wl,-rpath,"$(pkg-config --variable=libdir chromatag)"' \
-    _ "$SRC/tests/consumer/detect_sheet.cpp" "$TMP/by-pc"
+    'c++ -std=c++20 -O1 "$1" -o "$2" $(pkg-config $3 --cflags --libs chromatag) -Wl,-rpath,"$(pkg-config --variable=libdir chromatag)"' \
+    _ "$SRC/tests/consumer/detect_sheet.cpp" "$TMP/by-pc" "$PC_STATIC"
 "$TMP/by-pc" "$SHEET" >"$TMP/by-pc.out" 2>&1
 check "pkg-config consumer prints ids 12 and 40 with their codes B" ids_are_12_40 "$TMP/by-pc.out"
 check "the consumer reports the programs' version" grep -qx "chromatag $VERSION" "$TMP/by-pc.out"
 
 # The library finds its data under the prefix: an unknown family names the
 # installed folder it searched.
-"$TMP/by-pc" "$SHEET" nosuchfamily >"$TMP/unknown.out" 2>&1
+# (A program linking the static library finds it from where the program
+# is, not the library: it is told with CHROMATAG_DATA, from the .pc file.)
+data_env=()
+[ -z "$PC_STATIC" ] || data_env=(CHROMATAG_DATA="$(pkg-config --variable=datadir chromatag)")
+env "${data_env[@]}" "$TMP/by-pc" "$SHEET" nosuchfamily >"$TMP/unknown.out" 2>&1
 rc=$?
 check "the consumer's unknown family is an error (exit 2)" test "$rc" = 2
 check "an unknown family names the installed families folder" grep -qF "$P/share/chromatag/families" "$TMP/unknown.out"

@@ -37,6 +37,14 @@ fs::path installed_data() {
     return (holder.parent_path() / (in_program ? CHROMATAG_BIN_TO_DATA : CHROMATAG_LIB_TO_DATA)).lexically_normal();
 }
 
+// A folder from the environment as messages should name it: absolute, without
+// "..", symbolic links resolved where they exist.
+fs::path real(const char* env) {
+    std::error_code ec;
+    fs::path p = fs::weakly_canonical(env, ec);
+    return ec ? fs::path(env) : p;
+}
+
 std::string upper(std::string_view s) {
     std::string out(s);
     for (char& c : out) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 'a' + 'A' : c);
@@ -50,12 +58,12 @@ DataDir data_dir(std::string_view kind) {
     DataDir d;
     const std::string own = "CHROMATAG_" + upper(kind);
     if (const char* env = std::getenv(own.c_str()); env && *env) {
-        d.dir = env;
+        d.dir = real(env);
         d.searched.push_back("$" + own + " (" + d.dir.string() + ")");
         return d;
     }
     std::vector<std::pair<std::string, fs::path>> places;
-    if (const char* env = std::getenv("CHROMATAG_DATA"); env && *env) places.push_back({"$CHROMATAG_DATA", fs::path(env) / kind});
+    if (const char* env = std::getenv("CHROMATAG_DATA"); env && *env) places.push_back({"$CHROMATAG_DATA", real(env) / kind});
     if (fs::path p = installed_data(); !p.empty()) places.push_back({"", p / kind});
     places.push_back({"", fs::path(CHROMATAG_SOURCE_DATA_DIR) / kind});
     for (const auto& [label, dir] : places) {
