@@ -202,9 +202,9 @@ void report_sheet(const Args& a, const Sheet& sheet, std::size_t tags,
 }
 
 void run(const Args& a) {
+    ChromaFamily::get(a.family_name);  // an unknown family is the first error named, --palette too
     const SheetRequest request = request_of(a);
     if (a.palette_only) {
-        ChromaFamily::get(request.family);  // an unknown family is an error with --palette too
         report_palette(a, request);
         return;
     }
