@@ -94,8 +94,9 @@ struct DetectorOptions {
     // opponent_and_lightness searches every region). A cast or clipped light
     // inks can move one of code A's colours across the threshold while the
     // quad holds; the luma keeps it apart. Costs time only in such regions
-    // (a few a natural scene: under 5% of the default's time, measured in
-    // docs/benchmarks.md), so on by default.
+    // (a few a natural scene: about a fifteenth more time on the scene
+    // benchmark, within the speed target; docs/benchmarks.md), so on by
+    // default.
     bool retry_undecoded = true;
     // libapriltag searches each region at this many times its size (1 or 2):
     // 2, with quad_decimate 1, finds tags down to about a pixel a cell,
