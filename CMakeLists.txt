@@ -80,6 +80,8 @@ add_library(chromatag
   src/layout/request.cpp
   src/layout/manifest.cpp
   src/layout/manifest_read.cpp
+  src/layout/board.cpp
+  src/layout/board_io.cpp
   src/render/scene.cpp
   src/render/cairo_scene.cpp
   src/render/raster.cpp

@@ -6,6 +6,7 @@ add_executable(chromatag-tests
   test_units.cpp
   test_palette.cpp
   test_layout.cpp
+  test_board.cpp
   test_render.cpp
   test_detect.cpp
   test_roundtrip.cpp

@@ -1,0 +1,161 @@
+// Boards: geometry, and the description as JSON and FileStorage YAML.
+#include <gtest/gtest.h>
+
+#include <opencv2/core/persistence.hpp>
+
+#include "chromatag/board.hpp"
+#include "chromatag/manifest.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+std::vector<TagSpec> ids(std::uint32_t first, int n) {
+    std::vector<TagSpec> v;
+    for (int i = 0; i < n; ++i) v.push_back({first + static_cast<std::uint32_t>(i), first + static_cast<std::uint32_t>(i)});
+    return v;
+}
+
+const ChromaFamily& f36() { return ChromaFamily::get("tag36h11"); }
+
+Board board_4x6() { return make_board(f36(), {4, 6}, 0.03, 0.3, ids(0, 24)); }
+
+std::string expect_read_error(const std::string& text) {
+    try {
+        parse_board(text, "b.json");
+    } catch (const ReadError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "accepted: " << text.substr(0, 200);
+    return "";
+}
+
+}  // namespace
+
+TEST(Board, GridParses) {
+    EXPECT_EQ(parse_board_grid("4x6").cols, 4);
+    EXPECT_EQ(parse_board_grid("4x6").rows, 6);
+    EXPECT_EQ(parse_board_grid("1X1").tags(), 1);
+    for (const char* bad : {"", "4", "4x", "x6", "0x3", "4x6x2", "-1x3", "101x1", "4.5x2", "4 x 6"})
+        EXPECT_THROW(parse_board_grid(bad), std::invalid_argument) << bad;
+}
+
+TEST(Board, CornersAreOnAGridInDetectionOrder) {
+    const Board b = board_4x6();
+    ASSERT_EQ(b.tags.size(), 24u);
+    EXPECT_NEAR(b.pitch_m(), 0.039, 1e-12);
+    EXPECT_NEAR(b.size_m().width, 4 * 0.03 + 3 * 0.009, 1e-12);
+    EXPECT_NEAR(b.size_m().height, 6 * 0.03 + 5 * 0.009, 1e-12);
+    // Tag 5 is column 1 of row 1; its corners bottom-left, bottom-right, top-right, top-left.
+    const BoardTag& t = b.tags[5];
+    EXPECT_EQ(t.spec.a, 5u);
+    EXPECT_EQ(t.col, 1);
+    EXPECT_EQ(t.row, 1);
+    EXPECT_DOUBLE_EQ(t.corners[3].x, 0.039);
+    EXPECT_DOUBLE_EQ(t.corners[3].y, 0.039);
+    EXPECT_DOUBLE_EQ(t.corners[0].x, 0.039);
+    EXPECT_DOUBLE_EQ(t.corners[0].y, 0.069);
+    EXPECT_DOUBLE_EQ(t.corners[1].x, 0.069);
+    EXPECT_DOUBLE_EQ(t.corners[2].y, 0.039);
+    for (const auto& c : t.corners) EXPECT_EQ(c.z, 0);
+    EXPECT_EQ(b.find(23), &b.tags[23]);
+    EXPECT_EQ(b.find(24), nullptr);
+}
+
+TEST(Board, RefusesWhatCannotBeABoard) {
+    EXPECT_NEAR(min_board_spacing(f36()), 0.25, 1e-12);
+    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.2, ids(0, 24)), std::invalid_argument);  // quiet zones overlap
+    EXPECT_NO_THROW(make_board(f36(), {4, 6}, 0.03, 0.25, ids(0, 24)));
+    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.3, ids(0, 23)), std::invalid_argument);  // count
+    EXPECT_THROW(make_board(f36(), {4, 6}, 0, 0.3, ids(0, 24)), std::invalid_argument);
+    auto dup = ids(0, 24);
+    dup[7] = {3, 9};  // code A 3 twice
+    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.3, dup), std::invalid_argument);
+}
+
+TEST(Board, JsonRoundTripsByteForByte) {
+    const Board b = board_4x6();
+    const std::string text = board_json(b);
+    EXPECT_NE(text.find("\"format\": \"chromatag-board\""), std::string::npos);
+    EXPECT_NE(text.find("0.039"), std::string::npos);
+    EXPECT_EQ(text.find("0.039000000"), std::string::npos);
+    const Board back = parse_board(text, "b.json");
+    EXPECT_EQ(back.family, "tag36h11");
+    EXPECT_EQ(back.grid.cols, 4);
+    EXPECT_EQ(back.grid.rows, 6);
+    ASSERT_EQ(back.tags.size(), b.tags.size());
+    for (std::size_t i = 0; i < b.tags.size(); ++i) {
+        EXPECT_EQ(back.tags[i].spec, b.tags[i].spec);
+        for (int k = 0; k < 4; ++k) EXPECT_EQ(back.tags[i].corners[static_cast<std::size_t>(k)], b.tags[i].corners[static_cast<std::size_t>(k)]);
+    }
+    EXPECT_EQ(board_json(back), text);
+}
+
+TEST(Board, YamlIsReadByFileStorageAloneAndByUs) {
+    const Board b = board_4x6();
+    const std::string text = board_yaml(b);
+    ASSERT_EQ(text.rfind("%YAML:1.0", 0), 0u);
+    // What OpenCV code would do with it.
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    ASSERT_TRUE(fs.isOpened());
+    std::vector<int> a;
+    cv::Mat corners;
+    fs["ids_a"] >> a;
+    fs["corners"] >> corners;
+    EXPECT_EQ(static_cast<std::string>(fs["family"]), "tag36h11");
+    EXPECT_DOUBLE_EQ(static_cast<double>(fs["tag_size"]), 0.03);
+    ASSERT_EQ(a.size(), 24u);
+    EXPECT_EQ(a[5], 5);
+    ASSERT_EQ(corners.rows, 96);
+    ASSERT_EQ(corners.cols, 3);
+    EXPECT_DOUBLE_EQ(corners.at<double>(5 * 4 + 1, 0), 0.069);  // tag 5, bottom-right, x
+    // And ours: the same board as from the JSON.
+    const Board back = parse_board(text, "b.yml");
+    EXPECT_EQ(board_json(back), board_json(b));
+    EXPECT_EQ(board_yaml(back), text);
+}
+
+TEST(Board, MalformedDescriptionsNameTheField) {
+    const std::string good = board_json(board_4x6());
+    EXPECT_NE(expect_read_error("").find("not a ChromaTag board description"), std::string::npos);
+    EXPECT_NE(expect_read_error("{\"format\": \"chromatag-manifest\"}").find("not a ChromaTag board"), std::string::npos);
+    const auto with = [&](const std::string& from, const std::string& to) {
+        std::string t = good;
+        const auto at = t.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return t.replace(at, from.size(), to);
+    };
+    EXPECT_NE(expect_read_error(with("\"version\": 1", "\"version\": 2")).find("newer than this release"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("\"cols\": 4", "\"cols\": 5")).find("board field tags must have 30 items"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("\"tag_size\": 0.03", "\"tag_size\": -1")).find("tag_size"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("[0.069,0.069,0.0]", "[0.07,0.069,0.0]")).find("tags[5].corners has an edge"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("{\"a\":1,", "{\"a\":0,")).find("tags[1].a repeats code 0"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("\"col\":1,", "\"col\":9,")).find("tags[1].col is 9, out of range 0-3"), std::string::npos);
+    EXPECT_NE(expect_read_error(with("\"family\": \"tag36h11\"", "\"family\": 7")).find("family is not a string"), std::string::npos);
+    // A YAML with its matrix cut short.
+    std::string yaml = board_yaml(board_4x6());
+    const auto rows = yaml.find("rows: 96");
+    ASSERT_NE(rows, std::string::npos);
+    yaml.replace(rows, 8, "rows: 95");
+    try {
+        parse_board(yaml, "b.yml");
+        ADD_FAILURE() << "accepted a short corner matrix";
+    } catch (const ReadError& e) {
+        EXPECT_NE(std::string(e.what()).find("corners.rows"), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "not a ReadError: " << e.what();
+    }
+    EXPECT_THROW(parse_board("%YAML:1.0\n---\nfoo: [1, 2\n", "b.yml"), ReadError);
+    EXPECT_THROW(read_board("/nonexistent/board.json"), ReadError);
+}
+
+TEST(Board, FamilyIsChecked) {
+    const Board b = board_4x6();
+    EXPECT_NO_THROW(check_board_family(b, f36(), "b.json"));
+    try {
+        check_board_family(b, ChromaFamily::get("tag16h5"), "b.json");
+        ADD_FAILURE() << "a tag36h11 board accepted as tag16h5";
+    } catch (const ReadError& e) {
+        EXPECT_NE(std::string(e.what()).find("of family tag36h11, not tag16h5"), std::string::npos) << e.what();
+    }
+}
