@@ -82,6 +82,7 @@ add_library(chromatag
   src/layout/manifest_read.cpp
   src/layout/board.cpp
   src/layout/board_io.cpp
+  src/layout/board_sheet.cpp
   src/render/scene.cpp
   src/render/cairo_scene.cpp
   src/render/raster.cpp
@@ -112,6 +113,7 @@ add_library(chromatag
   src/verify/annotate.cpp
   src/verify/verify.cpp
   src/verify/set.cpp
+  src/verify/board_check.cpp
   src/verify/report.cpp
   src/io/atomic.cpp
   src/io/cancel.cpp

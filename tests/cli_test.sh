@@ -507,6 +507,68 @@ run "$VER" "$APR/sheet.pdf" "$APR/sheet.svg" "$APR/sheet.png"
 check "verify on the AprilTag sheet exits 0" rc_is 0
 bad_case "--mode april --ids 1:2" 2 "1:2"                    --mode april --ids 1:2
 
+# --- boards ----------------------------------------------------------------------
+BD="$TMP/board"
+run "$GEN" --board 3x2 --size 25mm --spacing 0.3 --first-id 7 --dpi "$DPI" --out "$BD"
+check "gen --board exits 0" rc_is 0
+check "gen --board writes the board's files and its description" \
+    exactly_files "$BD" board.pdf board.svg board.png board.json board.yml
+check "gen --board: the description holds 3x2 tags 7-12 row by row, corners at the pitch, in metres" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["format"] == "chromatag-board" and d["family"] == "tag36h11", d
+assert (d["cols"], d["rows"], d["tag_size"], d["spacing"]) == (3, 2, 0.025, 0.3), d
+assert [(t["a"], t["b"], t["col"], t["row"]) for t in d["tags"]] == [(7 + i, 7 + i, i % 3, i // 3) for i in range(6)]
+p = 0.025 * 1.3
+for t in d["tags"]:
+    x, y = t["col"] * p, t["row"] * p
+    want = [[x, y + 0.025, 0], [x + 0.025, y + 0.025, 0], [x + 0.025, y, 0], [x, y, 0]]
+    assert all(abs(a - b) < 1e-9 for c, w in zip(t["corners"], want) for a, b in zip(c, w)), t
+' "$BD/board.json"
+check "gen --board: the manifest of each file states the board" python3 -c '
+import html, json, re, sys
+svg = open(sys.argv[1]).read()
+m = json.loads(html.unescape(re.search(r"<metadata id=\"chromatag-manifest\">(.*?)</metadata>", svg, re.S).group(1)))
+b = m["board"]
+assert (b["cols"], b["rows"], b["spacing"]) == (3, 2, 0.3), b
+t = m["pages"][0]["tags"]
+assert len(t) == 6 and abs(t[1]["centre_mm"][0] - t[0]["centre_mm"][0] - 32.5) < 1e-9, t
+assert abs(t[0]["centre_mm"][0] - 12.5 - b["origin_mm"][0]) < 1e-9, (t[0], b)
+' "$BD/board.svg"
+run "$VER" "$BD"/board.*
+check "verify on the board's files and both descriptions exits 0" rc_is 0
+check "verify reports both descriptions as matching the three files" \
+    eval '[ "$(grep -c "^BOARD PASS .*match board.pdf, board.png, board.svg" "$TMP/stdout")" -eq 2 ]'
+BD2="$TMP/board2"
+run "$GEN" --board 3x2 --size 25mm --spacing 0.3 --first-id 7 --dpi "$DPI" --out "$BD2"
+check "gen --board twice: the same bytes" eval 'for f in board.pdf board.svg board.png board.json board.yml; do cmp -s "$BD/$f" "$BD2/$f" || exit 1; done'
+sed 's/\[0.0325,0.025,0.0\]/[0.0326,0.025,0.0]/' "$BD/board.json" >"$TMP/moved.json"
+python3 - "$BD/board.json" "$TMP/shifted.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for t in d["tags"]:
+    if t["a"] == 8:
+        for c in t["corners"]: c[0] += 0.0005  # half a millimetre to the right
+json.dump(d, open(sys.argv[2], "w"))
+PY
+run "$VER" --board "$TMP/shifted.json" "$BD/board.pdf"
+check "verify with a description whose tag 8 moved 0.5 mm: exit 1" rc_is 1
+check "verify names the moved tag and its corner error" stdout_has "tag 8 has a corner 0\.500 mm from the description's"
+run "$VER" --board "$BD/board.json" "$OUT1/sheet.pdf"
+check "verify a description against a sheet: exit 1, no board file carries its tags" rc_is 1
+check "verify a description against a sheet names what is missing" stdout_has "no board file among the inputs carries its tag36h11 tags 7-12"
+run "$VER" --json --board "$BD/board.yml" "$BD/board.png"
+check "verify --json with a board: boards and files reported" python3 -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert [b["ok"] for b in j["boards"]] == [True] and j["boards"][0]["tags"] == 6, j["boards"]
+assert [f["ok"] for f in j["files"]] == [True]
+' "$TMP/stdout"
+run "$GEN" --board 3x2 --size 25mm --mode april --dpi "$DPI" --out "$TMP/board-april"
+check "gen --board --mode april: an AprilTag board exits 0" rc_is 0
+run "$VER" "$TMP/board-april"/board.*
+check "verify on the AprilTag board and its descriptions exits 0" rc_is 0
+
 # --- summary ---------------------------------------------------------------------
 echo "$PASSED passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]

@@ -40,6 +40,13 @@ SHEET_DIR=$FX/sheet
     { echo "errors_test.sh: cannot write the fixture sheet" >&2; exit 2; }
 SHEET_PDF=$SHEET_DIR/sheet.pdf SHEET_SVG=$SHEET_DIR/sheet.svg SHEET_PNG=$SHEET_DIR/sheet.png
 MISSING=$FX/missing.png
+BOARD_DIR=$FX/board
+"${PROGRAM[chromatag-gen]}" -q --board 2x2 --size 2cm --dpi 150 --format png --out "$BOARD_DIR" 2>/dev/null ||
+    { echo "errors_test.sh: cannot write the fixture board" >&2; exit 2; }
+BOARD_JSON=$BOARD_DIR/board.json BOARD_PNG=$BOARD_DIR/board.png
+MISSING_JSON=$FX/missing.json
+LIE_BOARD=$FX/lie-board.json
+sed 's/"col":0,/"col":7,/' "$BOARD_JSON" >"$LIE_BOARD"
 FILE=$FX/file.txt
 printf 'a plain text file\n' >"$FILE"
 TEXT_PNG=$FX/text.png
@@ -127,7 +134,7 @@ ANNOTATE_FIFO=$FX/annotate-fifo
 mkdir -p "$ANNOTATE_FIFO"
 mkfifo "$ANNOTATE_FIFO/$(printf '%s' "${SHEET_PNG#/}" | tr '/ ' '__')-p1.png"
 LONG=$(printf 'x%.0s' $(seq 300))
-FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
+FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING BOARD_DIR BOARD_JSON BOARD_PNG MISSING_JSON LIE_BOARD FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
           LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST)

@@ -59,6 +59,16 @@ struct ManifestTag {
     double centre_x_mm = 0, centre_y_mm = 0, size_mm = 0;
 };
 
+// A board's geometry on its page (board.hpp has the board itself): the
+// grid, the paper between size squares as a fraction of the tag size, and
+// the top-left corner of the top-left tag's size square, the board frame's
+// origin, in page millimetres.
+struct BoardGeometry {
+    int cols = 0, rows = 0;
+    double spacing = 0;
+    double origin_x_mm = 0, origin_y_mm = 0;
+};
+
 struct Manifest {
     std::string tool;  // "chromatag " and its version
     std::string family;
@@ -76,6 +86,7 @@ struct Manifest {
     std::vector<std::size_t> page_numbers;        // each page's number in the set, from 1
     ManifestSet set;                              // no id: a version 1 manifest, from before sets
     std::vector<std::string> formats;             // the run's own manifest (--manifest): what it wrote
+    std::optional<BoardGeometry> board;           // a board's page: its tags are the board's, row by row
 };
 
 

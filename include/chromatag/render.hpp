@@ -24,8 +24,11 @@ std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page);
 
 struct PngReport {
     double worst_size_change = 0;  // relative change of a tag's size from snapping cells to pixels
+    double dpi = 0;                // the resolution written
 };
 // Cells snapped to whole device pixels at `dpi`; records pHYs, iCCP, manifest.
+// A board's page is written at the resolution nearest `dpi` at which its
+// cells are whole pixels instead, so that its tags keep their size.
 std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report = nullptr);
 
 // PNG chart of the a*b* plane: the printable region as the camera sees it,

@@ -1,10 +1,12 @@
 #pragma once
 // Layout: where each tag goes on which page, in millimetres. Computed once;
 // every writer (PDF, SVG, PNG) draws this same model.
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "chromatag/board.hpp"
 #include "chromatag/chroma_family.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
@@ -56,6 +58,7 @@ struct Sheet {
     double footer_mm = 0;  // band above the bottom margin: scale bar, palette patches, notes
     bool per_tag = false;
     TagMode mode = TagMode::chroma;
+    std::optional<BoardGeometry> board;  // one page, its tags a board's, row by row (layout_board)
     std::vector<Page> pages;
 };
 
@@ -101,6 +104,11 @@ struct SheetRequest {
     TagMode mode = TagMode::chroma;
     bool landscape = false, per_tag = false;
     Copies copies = Copies::refuse;
+    // A board ("4x6": columns x rows) instead of a sheet: `ids` are its
+    // tags, row by row, and `spacing` the paper between neighbouring size
+    // squares as a fraction of the tag size.
+    std::string board;
+    double spacing = 0.3;
 };
 
 // The request's profile and palette: black and white in april mode, else
@@ -121,5 +129,17 @@ Sheet make_sheet(const SheetRequest& request);
 // fit, or when check_codes_for_mode refuses the specs.
 Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options);
+
+// One board on one page, centred in the usable area above the footer: the
+// tags at the board's pitch, without labels or cut marks (the footer says
+// what the board is). Throws LayoutError (does_not_fit) saying by how much
+// a board that does not fit overflows, and what make_board throws.
+Sheet layout_board(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
+                   const SheetOptions& options, BoardGrid grid, double spacing);
+
+// The board a board sheet carries, in metres in the board's frame (as its
+// description states it). Throws std::invalid_argument for a sheet that is
+// not a board's.
+Board board_of(const Sheet& sheet);
 
 }  // namespace chromatag

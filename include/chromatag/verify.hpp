@@ -171,9 +171,34 @@ Manifest read_run_manifest(const std::filesystem::path& path);
 // or of a format it did not write. A file's own checks are in its result.
 SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
 
+// A board description (board.hpp) checked against the board files it
+// describes: among the files, those whose manifest is a board's with the
+// description's family and tags. Each must have its grid, tag size and
+// spacing, every tag at the description's place in the grid, and every
+// corner within `tolerance_mm` of where the file's manifest puts it
+// (centre and size on the page, less the board's origin).
+struct BoardResult {
+    std::filesystem::path path;               // the description
+    std::string read_error;                   // set when it could not be read
+    std::vector<std::filesystem::path> files; // the board files it was checked against
+    std::size_t tags = 0;
+    double worst_corner_error_mm = 0;
+    std::vector<std::string> problems;        // empty when it matches every file, and there is one
+    bool readable() const { return read_error.empty(); }
+    bool ok() const { return readable() && problems.empty() && !files.empty(); }
+};
+
+// Whether `path` names a board description: a .json, .yml or .yaml file
+// whose text says it is one (a manifest or any other JSON is not).
+bool is_board_description(const std::filesystem::path& path);
+
+BoardResult check_board_description(const std::filesystem::path& description, const std::vector<FileResult>& files,
+                                    double tolerance_mm);
+
 // The reports as JSON text, in the fields chromatag-verify --json prints
 // (docs/verify.md); text that is not UTF-8 is replaced, not refused.
 std::string to_json(const FileResult& result);
 std::string to_json(const SetResult& result, const std::filesystem::path& manifest);
+std::string to_json(const BoardResult& result);
 
 }  // namespace chromatag

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "chromatag/board.hpp"
 #include "chromatag/io.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
@@ -66,6 +67,9 @@ struct Args {
     std::string ids = "12,40", family_name = "tag36h11", size_text = "3cm", paper_name = "A4", margin_text = "10mm";
     std::string out_dir = "chromatag-out", basename = "sheet", profile_name = "srgb", ink_text = "300%";
     std::string orientation = "portrait", manifest_path, mode_text = to_string(TagMode::chroma);
+    std::string board;  // "4x6"
+    double spacing = 0.3;
+    long long first_id = 0;
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     int threads = 0;
@@ -82,6 +86,9 @@ void add_options(CLI::App& app, Args& a) {
                "  chromatag-gen --ids all --per-tag --format png  one PNG per tag of tag36h11\n"
                "  chromatag-gen --palette --profile swop         the four colours, their contrasts and a chart\n"
                "  chromatag-gen --mode april --ids 12,40         the same as black-and-white AprilTags, to compare\n"
+               "  chromatag-gen --board 4x6 --size 3cm --spacing 0.3 --first-id 0\n"
+               "                                                 a calibration board, ids 0-23, with board.json and\n"
+               "                                                 board.yml (its corners in metres) beside it\n"
                "\nThe size is the edge where the black and white borders meet (the size pose\n"
                "estimation wants); the quiet zone is drawn outside it.");
     app.add_option("--ids", a.ids, "Tags: N (code N on both axes), A:B, N-M, all; comma separated")
@@ -99,6 +106,13 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--ink-limit", a.ink_text, "CMYK: largest total ink coverage, e.g. 300%")->capture_default_str();
     app.add_option("--mode", a.mode_text, "chroma: ChromaTags; april: black-and-white AprilTags of the same ids and size")
         ->check(CLI::IsMember(tag_mode_names()))
+        ->capture_default_str();
+    app.add_option("--board", a.board,
+                   "A board instead of a sheet: COLSxROWS tags (e.g. 4x6) on one page, with its description "
+                   "(NAME.json, NAME.yml: every tag's ids and corners in metres); NAME defaults to board");
+    app.add_option("--spacing", a.spacing, "Board: paper between neighbouring tags, as a fraction of the tag size")
+        ->capture_default_str();
+    app.add_option("--first-id", a.first_id, "Board: the first tag's code (on both axes); the others follow, row by row")
         ->capture_default_str();
     app.add_flag("--per-tag", a.per_tag, "One file per tag, named by family and ids, instead of sheets");
     app.add_option("--manifest", a.manifest_path, "Also write the manifest (what the files carry) to this JSON file");
@@ -133,6 +147,8 @@ SheetRequest request_of(const Args& a) {
     r.landscape = a.orientation == "landscape";
     r.per_tag = a.per_tag;
     r.copies = a.allow_copies ? Copies::allow : Copies::refuse;
+    r.board = a.board;
+    r.spacing = a.spacing;
     return r;
 }
 
@@ -192,13 +208,46 @@ void report_sheet(const Args& a, const Sheet& sheet, std::size_t tags,
         r["pages"] = sheet.pages.size();
         r["tag_size_mm"] = sheet.tag_size_mm;
         r["palette"] = palette_json(sheet.palette);
+        if (sheet.board)
+            r["board"] = {{"cols", sheet.board->cols}, {"rows", sheet.board->rows}, {"spacing", sheet.board->spacing},
+                          {"size_m", {board_of(sheet).size_m().width, board_of(sheet).size_m().height}}};
         for (const auto& p : written) r["files"].push_back(p.string());
         std::cout << cli::json_text(r) << "\n";
+    } else if (!a.quiet && sheet.board) {
+        const cv::Size2d size = board_of(sheet).size_m();
+        std::printf("a %dx%d board of %zu %s tags, %.4g mm, spacing %g (%.4g x %.4g mm corner to corner):\n",
+                    sheet.board->cols, sheet.board->rows, tags, sheet.family.c_str(), sheet.tag_size_mm,
+                    sheet.board->spacing, size.width * 1000, size.height * 1000);
+        for (const auto& p : written) std::printf("  %s\n", p.c_str());
     } else if (!a.quiet) {
         std::printf("%zu %s tag%s on %zu page%s, %.4g mm:\n", tags, sheet.family.c_str(), tags == 1 ? "" : "s",
                     sheet.pages.size(), sheet.pages.size() == 1 ? "" : "s", sheet.tag_size_mm);
         for (const auto& p : written) std::printf("  %s\n", p.c_str());
     }
+}
+
+// A board's options checked against each other, and its ids: --ids as
+// given, else --first-id and the codes after it, row by row.
+void resolve_board(const CLI::App& app, Args& a) {
+    const bool board = !a.board.empty();
+    for (const char* option : {"--spacing", "--first-id"})
+        if (!board && app.count(option)) throw std::invalid_argument(std::string(option) + " is for boards: add --board COLSxROWS");
+    if (!board) return;
+    if (a.palette_only) throw std::invalid_argument("--palette reports colours, not a board: leave out --board");
+    if (!app.count("--name")) a.basename = "board";
+    if (app.count("--ids")) {
+        if (app.count("--first-id")) throw std::invalid_argument("give a board's tags by --ids or by --first-id, not both");
+        return;
+    }
+    const BoardGrid grid = parse_board_grid(a.board);
+    if (a.first_id < 0) throw std::invalid_argument("--first-id " + std::to_string(a.first_id) + " is negative: codes start at 0");
+    const std::uint32_t codes = ChromaFamily::get(a.family_name).a().size();
+    const long long last = a.first_id + grid.tags() - 1;
+    if (last >= static_cast<long long>(codes))
+        throw std::invalid_argument("--first-id " + std::to_string(a.first_id) + ": a " + a.board + " board needs codes " +
+                                    std::to_string(a.first_id) + "-" + std::to_string(last) + ", but " + a.family_name +
+                                    " has 0-" + std::to_string(codes - 1));
+    a.ids = std::to_string(a.first_id) + "-" + std::to_string(last);
 }
 
 void run(const Args& a) {
@@ -216,9 +265,11 @@ void run(const Args& a) {
 }
 
 // The flag that would fix what the library reports, where one would.
-std::string hint(const LayoutError& e) {
+std::string hint(const LayoutError& e, const Args& a) {
     switch (e.reason()) {
-    case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller tag or --per-tag)";
+    case LayoutError::Reason::does_not_fit:
+        return a.board.empty() ? " (try a larger paper, a smaller tag or --per-tag)"
+                               : " (try a larger --paper, a smaller --size or --spacing, or fewer tags)";
     case LayoutError::Reason::cells_too_small: return " (raise --size or --dpi)";
     case LayoutError::Reason::page_too_large: return ": lower --dpi";
     case LayoutError::Reason::two_codes_in_april: return " (use --mode chroma)";
@@ -248,6 +299,8 @@ int main(int argc, char** argv) {
     // A signal stops the writing at its next file; a second ends the run at once.
     const CancelGuard guard(CancelGuard::Policy::unwind);
     try {
+        ChromaFamily::get(args.family_name);  // an unknown family is the first error named
+        resolve_board(app, args);
         run(args);
         return cli::kOk;
     } catch (const OutputError& e) {
@@ -257,7 +310,7 @@ int main(int argc, char** argv) {
         cli::error(kProgram, e.what());
         return cli::kOutput;
     } catch (const LayoutError& e) {
-        cli::error(kProgram, e.what() + hint(e));
+        cli::error(kProgram, e.what() + hint(e, args));
         return cli::kUsage;
     } catch (const SpecError& e) {
         cli::error(kProgram, e.what() + hint(e));

@@ -74,10 +74,25 @@ void print_set(const std::filesystem::path& path, const SetResult& s, bool files
     if (s.problems.size() > 20) std::printf("            ... %zu more problems (see --json)\n", s.problems.size() - 20);
 }
 
+void print_board(const BoardResult& b) {
+    if (!b.readable()) {
+        std::printf("UNREADABLE  %s\n            %s\n", b.path.c_str(), b.read_error.c_str());
+        return;
+    }
+    std::vector<std::string> names;
+    for (const auto& f : b.files) names.push_back(f.filename().string());
+    std::printf("%-10s  %s (board description): %zu tags%s%s, worst corner %.3f mm from the file's\n",
+                b.ok() ? "BOARD PASS" : "BOARD FAIL", b.path.c_str(), b.tags, names.empty() ? "" : " match ",
+                text::joined(names, ", ").c_str(), b.worst_corner_error_mm);
+    for (std::size_t i = 0; i < b.problems.size() && i < 20; ++i) std::printf("            %s\n", b.problems[i].c_str());
+    if (b.problems.size() > 20) std::printf("            ... %zu more problems (see --json)\n", b.problems.size() - 20);
+}
+
 // What the command line asks for.
 struct Request {
     std::string set;  // the run's manifest
     std::vector<std::string> files;
+    std::vector<std::string> boards;  // board descriptions: --board, and those among the files
     std::string simulate;  // preset names, comma separated
     VerifyOptions options;
     bool json = false, list_presets = false;
@@ -89,11 +104,14 @@ void describe(CLI::App& app) {
                "  chromatag-verify --simulate default --json out/*.pdf > report.json\n"
                "  chromatag-verify --annotate checked/ --dpi 200 sheet.pdf\n"
                "  chromatag-gen --ids all --out out --manifest run.json && chromatag-verify --set run.json out/*\n"
+               "  chromatag-gen --board 4x6 && chromatag-verify chromatag-out/board.*   the board and its description\n"
                "\nChecks: every tag found exactly once with its id pair (b* turned from a*), nothing else,\n"
                "no misread cell, edge within 0.1 mm (or a pixel) of its size, centre within 0.2 mm of its\n"
                "place, every cell the colour its code gives it, each tag's colours within the tolerance\n"
                "of the manifest's palette, every page the size its manifest says, the embedded profile\n"
                "the manifest's. With --set: every page of the run in every format it wrote, once.\n"
+               "With a board description: the board files' grid, tags and every corner (within the centre\n"
+               "tolerance) as it says.\n"
                "Exit codes: 0 every check holds; 1 a tag failed a check; 2 bad usage;\n"
                "3 an input could not be read (a file: the others are still verified and reported;\n"
                "or an unknown preset or a DPI out of range); 4 an annotated page could not be written.");
@@ -102,6 +120,11 @@ void describe(CLI::App& app) {
 void add_options(CLI::App& app, Request& r) {
     VerifyOptions& o = r.options;
     app.add_option("files", r.files, "PDF, SVG and PNG files written by chromatag-gen");
+    app.add_option("--board", r.boards,
+                   "A board description (chromatag-gen --board writes NAME.json and NAME.yml): fail unless the board "
+                   "files among the inputs match it; descriptions given as files are checked alike")
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // one value each time: the files stay positional
     app.add_option("--set", r.set, "The run's manifest (chromatag-gen --manifest): fail unless the files are the whole run, each page once");
     app.add_option("--dpi", o.dpi, "Resolution to render at (" + check_dpi_range() + ")")->capture_default_str();
     app.add_option("--simulate", r.simulate, "Simulation presets, comma separated (see --presets)")
@@ -139,6 +162,14 @@ std::vector<std::string> split_commas(const std::string& text) {
 
 // Fills in the presets; -1 to go on, else the code to exit with.
 int check_request(Request& r) {
+    // Board descriptions among the files are checked against the others, not opened as outputs.
+    std::vector<std::string> outputs;
+    for (const std::string& f : r.files) (is_board_description(f) ? r.boards : outputs).push_back(f);
+    r.files = outputs;
+    if (r.files.empty() && !r.boards.empty()) {
+        cli::error(kProgram, "no board file to check " + r.boards.front() + " against (give the PDF, SVG or PNG files of its board)");
+        return cli::kUsage;
+    }
     if (r.files.empty()) {
         cli::error(kProgram, "no file to verify (give PDF, SVG or PNG files written by chromatag-gen)");
         return cli::kUsage;
@@ -198,10 +229,23 @@ int run(const Request& r) {
         if (r.json) files.push_back(nlohmann::ordered_json::parse(to_json(result)));
     }
     nlohmann::ordered_json json = files;
+    nlohmann::ordered_json boards = nlohmann::ordered_json::array();
+    for (const std::string& path : r.boards) {
+        const BoardResult b = check_board_description(path, results, r.options.centre_tolerance_mm);
+        if (!b.readable()) cli::error(kProgram, b.read_error);
+        unreadable |= !b.readable();
+        failed |= b.readable() && !b.ok();
+        if (r.json) boards.push_back(nlohmann::ordered_json::parse(to_json(b)));
+        else print_board(b);
+    }
+    if (r.json && !r.boards.empty()) json = {{"boards", boards}, {"files", files}};
     if (!r.set.empty()) {
         const SetResult set = check_set(run, results);
         failed |= !set.ok();
-        if (r.json) json = {{"set", nlohmann::ordered_json::parse(to_json(set, r.set))}, {"files", files}};
+        if (r.json) {
+            json = {{"set", nlohmann::ordered_json::parse(to_json(set, r.set))}, {"files", files}};
+            if (!r.boards.empty()) json["boards"] = boards;
+        }
         else print_set(r.set, set, !unreadable && !failed);
     }
     if (r.json) std::cout << cli::json_text(json) << "\n";

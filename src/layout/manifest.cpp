@@ -65,6 +65,7 @@ ManifestSet set_of(const Sheet& sheet) {
     run["paper"] = {sheet.paper.name, sheet.paper.width_mm, sheet.paper.height_mm};
     run["per_tag"] = sheet.per_tag;
     run["profile"] = sheet.palette.profile.md5();
+    if (sheet.board) run["board"] = {sheet.board->cols, sheet.board->rows, sheet.board->spacing};
     for (const Swatch& s : sheet.palette.swatches) run["device"].push_back(s.device);
     for (const Page& page : sheet.pages) {
         run["page_tags"].push_back(page.tags.size());
@@ -111,6 +112,7 @@ Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count) {
         m.page_numbers.push_back(i + 1);
     }
     m.set = set_of(sheet);
+    m.board = sheet.board;
     return m;
 }
 
@@ -135,6 +137,9 @@ std::string to_json(const Manifest& m) {
     j["palette"] = {{"swatches", swatches}, {"contrast_a", m.contrast_a}, {"contrast_b", m.contrast_b}};
     j["set"] = {{"id", m.set.id}, {"pages", m.set.pages}, {"tags", m.set.tags}};
     if (!m.formats.empty()) j["formats"] = m.formats;
+    if (m.board)
+        j["board"] = {{"cols", m.board->cols}, {"rows", m.board->rows}, {"spacing", m.board->spacing},
+                      {"origin_mm", {m.board->origin_x_mm, m.board->origin_y_mm}}};
     ordered_json pages = ordered_json::array();
     for (std::size_t i = 0; i < m.pages.size(); ++i) {
         ordered_json tags = ordered_json::array();

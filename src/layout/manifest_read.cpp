@@ -116,6 +116,24 @@ void read_pages(const Fields& f, const json& j, Manifest& m) {
     }
 }
 
+// A board's geometry: one page of cols x rows tags, its origin on the paper.
+void read_board(const Fields& f, const json& j, Manifest& m) {
+    if (!j.contains("board")) return;
+    const json& b = f.object(j, "board");
+    BoardGeometry g;
+    g.cols = static_cast<int>(f.whole(b, "board.cols", 1, 100));
+    g.rows = static_cast<int>(f.whole(b, "board.rows", 1, 100));
+    g.spacing = f.number(b, "board.spacing", 0, 10);
+    const json& origin = f.array(b, "board.origin_mm", 2, 2);
+    g.origin_x_mm = f.number_of(origin[0], "board.origin_mm[0]", 0, m.paper_width_mm);
+    g.origin_y_mm = f.number_of(origin[1], "board.origin_mm[1]", 0, m.paper_height_mm);
+    if (m.pages.size() != 1) f.fail("board", "is on " + std::to_string(m.pages.size()) + " pages, not one");
+    if (m.pages.front().size() != static_cast<std::size_t>(g.cols * g.rows))
+        f.fail("board", "is " + std::to_string(g.cols) + "x" + std::to_string(g.rows) + " but its page has " +
+                            std::to_string(m.pages.front().size()) + " tags");
+    m.board = g;
+}
+
 Manifest read(const Fields& f, const json& j) {
     Manifest m;
     // Not value("format", ""): it throws json's own type_error when the field is not a string.
@@ -141,6 +159,7 @@ Manifest read(const Fields& f, const json& j) {
     read_palette(f, j, version, m);
     if (version >= 2) read_set(f, j, m);
     read_pages(f, j, m);
+    read_board(f, j, m);
     return m;
 }
 

@@ -22,6 +22,8 @@ Sheet make_sheet(const SheetRequest& request) {
     so.mode = request.mode;
     so.tag_size_mm = parse_length_mm(request.size);
     so.margin_mm = parse_length_mm(request.margin, /*allow_zero=*/true);
+    if (!request.board.empty())
+        return layout_board(family, specs, colours.palette, so, parse_board_grid(request.board), request.spacing);
     return layout_sheet(family, specs, colours.palette, so);
 }
 

@@ -86,6 +86,15 @@ bool encode(const EncodeInput& in, std::vector<std::uint8_t>* out) {
 }  // namespace
 
 std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report) {
+    // A board's description states its corners exactly: its cells are made
+    // whole pixels by the resolution, not by changing their size (pHYs
+    // holds the resolution to a pixel a metre: a few parts in 1e5).
+    if (sheet.board && !sheet.pages.at(page).tags.empty()) {
+        const double cell = sheet.pages[page].tags.front().cell_mm;
+        dpi = std::max(1.0, std::round(cell * dpi / kMmPerInch)) * kMmPerInch / cell;
+        dpi = static_cast<double>(std::lround(dpi / 0.0254)) * 0.0254;
+    }
+    if (report) report->dpi = dpi;
     const double ppm = dpi / kMmPerInch;
     double worst = 0;
     const Sheet snapped = render::snap_to_pixels(sheet, page, ppm, &worst);

@@ -25,6 +25,7 @@ void add_tag(Scene& s, const PlacedTag& t, double label_pt) {
             if (bits != (kBitA | kBitB)) s.boxes.push_back({t.x_mm + x * c, t.y_mm + y * c, (end - x) * c, c, cell_ink(bits)});
             x = end;
         }
+    if (t.label.empty()) return;
     const double label_mm = label_pt / kPtPerMm;
     s.texts.push_back({t.x_mm, t.y_mm + w * c + label_mm * 1.2, label_pt, t.label});
 }
@@ -41,6 +42,16 @@ void add_cut_marks(Scene& s, const PlacedTag& t, double gap_mm) {
             s.boxes.push_back({sx < 0 ? cx - off - len : cx + off, cy - th / 2, len, th, Ink::black});
             s.boxes.push_back({cx - th / 2, sy < 0 ? cy - off - len : cy + off, th, len, Ink::black});
         }
+}
+
+// What a board is, where its tags carry no labels.
+std::string board_note(const Sheet& sheet) {
+    if (!sheet.board) return "";
+    const auto& tags = sheet.pages.front().tags;
+    std::vector<TagSpec> specs;
+    for (const PlacedTag& t : tags) specs.push_back(t.spec);
+    return text::format(".  Board %gx%g, spacing %g", sheet.board->cols, sheet.board->rows, sheet.board->spacing) +
+           ", ids " + compact_id_list(specs) + " row by row";
 }
 
 void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
@@ -69,7 +80,7 @@ void add_footer(Scene& s, const Sheet& sheet, std::size_t page) {
 
     const std::string note = (sheet.mode == TagMode::april ? "AprilTag " : "ChromaTag ") + sheet.family + ", size " + text::format("%.4g", sheet.tag_size_mm) +
                              " mm = edge where the black and white borders meet.  Profile " + sheet.palette.profile.name() +
-                             ".  Page " + std::to_string(page + 1) + "/" + std::to_string(sheet.pages.size()) +
+                             board_note(sheet) + ".  Page " + std::to_string(page + 1) + "/" + std::to_string(sheet.pages.size()) +
                              ".  chromatag " + kVersion;
     s.texts.push_back({left, top + 19, 6, note});
 }
@@ -82,7 +93,7 @@ Scene page_scene(const Sheet& sheet, std::size_t page) {
     s.height_mm = sheet.paper.height_mm;
     for (const PlacedTag& t : sheet.pages.at(page).tags) {
         add_tag(s, t, sheet.label_pt);
-        add_cut_marks(s, t, sheet.gap_mm);
+        if (!sheet.board) add_cut_marks(s, t, sheet.gap_mm);  // a board is cut around, not apart
     }
     if (sheet.footer_mm > 0) add_footer(s, sheet, page);
     return s;

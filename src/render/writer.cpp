@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <mutex>
 
@@ -32,14 +33,15 @@ struct Job {
     std::function<std::vector<std::uint8_t>(double* snap)> render;
 };
 
-std::vector<Job> plan(const Sheet& sheet, const OutputOptions& o) {
+std::vector<Job> plan(const Sheet& sheet, const OutputOptions& o, double& board_dpi) {
     std::vector<Job> jobs;
     const auto has = [&](Format f) { return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end(); };
-    const auto png = [&sheet, dpi = o.dpi](std::size_t p) {
-        return [&sheet, dpi, p](double* snap) {
+    const auto png = [&sheet, dpi = o.dpi, &board_dpi](std::size_t p) {
+        return [&sheet, dpi, p, &board_dpi](double* snap) {
             PngReport r;
             auto bytes = render_png(sheet, p, dpi, &r);
             *snap = r.worst_size_change;
+            if (sheet.board) board_dpi = r.dpi;
             return bytes;
         };
     };
@@ -62,13 +64,20 @@ std::vector<Job> plan(const Sheet& sheet, const OutputOptions& o) {
         for (std::size_t p = 0; p < sheet.pages.size(); ++p) jobs.push_back({page_path(p, ".svg"), svg(p)});
     if (has(Format::png))
         for (std::size_t p = 0; p < sheet.pages.size(); ++p) jobs.push_back({page_path(p, ".png"), png(p)});
+    if (sheet.board) {
+        // The board's description beside its files, whichever formats: what detection and calibration read.
+        const auto bytes = [](std::string text) { return std::vector<std::uint8_t>(text.begin(), text.end()); };
+        jobs.push_back({o.dir / (o.basename + ".json"), [&sheet, bytes](double*) { return bytes(board_json(board_of(sheet))); }});
+        jobs.push_back({o.dir / (o.basename + ".yml"), [&sheet, bytes](double*) { return bytes(board_yaml(board_of(sheet))); }});
+    }
     return jobs;
 }
 
 std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks) {
     AtomicFileSet files(options.force);
-    const std::vector<Job> jobs = plan(sheet, options);
+    double board_dpi = 0;  // a board's PNG: the resolution its cells are whole pixels at (render_png)
+    const std::vector<Job> jobs = plan(sheet, options, board_dpi);
     // Every path claimed before anything is rendered: a clash or an existing
     // file is refused at once.
     for (const Job& j : jobs) files.reserve(j.path);
@@ -103,6 +112,14 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
         const std::string m = to_json(run);
         return std::vector<std::uint8_t>(m.begin(), m.end());
     }());
+    if (board_dpi > 0 && std::abs(board_dpi - options.dpi) > 0.005 && hooks.warn) {
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "the board's PNG is at %.2f dpi, not %g, so that its cells are whole pixels: print it at its "
+                      "own resolution (or print the PDF)",
+                      board_dpi, options.dpi);
+        hooks.warn(msg);
+    }
     if (worst_snap > 0.005 && hooks.warn) {
         char msg[160];
         std::snprintf(msg, sizeof msg,

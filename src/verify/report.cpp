@@ -64,4 +64,21 @@ std::string to_json(const SetResult& s, const std::filesystem::path& manifest) {
                     {"tags", s.tags},                {"formats", s.formats}, {"problems", s.problems}});
 }
 
+std::string to_json(const BoardResult& r) {
+    json j;
+    j["board"] = r.path.string();
+    j["readable"] = r.readable();
+    j["ok"] = r.ok();
+    if (!r.readable()) {
+        j["error"] = r.read_error;
+        return text_of(j);
+    }
+    j["tags"] = r.tags;
+    j["files"] = json::array();
+    for (const auto& f : r.files) j["files"].push_back(f.string());
+    j["worst_corner_error_mm"] = r.worst_corner_error_mm;
+    j["problems"] = r.problems;
+    return text_of(j);
+}
+
 }  // namespace chromatag
