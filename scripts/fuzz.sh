@@ -21,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(spec units manifest png svg pdf family profile icc detect)
+all_targets=(spec units manifest board png svg pdf family profile icc detect)
 seconds=60
 jobs=1
 merge=0

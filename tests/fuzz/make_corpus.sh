@@ -16,7 +16,7 @@ corpus=$here/corpus
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-for t in spec units manifest png svg pdf family profile icc detect; do
+for t in spec units manifest board png svg pdf family profile icc detect; do
   mkdir -p "$corpus/$t"
   rm -f "$corpus/$t"/seed-*
 done
@@ -36,6 +36,10 @@ sheet swop 72 --ids 4 --size 32pt --per-tag --profile swop --format png
 sheet pages 72 --ids 5,6:9,10 --size 60pt --paper 64x66mm --margin 2mm --format pdf
 sheet k2 144 --ids 8 --size 24pt --per-tag --format png
 sheet k3 216 --ids 9 --size 24pt --per-tag --format png
+
+# A board: its description as JSON and as YAML; its PNG and manifest below.
+"$gen" -q --board 2x2 --size 20mm --dpi 72 --format png --out "$tmp/board" --manifest "$tmp/board.json"
+for f in "$tmp"/board/board.json "$tmp"/board/board.yml; do cp "$f" "$corpus/board/seed-$(basename "$f")"; done
 
 for f in "$tmp"/*/*.png "$tmp"/*/*.pdf; do
   cp "$f" "$corpus/${f##*.}/seed-$(basename "$(dirname "$f")")-$(basename "$f")"
