@@ -5,6 +5,8 @@
 
 #include "chromatag/board.hpp"
 #include "chromatag/manifest.hpp"
+#include "chromatag/palette.hpp"
+#include "chromatag/sheet.hpp"
 
 using namespace chromatag;
 
@@ -158,4 +160,81 @@ TEST(Board, FamilyIsChecked) {
     } catch (const ReadError& e) {
         EXPECT_NE(std::string(e.what()).find("of family tag36h11, not tag16h5"), std::string::npos) << e.what();
     }
+}
+
+namespace {
+
+Sheet board_sheet(BoardGrid grid, double size_mm, double spacing, const std::string& paper = "A4") {
+    SheetOptions o;
+    o.paper = paper_by_name(paper);
+    o.tag_size_mm = size_mm;
+    return layout_board(f36(), ids(0, grid.tags()), choose_palette(Profile::srgb()), o, grid, spacing);
+}
+
+}  // namespace
+
+TEST(BoardSheet, TagsSitAtTheBoardsPlacesOnThePage) {
+    const Sheet s = board_sheet({4, 6}, 30, 0.3);
+    ASSERT_TRUE(s.board);
+    ASSERT_EQ(s.pages.size(), 1u);
+    ASSERT_EQ(s.pages[0].tags.size(), 24u);
+    const Board b = board_of(s);
+    // Centred in the usable area above the footer.
+    const double block_w = b.size_m().width * 1000 + 2 * 3.75, block_h = b.size_m().height * 1000 + 2 * 3.75;
+    EXPECT_NEAR(s.board->origin_x_mm - 3.75, (210 - block_w) / 2, 1e-9);
+    EXPECT_NEAR(s.board->origin_y_mm - 3.75, 10 + (297 - 20 - s.footer_mm - block_h) / 2, 1e-9);
+    for (std::size_t i = 0; i < b.tags.size(); ++i) {
+        const PlacedTag& t = s.pages[0].tags[i];
+        EXPECT_EQ(t.spec, b.tags[i].spec);
+        EXPECT_TRUE(t.label.empty());  // the footer names a board; no labels between its tags
+        // The size square's top-left corner (the last corner) in page millimetres.
+        EXPECT_NEAR(t.x_mm + t.cell_mm, s.board->origin_x_mm + b.tags[i].corners[3].x * 1000, 1e-9);
+        EXPECT_NEAR(t.y_mm + t.cell_mm, s.board->origin_y_mm + b.tags[i].corners[3].y * 1000, 1e-9);
+    }
+}
+
+TEST(BoardSheet, ABoardThatDoesNotFitSaysByHowMuch) {
+    try {
+        board_sheet({4, 6}, 40, 0.3);
+        ADD_FAILURE() << "a 206 x 310 mm board laid out on A4";
+    } catch (const LayoutError& e) {
+        EXPECT_EQ(e.reason(), LayoutError::Reason::does_not_fit);
+        EXPECT_NE(std::string(e.what()).find("16 mm too wide and 57 mm too tall"), std::string::npos) << e.what();
+    }
+    try {
+        board_sheet({6, 4}, 30, 0.3);  // 220.5 mm wide: fits A4 turned
+        ADD_FAILURE() << "a 220.5 mm wide board laid out on portrait A4";
+    } catch (const LayoutError& e) {
+        EXPECT_NE(std::string(e.what()).find("it fits in the other orientation"), std::string::npos) << e.what();
+    }
+    EXPECT_NO_THROW(board_sheet({4, 6}, 40, 0.3, "A3"));
+}
+
+TEST(BoardSheet, TheManifestCarriesTheBoardAndIsCheckedOnReading) {
+    const Sheet s = board_sheet({2, 3}, 20, 0.5);
+    const std::string json = manifest_json(s);
+    const Manifest m = parse_manifest(json, "m.json");
+    ASSERT_TRUE(m.board);
+    EXPECT_EQ(m.board->cols, 2);
+    EXPECT_EQ(m.board->rows, 3);
+    EXPECT_DOUBLE_EQ(m.board->spacing, 0.5);
+    EXPECT_DOUBLE_EQ(m.board->origin_x_mm, s.board->origin_x_mm);
+    EXPECT_EQ(to_json(m), json);
+    const auto lie = [&](const std::string& from, const std::string& to) {
+        std::string t = json;
+        const auto at = t.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        t.replace(at, from.size(), to);
+        try {
+            parse_manifest(t, "m.json");
+        } catch (const ReadError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_NE(lie("\"cols\":2", "\"cols\":3").find("board is 3x3 but its page has 6 tags"), std::string::npos);
+    EXPECT_NE(lie("\"spacing\":0.5", "\"spacing\":-1").find("board.spacing"), std::string::npos);
+    EXPECT_NE(lie("\"origin_mm\":[", "\"origin_mm\":[1e6,").find("board.origin_mm"), std::string::npos);
+    // A sheet's manifest has no board.
+    EXPECT_FALSE(parse_manifest(manifest_json(layout_sheet(f36(), ids(0, 2), s.palette, {})), "s.json").board);
 }
