@@ -235,7 +235,10 @@ INT="$TMP/interrupted"
 # Four copies of the family at 1200 dpi: several seconds of work on any machine.
 "$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
 pid=$!
-sleep 0.5
+# The output folder is made once the program handles signals (a background
+# job starts with SIGINT ignored until then): interrupt it after that.
+for _ in $(seq 200); do [ -d "$INT" ] && break; sleep 0.05; done
+sleep 0.2
 kill -INT "$pid" 2>/dev/null
 wait "$pid"
 RC=$?

@@ -105,10 +105,12 @@ struct SheetRequest {
     bool landscape = false, per_tag = false;
     Copies copies = Copies::refuse;
     // A board ("4x6": columns x rows) instead of a sheet: `ids` are its
-    // tags, row by row, and `spacing` the paper between neighbouring size
-    // squares as a fraction of the tag size.
+    // tags, row by row, or with `first_id` the codes from it on (each on
+    // both axes); `spacing` the paper between neighbouring size squares as
+    // a fraction of the tag size.
     std::string board;
     double spacing = 0.3;
+    std::optional<long long> first_id;
 };
 
 // The request's profile and palette: black and white in april mode, else

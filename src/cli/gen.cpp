@@ -70,6 +70,7 @@ struct Args {
     std::string board;  // "4x6"
     double spacing = 0.3;
     long long first_id = 0;
+    bool use_first_id = false;  // a board's tags from first_id on (no --ids given)
     std::vector<std::string> formats = {"pdf", "svg", "png"};
     double dpi = 600;
     int threads = 0;
@@ -149,6 +150,7 @@ SheetRequest request_of(const Args& a) {
     r.copies = a.allow_copies ? Copies::allow : Copies::refuse;
     r.board = a.board;
     r.spacing = a.spacing;
+    if (a.use_first_id) r.first_id = a.first_id;
     return r;
 }
 
@@ -239,15 +241,8 @@ void resolve_board(const CLI::App& app, Args& a) {
         if (app.count("--first-id")) throw std::invalid_argument("give a board's tags by --ids or by --first-id, not both");
         return;
     }
-    const BoardGrid grid = parse_board_grid(a.board);
-    if (a.first_id < 0) throw std::invalid_argument("--first-id " + std::to_string(a.first_id) + " is negative: codes start at 0");
-    const std::uint32_t codes = ChromaFamily::get(a.family_name).a().size();
-    const long long last = a.first_id + grid.tags() - 1;
-    if (last >= static_cast<long long>(codes))
-        throw std::invalid_argument("--first-id " + std::to_string(a.first_id) + ": a " + a.board + " board needs codes " +
-                                    std::to_string(a.first_id) + "-" + std::to_string(last) + ", but " + a.family_name +
-                                    " has 0-" + std::to_string(codes - 1));
-    a.ids = std::to_string(a.first_id) + "-" + std::to_string(last);
+    parse_board_grid(a.board);  // a bad grid is named before the colours are chosen
+    a.use_first_id = true;
 }
 
 void run(const Args& a) {

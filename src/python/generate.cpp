@@ -43,9 +43,11 @@ double ink_limit_of(py::handle value) {
 }
 
 // The remedy in this function's own argument names, as chromatag-gen names its flags.
-std::string hint(const LayoutError& e) {
+std::string hint(const LayoutError& e, bool board) {
     switch (e.reason()) {
-    case LayoutError::Reason::does_not_fit: return " (try a larger paper, a smaller size or per_tag=True)";
+    case LayoutError::Reason::does_not_fit:
+        return board ? " (try a larger paper, a smaller size or spacing, or fewer tags)"
+                     : " (try a larger paper, a smaller size or per_tag=True)";
     case LayoutError::Reason::cells_too_small: return " (raise size or dpi)";
     case LayoutError::Reason::page_too_large: return ": lower dpi";
     case LayoutError::Reason::two_codes_in_april: return " (use mode='chroma')";
@@ -78,21 +80,30 @@ std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::ve
         if (e.reason() != SpecError::Reason::duplicate) throw;
         throw SpecError(std::string(e.what()) + "; pass allow_copies=True to print it more than once", e.reason());
     } catch (const LayoutError& e) {
-        throw LayoutError(e.what() + hint(e), e.reason());
+        throw LayoutError(e.what() + hint(e, !r.sheet.board.empty()), e.reason());
     } catch (const OutputError& e) {
         if (e.reason() != OutputError::Reason::exists) throw;
         throw OutputError(std::string(e.what()) + " (pass force=True to replace it)", e.reason());
     }
 }
 
-py::dict generate(const std::string& ids, const std::string& family, const std::string& size, const std::string& paper,
+py::dict generate(const std::optional<std::string>& ids, const std::string& family, const std::string& size, const std::string& paper,
                   const std::string& margin, const std::string& orientation, const std::string& profile,
                   py::handle ink_limit, const std::string& mode, bool per_tag, bool allow_copies,
                   const std::optional<std::filesystem::path>& manifest, py::handle threads, const std::filesystem::path& out,
-                  const std::string& name, py::handle formats, py::handle dpi, bool force) {
+                  const std::optional<std::string>& name, py::handle formats, py::handle dpi, bool force,
+                  const std::optional<std::string>& board, py::handle spacing, py::handle first_id) {
     // What chromatag-gen's parser refuses before anything runs.
     Request r;
-    r.sheet.ids = ids, r.sheet.family = family, r.sheet.size = size, r.sheet.paper = paper, r.sheet.margin = margin;
+    if (board) {
+        r.sheet.board = *board;
+        if (!spacing.is_none()) r.sheet.spacing = finite_number(spacing, "spacing");
+        if (ids && !first_id.is_none()) throw py::value_error("give a board's tags by ids or by first_id, not both");
+        if (!ids) r.sheet.first_id = first_id.is_none() ? 0 : whole_number(first_id, "first_id", -(1LL << 40), 1LL << 40);
+    } else if (!first_id.is_none() || !spacing.is_none()) {
+        throw py::value_error(std::string(first_id.is_none() ? "spacing" : "first_id") + " is for boards: pass board='COLSxROWS'");
+    }
+    r.sheet.ids = ids.value_or("12,40"), r.sheet.family = family, r.sheet.size = size, r.sheet.paper = paper, r.sheet.margin = margin;
     r.sheet.profile = profile;
     if (orientation != "portrait" && orientation != "landscape")
         throw py::value_error("orientation must be 'portrait' or 'landscape' (got '" + orientation + "')");
@@ -111,7 +122,7 @@ py::dict generate(const std::string& ids, const std::string& family, const std::
         else throw py::value_error("formats: '" + f + "' is not one of pdf, svg, png");
     }
     r.sheet.per_tag = per_tag, r.sheet.copies = allow_copies ? Copies::allow : Copies::refuse, r.force = force;
-    r.manifest = manifest, r.out = out, r.name = name;
+    r.manifest = manifest, r.out = out, r.name = name.value_or(board ? "board" : "sheet");
 
     Sheet sheet;
     std::vector<std::string> warnings;
@@ -133,19 +144,23 @@ py::dict generate(const std::string& ids, const std::string& family, const std::
 }  // namespace
 
 void bind_generate(py::module_& m) {
-    m.def("generate", &generate, py::arg("ids") = "12,40", py::kw_only(), py::arg("family") = "tag36h11",
+    m.def("generate", &generate, py::arg("ids") = py::none(), py::kw_only(), py::arg("family") = "tag36h11",
           py::arg("size") = "3cm", py::arg("paper") = "A4", py::arg("margin") = "10mm", py::arg("orientation") = "portrait",
           py::arg("profile") = "srgb", py::arg("ink_limit") = "300%", py::arg("mode") = "chroma", py::arg("per_tag") = false,
           py::arg("allow_copies") = false, py::arg("manifest") = py::none(), py::arg("threads") = 0,
-          py::arg("out") = "chromatag-out", py::arg("name") = "sheet",
+          py::arg("out") = "chromatag-out", py::arg("name") = py::none(),
           py::arg("formats") = py::make_tuple("pdf", "svg", "png"), py::arg("dpi") = 600, py::arg("force") = false,
-          "generate(ids='12,40', *, family='tag36h11', size='3cm', paper='A4', margin='10mm',\n"
+          py::arg("board") = py::none(), py::arg("spacing") = py::none(), py::arg("first_id") = py::none(),
+          "generate(ids=None, *, family='tag36h11', size='3cm', paper='A4', margin='10mm',\n"
           "         orientation='portrait', profile='srgb', ink_limit='300%', mode='chroma', per_tag=False,\n"
-          "         allow_copies=False, manifest=None, threads=0, out='chromatag-out', name='sheet',\n"
-          "         formats=('pdf', 'svg', 'png'), dpi=600, force=False) -> dict\n\n"
+          "         allow_copies=False, manifest=None, threads=0, out='chromatag-out', name=None,\n"
+          "         formats=('pdf', 'svg', 'png'), dpi=600, force=False, board=None, spacing=None,\n"
+          "         first_id=None) -> dict\n\n"
           "Writes sheets as chromatag-gen does, with its options' names and defaults (formats is\n"
-          "--format, a sequence or a comma list; out is --out). Either every file appears or none\n"
-          "does. Returns the manifest the files carry (every page) as a dict, with one key added:\n"
+          "--format, a sequence or a comma list; out is --out; ids None is '12,40' for a sheet,\n"
+          "and for a board (board='4x6', spacing None: 0.3) the codes from first_id (0) on; name\n"
+          "None is 'sheet', or 'board', whose description NAME.json and NAME.yml is written too).\n"
+          "Either every file appears or none does. Returns the manifest the files carry (every page) as a dict, with one key added:\n"
           "'files', the paths written. Bad arguments raise ValueError (TypeError for a wrong type)\n"
           "before anything is written; a file that exists without force=True raises FileExistsError,\n"
           "one that cannot be written OSError. Warnings (a PNG's tag size moved by snapping cells to\n"

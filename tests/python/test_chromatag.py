@@ -390,6 +390,34 @@ def test_generate_bad_input_raises_and_writes_nothing(tmp_path, arguments, text)
     assert list(tmp_path.iterdir()) == []
 
 
+def test_generate_board_writes_what_the_program_writes(tmp_path):
+    made = chromatag.generate(board="3x2", size="25mm", first_id=7, out=tmp_path / "py", formats=["svg", "png"], dpi=150)
+    names = sorted(pathlib.Path(f).name for f in made["files"])
+    assert names == ["board.json", "board.png", "board.svg", "board.yml"]
+    assert made["board"]["cols"] == 3 and made["board"]["rows"] == 2 and made["board"]["spacing"] == 0.3
+    assert [(t["a"], t["b"]) for t in made["pages"][0]["tags"]] == [(i, i) for i in range(7, 13)]
+    run("CHROMATAG_GEN", "--board", "3x2", "--size", "25mm", "--first-id", "7", "--format", "svg,png", "--dpi", "150",
+        "--out", tmp_path / "cli", "-q")
+    for name in names:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("arguments,text", [
+    (dict(board="4"), "bad board '4'"),
+    (dict(board="2x2", ids="1,2,3"), "holds 4 tags, but 3 are listed"),
+    (dict(board="2x2", ids="0-3", first_id=0), "by ids or by first_id, not both"),
+    (dict(board="2x2", spacing=0.1), "board spacing 0.1 is out of range"),
+    (dict(board="4x6", first_id=580), "first id 580: a 4x6 board needs codes 580-603"),
+    (dict(board="4x6", size="4cm"), "does not fit on A4: it is 16 mm too wide and 57 mm too tall.*fewer tags"),
+    (dict(spacing=0.4), "spacing is for boards"),
+    (dict(first_id=3), "first_id is for boards"),
+])
+def test_generate_bad_board_raises_and_writes_nothing(tmp_path, arguments, text):
+    with pytest.raises(ValueError, match=text):
+        chromatag.generate(**({"out": tmp_path / "out"} | arguments))
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_generate_unknown_family_is_the_librarys_message(tmp_path):
     with pytest.raises(ValueError) as from_module:
         chromatag.generate(family="tag99h1", out=tmp_path / "out")
