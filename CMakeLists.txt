@@ -96,6 +96,9 @@ add_library(chromatag
   src/detect/regions.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
+  src/detect/board_pose.cpp
+  src/calibrate/calibrate.cpp
+  src/calibrate/camera_file.cpp
   src/simulate/colour.cpp
   src/simulate/geometry.cpp
   src/simulate/sensor.cpp
@@ -147,7 +150,7 @@ target_link_libraries(chromatag
 target_include_directories(chromatag SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 
 # Command-line programs: thin layers over the library.
-foreach(tool gen detect verify)
+foreach(tool gen detect verify calibrate)
   add_executable(chromatag-${tool} src/cli/${tool}.cpp src/cli/common.cpp)
   target_include_directories(chromatag-${tool} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(chromatag-${tool} PRIVATE ${CHROMATAG_WARNINGS})
@@ -159,8 +162,8 @@ endforeach()
 # files that find them (docs/library.md). Relocatable: the programs find
 # the library, and both the data, relative to where they are installed.
 file(RELATIVE_PATH CHROMATAG_BIN_TO_LIB "/p/${CMAKE_INSTALL_BINDIR}" "/p/${CMAKE_INSTALL_LIBDIR}")
-set_target_properties(chromatag-gen chromatag-detect chromatag-verify PROPERTIES INSTALL_RPATH "$ORIGIN/${CHROMATAG_BIN_TO_LIB}")
-install(TARGETS chromatag-gen chromatag-detect chromatag-verify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_target_properties(chromatag-gen chromatag-detect chromatag-verify chromatag-calibrate PROPERTIES INSTALL_RPATH "$ORIGIN/${CHROMATAG_BIN_TO_LIB}")
+install(TARGETS chromatag-gen chromatag-detect chromatag-verify chromatag-calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS chromatag EXPORT ChromaTagTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

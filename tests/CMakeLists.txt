@@ -25,6 +25,7 @@ add_executable(chromatag-tests
   test_annotate.cpp
   test_bad_inputs.cpp
   test_data.cpp
+  test_calibrate.cpp
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})

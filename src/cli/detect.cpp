@@ -10,6 +10,8 @@
 #include <chrono>
 #include <opencv2/calib3d.hpp>
 
+#include "chromatag/board.hpp"
+#include "chromatag/calibrate.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/frames.hpp"
 #include "chromatag/manifest.hpp"
@@ -67,6 +69,7 @@ void print_detection(const Detection& d, bool chroma) {
 struct Args {
     std::vector<std::string> images;
     std::string family_name = "tag36h11", mode = to_string(TagMode::chroma), channel = "opponent", size_text;
+    std::string board_path, camera_path;
     double fx = 0, fy = 0, cx = 0, cy = 0;
     int min_diff = -1, region_diff = -1;
     bool json = false, pairs_only = false, far = false, whole_frame = false, libapriltag_corners = false;
@@ -82,13 +85,25 @@ void add_options(CLI::App& app, Args& a) {
                "  chromatag-detect capture.avi frames/                   per frame, and the frame rate achieved\n"
                "  chromatag-detect --far distant.jpg                     small tags: regions searched at twice their size\n"
                "  chromatag-detect --pairs-only webcam.jpg               only tags whose code B was read too\n"
+               "  chromatag-detect --board board.json --camera camera.yml frames/   the board's pose in each frame\n"
+               "  chromatag-detect --board board.json --fx 920 --fy 920 --cx 640 --cy 360 photo.png\n"
                "\nPrints per tag the id pair (A:B), per channel the hamming distance and decision\n"
                "margin, and the four corners in pixels (libapriltag's order). A tag whose code B\n"
                "could not be read (too small under JPEG's 4:2:0 chroma, say) prints as A:? and\n"
                "has \"b\": null in --json, unless --pairs-only.\n"
-               "Exit codes: 0 done, 2 bad usage, 3 an image could not be read.");
+               "With --board, each frame also reports which tags are the board's and, given the\n"
+               "camera (--camera, or --fx --fy --cx --cy), the board's pose from all of them and\n"
+               "its RMS reprojection error (docs/calibration.md).\n"
+               "Exit codes: 0 done, 2 bad usage (a board or camera file missing, malformed or of\n"
+               "another family included), 3 an image could not be read.");
     app.add_option("inputs", a.images, "Images, folders of images (in name order) or video files")->required();
     app.add_option("--size", a.size_text, "Tag size with unit (e.g. 3cm): report each tag's pose (needs --fx --fy --cx --cy)");
+    app.add_option("--board", a.board_path,
+                   "Board description (chromatag-gen --board's JSON or YAML): report the board's tags in each frame\n"
+                   "and, with the camera, the board's pose");
+    app.add_option("--camera", a.camera_path,
+                   "Camera file (chromatag-calibrate's, or OpenCV's calibration YAML): intrinsics and distortion for\n"
+                   "the board's pose (instead of --fx --fy --cx --cy)");
     app.add_option("--fx", a.fx, "Focal length in x, pixels");
     app.add_option("--fy", a.fy, "Focal length in y, pixels");
     app.add_option("--cx", a.cx, "Principal point x, pixels");
@@ -127,9 +142,9 @@ void add_options(CLI::App& app, Args& a) {
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
 }
 
-// The detector the arguments describe; std::invalid_argument names what
-// is wrong with them.
-std::unique_ptr<Detector> make_detector(const CLI::App& app, Args& a) {
+// The detector's options the arguments describe; std::invalid_argument
+// names what is wrong with them.
+void configure(const CLI::App& app, Args& a) {
     DetectorOptions& o = a.options;
     o.mode = *parse_tag_mode(a.mode) == TagMode::april ? DetectMode::april : DetectMode::chroma;  // --mode admits only the modes' words
     o.channel = a.channel == "lab_a"                ? ChromaChannel::lab_a
@@ -147,14 +162,124 @@ std::unique_ptr<Detector> make_detector(const CLI::App& app, Args& a) {
     o.search_regions = !a.whole_frame;
     o.refine_corners = !a.libapriltag_corners;
     const bool any_intrinsic = a.fx != 0 || a.fy != 0 || a.cx != 0 || a.cy != 0;
+    if (any_intrinsic && !a.camera_path.empty())
+        throw std::invalid_argument("give the camera as --camera or as --fx --fy --cx --cy, not both");
+    if (!a.camera_path.empty() && a.board_path.empty() && a.size_text.empty())
+        throw std::invalid_argument("--camera is for a pose: give --board, or --size for each tag's");
     if (!a.size_text.empty() || any_intrinsic) {
-        if (a.size_text.empty()) throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
-        if (!(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
+        // A board's pose needs the intrinsics only; a tag's, the size as well.
+        if (a.size_text.empty() && a.board_path.empty())
+            throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
+        if (a.camera_path.empty() && !(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
             throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
-        o.camera = CameraIntrinsics{a.fx, a.fy, a.cx, a.cy};
-        o.tag_size_m = parse_length_mm(a.size_text) / 1000;
+        if (a.camera_path.empty()) o.camera = CameraIntrinsics{a.fx, a.fy, a.cx, a.cy};
+        if (!a.size_text.empty()) o.tag_size_m = parse_length_mm(a.size_text) / 1000;
+        else o.camera.reset();
     }
-    return std::make_unique<Detector>(ChromaFamily::get(a.family_name), o);
+}
+
+// The board and camera the arguments name, read and checked before any
+// frame is: a file missing, malformed or of another family is bad usage.
+struct BoardSetup {
+    std::optional<Board> board;
+    std::optional<CameraModel> camera;  // for the board's pose
+    std::string camera_name;
+    bool size_warned = false;
+};
+
+BoardSetup read_board_setup(const Args& a, DetectorOptions& options) {
+    BoardSetup s;
+    if (!a.board_path.empty()) {
+        s.board = read_board(a.board_path);
+        check_board_family(*s.board, ChromaFamily::get(a.family_name), a.board_path);
+    }
+    if (!a.camera_path.empty()) {
+        s.camera = read_camera(a.camera_path);
+        s.camera_name = a.camera_path;
+        if (!a.size_text.empty()) options.camera = s.camera->intrinsics();
+    } else if (s.board && a.fx > 0) {
+        s.camera = CameraModel::pinhole({a.fx, a.fy, a.cx, a.cy});
+        check_camera(*s.camera);
+    }
+    return s;
+}
+
+// A frame's view of the board, and its pose when the camera is known.
+struct BoardResult {
+    BoardView view;
+    std::optional<BoardPose> pose;
+    const char* no_pose = nullptr;  // why there is none
+};
+
+BoardResult board_result(BoardSetup& setup, const std::string& name, const cv::Mat& frame, const std::vector<Detection>& found) {
+    BoardResult r;
+    r.view = match_board(*setup.board, found);
+    if (!setup.camera) {
+        r.no_pose = "needs the camera's intrinsics (--camera, or --fx --fy --cx --cy)";
+        return r;
+    }
+    const cv::Size calibrated = setup.camera->image_size;
+    if (!setup.size_warned && calibrated.area() > 0 && calibrated != frame.size()) {
+        cli::warning(kProgram, setup.camera_name + " is for " + std::to_string(calibrated.width) + "x" +
+                                   std::to_string(calibrated.height) + " frames, " + name + " is " +
+                                   std::to_string(frame.cols) + "x" + std::to_string(frame.rows) + ": its poses will be off");
+        setup.size_warned = true;
+    }
+    r.pose = estimate_board_pose(r.view, *setup.camera);
+    if (!r.pose) r.no_pose = r.view.tag_count() ? "could not be solved" : "no tag of the board found";
+    return r;
+}
+
+nlohmann::ordered_json board_json(const Board& board, const BoardResult& r) {
+    nlohmann::ordered_json j;
+    j["tags"] = nlohmann::ordered_json::array();
+    for (const int i : r.view.tags) j["tags"].push_back(board.tags[static_cast<std::size_t>(i)].spec.a);
+    j["board_tags"] = board.tags.size();
+    j["not_on_board"] = r.view.not_on_board;
+    j["code_b_mismatch"] = r.view.code_b_mismatch;
+    j["repeated"] = r.view.repeated;
+    if (r.pose) {
+        const BoardPose& p = *r.pose;
+        nlohmann::ordered_json R = nlohmann::ordered_json::array();
+        for (int row = 0; row < 3; ++row) R.push_back({p.R(row, 0), p.R(row, 1), p.R(row, 2)});
+        j["pose"] = {{"rvec", {p.rvec[0], p.rvec[1], p.rvec[2]}},
+                     {"tvec_m", {p.tvec[0], p.tvec[1], p.tvec[2]}},
+                     {"R", R},
+                     {"distance_m", p.distance_m()},
+                     {"rms_px", p.rms_px},
+                     {"tags", p.tags}};
+    } else {
+        j["pose"] = nullptr;
+        j["no_pose"] = r.no_pose;
+    }
+    return j;
+}
+
+void print_board(const Board& board, const BoardResult& r) {
+    std::printf("  board %dx%d: %d of its %zu tags", board.grid.cols, board.grid.rows, r.view.tag_count(), board.tags.size());
+    std::vector<std::string> others;
+    if (r.view.not_on_board) others.push_back(std::to_string(r.view.not_on_board) + " not on the board");
+    if (r.view.code_b_mismatch)
+        others.push_back(std::to_string(r.view.code_b_mismatch) + " with code A on the board but another code B (not used)");
+    if (r.view.repeated) others.push_back(std::to_string(r.view.repeated) + " of a board tag seen more than once (not used)");
+    for (std::size_t i = 0; i < others.size(); ++i) std::printf("%s%s", i ? ", " : "; other detections: ", others[i].c_str());
+    std::printf("
+");
+    if (!r.pose) {
+        std::printf("  board pose %s
+", r.no_pose);
+        return;
+    }
+    const BoardPose& p = *r.pose;
+    const double angle = cv::norm(p.rvec);
+    const cv::Vec3d axis = angle > 0 ? p.rvec / angle : cv::Vec3d(0, 0, 1);
+    std::printf("  board pose t (%.4f, %.4f, %.4f) m, %.3f m away, rotated %.2f deg about (%.3f, %.3f, %.3f), "
+                "RMS reprojection error %.3f px over %d tags
+",
+                p.tvec[0], p.tvec[1], p.tvec[2], p.distance_m(), angle * 180 / CV_PI, axis[0], axis[1], axis[2], p.rms_px, p.tags);
+    std::printf("            rvec (%.6f, %.6f, %.6f)  R [%.6f %.6f %.6f; %.6f %.6f %.6f; %.6f %.6f %.6f]\n", p.rvec[0],
+                p.rvec[1], p.rvec[2], p.R(0, 0), p.R(0, 1), p.R(0, 2), p.R(1, 0), p.R(1, 1), p.R(1, 2), p.R(2, 0), p.R(2, 1),
+                p.R(2, 2));
 }
 
 nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const cv::Mat& frame,
@@ -172,7 +297,8 @@ nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const 
 
 // Every frame of one input: printed, or added to `report` (--json). A bad
 // frame is reported and the others go on; the exit code says so.
-void detect_input(Detector& detector, const Args& a, const std::string& path, nlohmann::ordered_json& report, int& exit_code) {
+void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const std::string& path, nlohmann::ordered_json& report,
+                  int& exit_code) {
     std::unique_ptr<FrameSource> source;
     try {
         source = FrameSource::open(path, a.options.mode == DetectMode::april);
@@ -206,11 +332,15 @@ void detect_input(Detector& detector, const Args& a, const std::string& path, nl
             continue;
         }
         ++count;
+        std::optional<BoardResult> on_board;
+        if (setup.board) on_board = board_result(setup, name, frame, found);
         if (a.json) {
             frames.push_back(frame_json(name, source->is_sequence(), frame, found, stats));
+            if (on_board) frames.back()["board"] = board_json(*setup.board, *on_board);
         } else {
             std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
             for (const Detection& d : found) print_detection(d, a.options.mode == DetectMode::chroma);
+            if (on_board) print_board(*setup.board, *on_board);
         }
     }
     const double fps = seconds > 0 ? static_cast<double>(count) / seconds : 0;
@@ -233,8 +363,12 @@ int main(int argc, char** argv) {
     add_options(app, args);
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     std::unique_ptr<Detector> detector;
+    BoardSetup setup;
     try {
-        detector = make_detector(app, args);
+        configure(app, args);
+        const ChromaFamily& family = ChromaFamily::get(args.family_name);  // an unknown family first
+        setup = read_board_setup(args, args.options);
+        detector = std::make_unique<Detector>(family, args.options);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;
@@ -242,7 +376,7 @@ int main(int argc, char** argv) {
     return cli::guarded(kProgram, [&] {
         int exit_code = cli::kOk;
         nlohmann::ordered_json report = nlohmann::ordered_json::array();
-        for (const std::string& path : args.images) detect_input(*detector, args, path, report, exit_code);
+        for (const std::string& path : args.images) detect_input(*detector, args, setup, path, report, exit_code);
         if (args.json) std::cout << cli::json_text(report) << "\n";
         return exit_code;
     });

@@ -1,0 +1,72 @@
+// A camera calibrated from views of a board: OpenCV's calibrateCamera on
+// the views with enough of the board's tags.
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/calib3d.hpp>
+
+#include "chromatag/calibrate.hpp"
+
+namespace chromatag {
+
+int Calibration::used_views() const {
+    int n = 0;
+    for (const CalibrationView& v : views) n += v.used;
+    return n;
+}
+
+Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image_size, const CalibrationOptions& options) {
+    if (image_size.width < 1 || image_size.height < 1)
+        throw std::invalid_argument("calibration needs the frames' size");
+    if (options.min_tags < 1) throw std::invalid_argument("calibration needs at least 1 tag a view");
+    if (options.min_views < 3) throw std::invalid_argument("calibration needs at least 3 views");
+
+    Calibration c;
+    c.flags = options.flags;
+    std::vector<std::vector<cv::Point3f>> object_points;
+    std::vector<std::vector<cv::Point2f>> image_points;
+    std::vector<std::size_t> used;  // index into views of each view calibrated on
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        CalibrationView cv_view;
+        cv_view.tags = views[i].tag_count();
+        if (cv_view.tags < options.min_tags) {
+            cv_view.skipped = std::to_string(cv_view.tags) + " of the board's tags, " + std::to_string(options.min_tags) +
+                              " needed";
+        } else {
+            cv_view.used = true;
+            object_points.push_back(views[i].object_points);
+            image_points.push_back(views[i].image_points);
+            used.push_back(i);
+        }
+        c.views.push_back(cv_view);
+    }
+    const int usable = static_cast<int>(used.size()), total = static_cast<int>(views.size());
+    if (usable < options.min_views)
+        throw CalibrationError(std::to_string(usable) + " usable frame" + (usable == 1 ? "" : "s") + " of " +
+                                   std::to_string(total) + " (a frame needs " + std::to_string(options.min_tags) +
+                                   " of the board's tags), calibration needs " + std::to_string(options.min_views),
+                               usable, total, options.min_views);
+
+    cv::Mat K = cv::Mat::eye(3, 3, CV_64F), dist;  // CALIB_FIX_ASPECT_RATIO takes its ratio from K
+    std::vector<cv::Mat> rvecs, tvecs;
+    cv::Mat std_intrinsics, std_extrinsics, per_view;
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
+    c.rms_px = cv::calibrateCamera(object_points, image_points, image_size, K, dist, rvecs, tvecs, std_intrinsics,
+                                   std_extrinsics, per_view, options.flags, criteria);
+    if (!std::isfinite(c.rms_px)) throw std::runtime_error("calibration did not converge");
+    K.convertTo(K, CV_64F);
+    dist.convertTo(dist, CV_64F);
+    c.camera.matrix = cv::Matx33d(K.ptr<double>());
+    c.camera.distortion.assign(dist.ptr<double>(), dist.ptr<double>() + dist.total());
+    c.camera.image_size = image_size;
+    per_view.convertTo(per_view, CV_64F);
+    for (std::size_t k = 0; k < used.size(); ++k) {
+        CalibrationView& v = c.views[used[k]];
+        v.rms_px = per_view.at<double>(static_cast<int>(k));
+        v.rvec = cv::Vec3d(rvecs[k].ptr<double>());
+        v.tvec = cv::Vec3d(tvecs[k].ptr<double>());
+    }
+    return c;
+}
+
+}  // namespace chromatag

@@ -1,0 +1,289 @@
+// Board pose and camera calibration against views rendered with a known
+// camera (intrinsics and distortion) and pose.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "board_views.hpp"
+#include "chromatag/calibrate.hpp"
+#include "chromatag/detect.hpp"
+#include "chromatag/manifest.hpp"
+#include "perspective.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+const ChromaFamily& f36() { return ChromaFamily::get("tag36h11"); }
+
+std::vector<TagSpec> ids(std::uint32_t first, int n) {
+    std::vector<TagSpec> v;
+    for (int i = 0; i < n; ++i) v.push_back({first + static_cast<std::uint32_t>(i), first + static_cast<std::uint32_t>(i)});
+    return v;
+}
+
+// 4x6 tags of 3 cm, 1.5 cm apart: the pitch is 12 cells, so the picture is exact.
+const Board& board() {
+    static const Board b = make_board(f36(), {4, 6}, 0.03, 0.5, ids(0, 24));
+    return b;
+}
+
+const ViewCamera& camera() {
+    static const ViewCamera c{cv::Matx33d(820, 0, 486.5, 0, 824, 355.25, 0, 0, 1), {-0.18, 0.09, 0.0012, -0.0008, 0}, {960, 720}};
+    return c;
+}
+
+const BoardViews& views() {
+    static const Palette palette = choose_palette(Profile::srgb());
+    static const BoardViews v(board(), f36(), palette, camera());
+    return v;
+}
+
+CameraModel true_camera() {
+    CameraModel m;
+    m.matrix = camera().K;
+    m.distortion = camera().distortion;
+    m.image_size = camera().size;
+    return m;
+}
+
+// The board centred `d` metres ahead, turned by (rx, ry, rz) degrees about its centre, moved by (dx, dy).
+struct Placement {
+    cv::Matx33d R;
+    cv::Vec3d t;
+};
+Placement place(double rx, double ry, double rz, double d, double dx = 0, double dy = 0) {
+    const cv::Size2d s = board().size_m();
+    const cv::Matx33d R = rotation_xyz(rx, ry, rz);
+    const cv::Vec3d centre(s.width / 2, s.height / 2, 0);
+    return {R, cv::Vec3d(dx, dy, d) - R * centre};
+}
+
+std::vector<Detection> detect(const cv::Mat& frame) {
+    static Detector detector(f36());
+    return detector.detect(frame);
+}
+
+double rotation_error_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
+    const cv::Matx33d d = a.t() * b;
+    return std::acos(std::clamp((d(0, 0) + d(1, 1) + d(2, 2) - 1) / 2, -1.0, 1.0)) * 180 / CV_PI;
+}
+
+Detection fake(int a, std::optional<int> b, float x = 0) {
+    Detection d;
+    d.a.id = a;
+    if (b) d.b = CodeRead{*b, 0, 50};
+    for (std::size_t k = 0; k < 4; ++k) d.corners[k] = {x + 10.0 * static_cast<double>(k), 20.0 + static_cast<double>(k)};
+    return d;
+}
+
+// The views calibration is tried on: the board turned up to 35 degrees, 0.33 to 0.5 m away.
+const std::vector<Placement>& calibration_placements() {
+    static const std::vector<Placement> p = {
+        place(0, 0, 0, 0.42),          place(25, 0, 0, 0.42),          place(-25, 0, 5, 0.42),
+        place(0, 28, 0, 0.42),         place(0, -28, -5, 0.42),        place(20, 20, 10, 0.45, 0.02, 0.01),
+        place(-20, 22, -10, 0.45),     place(18, -22, 90, 0.40),       place(-15, -25, 80, 0.40, -0.02, 0),
+        place(30, 10, 0, 0.48, 0, 0.02), place(-10, 32, 0, 0.46, 0.03, 0), place(10, -8, 3, 0.34),
+        place(0, 35, 0, 0.5, 0, 0.03), place(35, -5, 0, 0.5),
+    };
+    return p;
+}
+
+}  // namespace
+
+TEST(BoardMatch, ByCodeAWithCodeBAgreeing) {
+    const Board b = make_board(f36(), {2, 2}, 0.03, 0.5, {{0, 0}, {1, 1}, {2, 5}, {3, 3}});
+    const std::vector<Detection> found = {fake(0, 0), fake(1, 7), fake(2, std::nullopt, 100), fake(99, 99),
+                                          fake(3, 3), fake(3, 3, 200), fake(2, 9)};
+    const BoardView v = match_board(b, found);
+    // Tag 0 (both codes), tag 2 on code A alone; tag 1's code B disagrees,
+    // tag 3 is seen twice, 99 is not on the board, the second tag 2 has a wrong code B.
+    ASSERT_EQ(v.tags, (std::vector<int>{0, 2}));
+    EXPECT_EQ(v.not_on_board, 1);
+    EXPECT_EQ(v.code_b_mismatch, 2);
+    EXPECT_EQ(v.repeated, 2);
+    ASSERT_EQ(v.object_points.size(), 8u);
+    ASSERT_EQ(v.image_points.size(), 8u);
+    for (std::size_t k = 0; k < 4; ++k) {
+        EXPECT_FLOAT_EQ(v.object_points[4 + k].x, static_cast<float>(b.tags[2].corners[k].x));
+        EXPECT_FLOAT_EQ(v.object_points[4 + k].y, static_cast<float>(b.tags[2].corners[k].y));
+        // Into OpenCV's pixel coordinates: half a pixel less.
+        EXPECT_FLOAT_EQ(v.image_points[4 + k].x, static_cast<float>(100 + 10.0 * static_cast<double>(k) - 0.5));
+    }
+    EXPECT_EQ(match_board(b, {}).tag_count(), 0);
+    EXPECT_FALSE(estimate_board_pose(match_board(b, {}), true_camera()));
+}
+
+TEST(BoardPose, RecoveredFromEveryTagAndFromFewer) {
+    struct Case {
+        Placement at;
+        std::set<int> hidden;
+        double max_rotation_deg, max_translation;
+    };
+    std::set<int> all_but_one, all_but_six;
+    for (int i = 0; i < 24; ++i) {
+        if (i != 9) all_but_one.insert(i);
+        if (i % 4 != 1 || i < 4) all_but_six.insert(i);
+    }
+    const Case cases[] = {
+        {place(20, -25, 10, 0.45), {}, 0.2, 0.005},
+        {place(-30, 15, 60, 0.40, 0.02, -0.01), {}, 0.2, 0.005},
+        {place(15, 30, -20, 0.45), {0, 1, 2, 5, 6, 7, 12, 13, 20, 21, 22, 23}, 0.3, 0.01},  // half the board covered
+        {place(-20, -20, 0, 0.42), all_but_six, 0.4, 0.01},                                  // one column of five tags
+        {place(25, 20, 0, 0.40), all_but_one, 1.0, 0.01},                                    // one tag
+    };
+    for (const Case& c : cases) {
+        const cv::Mat frame = views().render(c.at.R, c.at.t, views().picture(c.hidden));
+        const BoardView v = match_board(board(), detect(frame));
+        EXPECT_EQ(v.tag_count(), 24 - static_cast<int>(c.hidden.size()));
+        EXPECT_EQ(v.not_on_board + v.code_b_mismatch + v.repeated, 0);
+        const auto pose = estimate_board_pose(v, true_camera());
+        ASSERT_TRUE(pose);
+        const double rot = rotation_error_deg(pose->R, c.at.R);
+        const double trans = cv::norm(pose->tvec - c.at.t) / cv::norm(c.at.t);
+        std::printf("  %d tags: rotation error %.4f deg, translation %.4f%%, RMS %.3f px\n", pose->tags, rot, trans * 100,
+                    pose->rms_px);
+        EXPECT_EQ(pose->tags, v.tag_count());
+        EXPECT_LT(rot, c.max_rotation_deg);
+        EXPECT_LT(trans, c.max_translation);
+        EXPECT_LT(pose->rms_px, 0.3);
+        EXPECT_NEAR(pose->distance_m(), cv::norm(c.at.t), 0.01 * cv::norm(c.at.t));
+    }
+}
+
+TEST(BoardPose, RefusesABadCamera) {
+    BoardView v;
+    v.object_points.assign(4, {0, 0, 0});
+    v.image_points.assign(4, {0, 0});
+    CameraModel c = true_camera();
+    c.matrix(0, 0) = 0;
+    EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
+    c = true_camera();
+    c.distortion = {0.1, 0.2, 0.3};
+    EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
+}
+
+TEST(Calibrate, RecoversTheCamera) {
+    std::vector<BoardView> vs;
+    for (const Placement& p : calibration_placements())
+        vs.push_back(match_board(board(), detect(views().render(p.R, p.t, views().picture()))));
+    const Calibration c = calibrate_camera(vs, camera().size);
+    ASSERT_EQ(c.used_views(), static_cast<int>(vs.size()));
+    const cv::Matx33d& K = c.camera.matrix, &T = camera().K;
+    const double efx = K(0, 0) / T(0, 0) - 1, efy = K(1, 1) / T(1, 1) - 1;
+    const double ecx = (K(0, 2) - T(0, 2)) / T(0, 2), ecy = (K(1, 2) - T(1, 2)) / T(1, 2);
+    std::printf("  %d views: RMS %.3f px; fx %.2f (%+.3f%%), fy %.2f (%+.3f%%), cx %.2f (%+.3f%%), cy %.2f (%+.3f%%)\n",
+                c.used_views(), c.rms_px, K(0, 0), efx * 100, K(1, 1), efy * 100, K(0, 2), ecx * 100, K(1, 2), ecy * 100);
+    std::printf("  distortion");
+    for (double d : c.camera.distortion) std::printf(" %.4f", d);
+    std::printf(" (true");
+    for (double d : camera().distortion) std::printf(" %.4f", d);
+    std::printf(")\n");
+    EXPECT_LT(std::abs(efx), 0.005);
+    EXPECT_LT(std::abs(efy), 0.005);
+    EXPECT_LT(std::abs(ecx), 0.005);
+    EXPECT_LT(std::abs(ecy), 0.005);
+    EXPECT_LE(c.rms_px, 0.3);
+    ASSERT_EQ(c.camera.distortion.size(), 5u);
+    EXPECT_NEAR(c.camera.distortion[0], camera().distortion[0], 0.02);
+    EXPECT_EQ(c.camera.image_size, camera().size);
+    // Each view's pose is the board's as placed.
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+        cv::Matx33d R;
+        cv::Rodrigues(c.views[i].rvec, R);
+        EXPECT_LT(rotation_error_deg(R, calibration_placements()[i].R), 0.3) << "view " << i;
+        EXPECT_LE(c.views[i].rms_px, 0.3) << "view " << i;
+    }
+
+    // The camera file: the same calibration, the same bytes; read back as written.
+    const std::string yaml = camera_yaml(c, board());
+    EXPECT_EQ(yaml, camera_yaml(c, board()));
+    EXPECT_EQ(yaml.find("calibration_time"), std::string::npos);
+    EXPECT_NE(camera_yaml(c, board(), "2024-01-02 03:04:05").find("calibration_time: \"2024-01-02 03:04:05\""), std::string::npos);
+    const CameraModel back = parse_camera(yaml, "camera.yml");
+    EXPECT_EQ(back.image_size, camera().size);
+    for (int i = 0; i < 9; ++i) EXPECT_DOUBLE_EQ(back.matrix.val[i], K.val[i]);
+    EXPECT_EQ(back.distortion, c.camera.distortion);
+    for (const char* key : {"nr_of_frames: 14", "image_width: 960", "image_height: 720", "board_width: 4", "board_height: 6",
+                            "square_size: 2.9999999999999999e-02", "flags: 0", "camera_matrix: !!opencv-matrix",
+                            "distortion_coefficients: !!opencv-matrix", "avg_reprojection_error:",
+                            "per_view_reprojection_errors: !!opencv-matrix", "extrinsic_parameters: !!opencv-matrix"})
+        EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+}
+
+TEST(Calibrate, TooFewUsableViews) {
+    BoardView full, sparse;
+    for (int i = 0; i < 4; ++i) full.tags.push_back(i);
+    full.object_points.assign(16, {});
+    full.image_points.assign(16, {});
+    sparse.tags = {0, 1, 2};
+    try {
+        calibrate_camera({full, sparse, full, sparse, full}, {960, 720});
+        ADD_FAILURE() << "calibrated on 3 usable views";
+    } catch (const CalibrationError& e) {
+        EXPECT_STREQ(e.what(), "3 usable frames of 5 (a frame needs 4 of the board's tags), calibration needs 4");
+        EXPECT_EQ(e.usable(), 3);
+        EXPECT_EQ(e.total(), 5);
+        EXPECT_EQ(e.needed(), 4);
+    }
+    EXPECT_THROW(calibrate_camera({}, {960, 720}), CalibrationError);
+    EXPECT_THROW(calibrate_camera({full, full, full, full}, {0, 0}), std::invalid_argument);
+    CalibrationOptions o;
+    o.min_views = 2;
+    EXPECT_THROW(calibrate_camera({full, full, full, full}, {960, 720}, o), std::invalid_argument);
+}
+
+TEST(Calibrate, ABoardOfAnotherFamilyIsRefused) {
+    const Board b = make_board(ChromaFamily::get("tag25h9"), {2, 2}, 0.03, 0.5, ids(0, 4));
+    try {
+        check_board_family(b, f36(), "board.json");
+        ADD_FAILURE() << "accepted a tag25h9 board for tag36h11";
+    } catch (const ReadError& e) {
+        EXPECT_STREQ(e.what(), "board.json: the board is of family tag25h9, not tag36h11");
+    }
+}
+
+TEST(CameraFile, EveryFieldChecked) {
+    const std::string good = "%YAML:1.0\n---\nnr_of_frames: 2\nimage_width: 640\nimage_height: 480\nflags: 0\n"
+                             "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+                             "   data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]\n"
+                             "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+                             "   data: [ -0.1, 0.01, 0., 0., 0. ]\n"
+                             "avg_reprojection_error: 0.2\n"
+                             "per_view_reprojection_errors: !!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: f\n   data: [ 0.1, 0.3 ]\n";
+    const CameraModel c = parse_camera(good, "c.yml");
+    EXPECT_EQ(c.image_size, cv::Size(640, 480));
+    EXPECT_EQ(c.intrinsics().fx, 600);
+    EXPECT_EQ(c.distortion.size(), 5u);
+    const auto replaced = [&](const std::string& from, const std::string& to) {
+        std::string s = good;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    const std::pair<std::string, std::string> bad[] = {
+        {"not yaml at all: [", "c.yml: not a camera file"},
+        {replaced("image_width: 640\n", ""), "c.yml: camera field image_width is missing"},
+        {replaced("image_height: 480", "image_height: 0"), "c.yml: camera field image_height is 0, not 1-1000000"},
+        {replaced("image_width: 640", "image_width: wide"), "c.yml: camera field image_width is not a whole number"},
+        {replaced("600., 0., 320.", "-600., 0., 320."), "c.yml: camera focal lengths fx and fy must be 1 to 1000000 pixels"},
+        {replaced("rows: 3\n   cols: 3", "rows: 1\n   cols: 9"), "c.yml: camera field camera_matrix is 1x9, not 3x3"},
+        {replaced("rows: 5\n   cols: 1\n   dt: d\n   data: [ -0.1, 0.01, 0., 0., 0. ]",
+                  "rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0.01, 0. ]"),
+         "c.yml: a camera has 0, 4, 5, 8, 12 or 14 distortion coefficients, not 3"},
+        {replaced("nr_of_frames: 2", "nr_of_frames: 3"), "c.yml: camera field per_view_reprojection_errors is 2x1, not 3x1"},
+        {replaced("avg_reprojection_error: 0.2", "avg_reprojection_error: -1"),
+         "c.yml: camera field avg_reprojection_error must be a number, 0 or more"},
+        {replaced("flags: 0", "flags: 0\nfisheye_model: 1"), "c.yml: camera field fisheye_model is 1: a fisheye camera is not supported"},
+        {replaced("data: [ 0.1, 0.3 ]", "data: [ 0.1, -0.3 ]"), "c.yml: camera field per_view_reprojection_errors has a negative error"},
+        {replaced("flags: 0", "flags: 0\nsquare_size: 0"), "c.yml: camera field square_size must be a positive number"},
+    };
+    for (const auto& [text, message] : bad) {
+        try {
+            parse_camera(text, "c.yml");
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const ReadError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
+        }
+    }
+    EXPECT_THROW(read_camera("/nonexistent/camera.yml"), ReadError);
+}
