@@ -53,14 +53,21 @@ if(CHROMATAG_SANITIZE)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake)
 endif()
 
+# A board and the views of it a known camera has (board_views.hpp), for the
+# command-line tests of board pose and calibration.
+add_executable(chromatag-test-views board_views_tool.cpp)
+target_compile_options(chromatag-test-views PRIVATE ${CHROMATAG_WARNINGS})
+target_link_libraries(chromatag-test-views PRIVATE chromatag)
+
 # The command-line programs end to end, bad input included.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
-         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>)
+         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
+         $<TARGET_FILE:chromatag-calibrate> $<TARGET_FILE:chromatag-test-views>)
 
 # Every row of the bad-input table (docs/errors.md): exit code, message, nothing written.
 add_test(NAME errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
-         ${PROJECT_SOURCE_DIR}/docs/errors.md)
+         ${PROJECT_SOURCE_DIR}/docs/errors.md $<TARGET_FILE:chromatag-calibrate> $<TARGET_FILE:chromatag-test-views>)
 set_tests_properties(errors PROPERTIES TIMEOUT 600)
 
 # Every id of every family verified from the files, each run as a set.

@@ -14,6 +14,7 @@
 #include "chromatag/board.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
+#include "perspective.hpp"
 #include "tag_image.hpp"
 
 struct ViewCamera {
@@ -39,7 +40,7 @@ public:
             for (int x = 0; x < big.width; ++x)
                 pixels.emplace_back((static_cast<float>(x) + 0.5f) / kSuper - 0.5f, (static_cast<float>(y) + 0.5f) / kSuper - 0.5f);
         cv::undistortPoints(pixels, rays_, camera.K, camera.distortion, cv::noArray(), cv::noArray(),
-                            cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-10));
+                            cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 10, 1e-10));
     }
 
     // The board's picture, paper white, with `hidden` tags (indices into
@@ -105,3 +106,51 @@ private:
     int margin_cells_ = 0;
     std::vector<cv::Point2f> rays_;
 };
+
+// The scene the calibration tests and the command-line tests share: a 4x6
+// board of tag36h11 0-23, 3 cm tags 1.5 cm apart (a pitch of 12 cells: the
+// picture is exact), a 960x720 camera with barrel distortion, and the
+// board's placements for a calibration.
+namespace scene {
+
+inline std::vector<chromatag::TagSpec> ids(std::uint32_t first, int n) {
+    std::vector<chromatag::TagSpec> v;
+    for (int i = 0; i < n; ++i) v.push_back({first + static_cast<std::uint32_t>(i), first + static_cast<std::uint32_t>(i)});
+    return v;
+}
+
+inline const chromatag::Board& board() {
+    static const chromatag::Board b = chromatag::make_board(chromatag::ChromaFamily::get("tag36h11"), {4, 6}, 0.03, 0.5, ids(0, 24));
+    return b;
+}
+
+inline const ViewCamera& camera() {
+    static const ViewCamera c{cv::Matx33d(820, 0, 486.5, 0, 824, 355.25, 0, 0, 1), {-0.18, 0.09, 0.0012, -0.0008, 0}, {960, 720}};
+    return c;
+}
+
+// The board centred `d` metres ahead, turned by (rx, ry, rz) degrees about its centre, moved by (dx, dy).
+struct Placement {
+    cv::Matx33d R;
+    cv::Vec3d t;
+};
+inline Placement place(double rx, double ry, double rz, double d, double dx = 0, double dy = 0) {
+    const cv::Size2d s = board().size_m();
+    const cv::Matx33d R = rotation_xyz(rx, ry, rz);
+    const cv::Vec3d centre(s.width / 2, s.height / 2, 0);
+    return {R, cv::Vec3d(dx, dy, d) - R * centre};
+}
+
+// Turned up to 35 degrees, 0.34 to 0.5 m away.
+inline const std::vector<Placement>& calibration_placements() {
+    static const std::vector<Placement> p = {
+        place(0, 0, 0, 0.42),            place(25, 0, 0, 0.42),            place(-25, 0, 5, 0.42),
+        place(0, 28, 0, 0.42),           place(0, -28, -5, 0.42),          place(20, 20, 10, 0.45, 0.02, 0.01),
+        place(-20, 22, -10, 0.45),       place(18, -22, 90, 0.40),         place(-15, -25, 80, 0.40, -0.02, 0),
+        place(30, 10, 0, 0.48, 0, 0.02), place(-10, 32, 0, 0.46, 0.03, 0), place(10, -8, 3, 0.34),
+        place(0, 35, 0, 0.5, 0, 0.03),   place(35, -5, 0, 0.5),
+    };
+    return p;
+}
+
+}  // namespace scene

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# End-to-end test of the chromatag-gen, chromatag-detect and chromatag-verify
-# command lines.
+# End-to-end test of the chromatag-gen, chromatag-detect, chromatag-verify and
+# chromatag-calibrate command lines; chromatag-test-views writes a board and
+# views of it by a known camera (tests/board_views.hpp).
 #
-#   bash tests/cli_test.sh <path-to-chromatag-gen> <path-to-chromatag-detect> <path-to-chromatag-verify>
+#   bash tests/cli_test.sh <chromatag-gen> <chromatag-detect> <chromatag-verify> <chromatag-calibrate> <chromatag-test-views>
 #
 # Prints one "ok - ..." / "not ok - ..." line per check, then "N passed, M failed".
 # Exits 0 only if every check passed (1 if any failed, 2 on bad usage of this script).
 set -u
 
-if [ "$#" -ne 3 ]; then
-    echo "usage: bash $0 <path-to-chromatag-gen> <path-to-chromatag-detect> <path-to-chromatag-verify>" >&2
+if [ "$#" -ne 5 ]; then
+    echo "usage: bash $0 <chromatag-gen> <chromatag-detect> <chromatag-verify> <chromatag-calibrate> <chromatag-test-views>" >&2
     exit 2
 fi
 
@@ -18,7 +19,9 @@ abspath() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s/%s\n' "$PWD" "$
 GEN=$(abspath "$1")
 DET=$(abspath "$2")
 VER=$(abspath "$3")
-for prog in "$GEN" "$DET" "$VER"; do
+CAL=$(abspath "$4")
+VIEWS_TOOL=$(abspath "$5")
+for prog in "$GEN" "$DET" "$VER" "$CAL" "$VIEWS_TOOL"; do
     if [ ! -x "$prog" ]; then
         echo "cli_test.sh: not an executable file: $prog" >&2
         exit 2
@@ -89,7 +92,7 @@ same_files() {
 re_escape() { printf '%s' "$1" | sed 's/[][\.*^$+?(){}|/]/\\&/g'; }
 
 # --- --version and --help -----------------------------------------------------
-for pair in "chromatag-gen:$GEN" "chromatag-detect:$DET"; do
+for pair in "chromatag-gen:$GEN" "chromatag-detect:$DET" "chromatag-calibrate:$CAL"; do
     name=${pair%%:*}
     prog=${pair#*:}
     run "$prog" --version
@@ -506,6 +509,76 @@ check "gen --mode april exits 0" rc_is 0
 run "$VER" "$APR/sheet.pdf" "$APR/sheet.svg" "$APR/sheet.png"
 check "verify on the AprilTag sheet exits 0" rc_is 0
 bad_case "--mode april --ids 1:2" 2 "1:2"                    --mode april --ids 1:2
+
+# --- boards: chromatag-calibrate, chromatag-detect --board -------------------------
+# Fourteen views of a 4x6 board by a camera of fx 820, fy 824, cx 486.5, cy 355.25.
+SCENE=$TMP/scene
+run "$VIEWS_TOOL" "$SCENE"
+check "the board views are written" test -f "$SCENE/views/view-13.png"
+run "$CAL" --board "$SCENE/board.json" "$SCENE/views" -o "$SCENE/camera.yml"
+check "calibrate exits 0" rc_is 0
+check "calibrate prints the RMS error and the intrinsics" \
+    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\): RMS reprojection error 0\.[0-2][0-9]* px" && stdout_has "fx 8(19|20|21)\.[0-9]+  fy 82[345]\."'
+check "calibrate says it wrote the camera file" stdout_has "wrote .*camera.yml"
+check "the camera file is OpenCV's calibration YAML" \
+    eval 'starts_with_bytes "$SCENE/camera.yml" "%YAML:1.0" && file_has "$SCENE/camera.yml" "camera_matrix: !!opencv-matrix" && file_has "$SCENE/camera.yml" "nr_of_frames: 14" && ! file_has "$SCENE/camera.yml" calibration_time'
+run "$CAL" --board "$SCENE/board.yml" "$SCENE/views" -o "$SCENE/camera-2.yml"
+check "calibrate from the YAML board gives the same bytes" cmp -s "$SCENE/camera.yml" "$SCENE/camera-2.yml"
+cp "$SCENE/camera.yml" "$SCENE/camera.before"
+run "$CAL" --board "$SCENE/board.json" "$SCENE/views" -o "$SCENE/camera.yml"
+check "calibrate onto an existing file exits 4" rc_is 4
+check "calibrate onto an existing file names --force" stderr_has_fixed "(use --force to replace it)"
+check "calibrate onto an existing file leaves it" cmp -s "$SCENE/camera.yml" "$SCENE/camera.before"
+run "$CAL" --board "$SCENE/board.json" "$SCENE/views" -o "$SCENE/camera.yml" --force --timestamp --fix-k3 --zero-tangent
+check "calibrate --force --timestamp --fix-k3 --zero-tangent exits 0" rc_is 0
+check "calibrate --timestamp writes calibration_time" file_has "$SCENE/camera.yml" "calibration_time:"
+check "calibrate --fix-k3 --zero-tangent writes its flags" file_has "$SCENE/camera.yml" "flags: $((128 + 8))"
+cp "$SCENE/camera.before" "$SCENE/camera.yml"
+run "$CAL" --board "$SCENE/board.json" --json --min-tags 24 --min-frames 3 "$SCENE/views"
+check "calibrate --json exits 0" rc_is 0
+check "calibrate --json reports the camera, every frame, and no file" python3 -c '
+import json, sys
+r = json.load(sys.stdin)
+ok = abs(r["fx"] / 820 - 1) < 0.005 and abs(r["fy"] / 824 - 1) < 0.005 and abs(r["cx"] / 486.5 - 1) < 0.005
+ok = ok and abs(r["cy"] / 355.25 - 1) < 0.005 and r["rms_px"] <= 0.3 and len(r["distortion"]) == 5
+ok = ok and len(r["frames"]) == 14 and r["frames_used"] + r["frames_skipped"] == 14 and r["output"] is None
+ok = ok and all(f["used"] == (f["tags"] >= 24) for f in r["frames"]) and r["image_width"] == 960
+sys.exit(0 if ok else 1)
+' <"$TMP/stdout"
+check "calibrate without -o writes nothing" exactly_files "$SCENE" board.json board.yml board-tag25h9.json views camera.yml camera-2.yml camera.before
+
+run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" "$SCENE/views/view-05.png"
+check "detect --board --camera exits 0" rc_is 0
+check "detect --board --camera reports the board's tags and pose" \
+    eval 'stdout_has "board 4x6: 24 of its 24 tags" && stdout_has "board pose t \(.*\) m, 0\.4[0-9]+ m away, .*RMS reprojection error 0\.[0-9]+ px over 24 tags"'
+run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" --json "$SCENE/views/view-05.png"
+check "detect --board --json has the board's pose" python3 -c '
+import json, sys
+b = json.load(sys.stdin)[0]["board"]
+p = b["pose"]
+ok = len(b["tags"]) == 24 and b["board_tags"] == 24 and b["not_on_board"] == 0 and p["tags"] == 24
+ok = ok and abs(p["distance_m"] - 0.45) < 0.01 and p["rms_px"] < 0.3 and len(p["R"]) == 3 and len(p["rvec"]) == 3
+sys.exit(0 if ok else 1)
+' <"$TMP/stdout"
+run "$DET" --board "$SCENE/board.json" "$SCENE/views/view-00.png"
+check "detect --board without a camera exits 0" rc_is 0
+check "detect --board without a camera says the pose needs intrinsics" stdout_has "board pose needs the camera's intrinsics"
+run "$DET" --board "$SCENE/board.json" --json "$SCENE/views/view-00.png"
+check "detect --board --json without a camera: pose null, and why" python3 -c '
+import json, sys
+b = json.load(sys.stdin)[0]["board"]
+sys.exit(0 if b["pose"] is None and "intrinsics" in b["no_pose"] and len(b["tags"]) == 24 else 1)
+' <"$TMP/stdout"
+run "$DET" --board "$SCENE/board.json" --fx 820 --fy 824 --cx 486.5 --cy 355.25 "$SCENE/views/view-00.png"
+check "detect --board --fx --fy --cx --cy reports a pose" stdout_has "board pose t .* 0\.4[0-9]+ m away"
+run "$DET" --board "$SCENE/board.json" "$SHEET"
+check "detect --board on a sheet of other tags counts them" stdout_has "board 4x6: 0 of its 24 tags; other detections: 2 not on the board"
+run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" --fx 820 --fy 824 --cx 486.5 --cy 355.25 "$SHEET"
+check "detect --camera with --fx exits 2" rc_is 2
+run "$DET" --board "$SCENE/board-tag25h9.json" "$SHEET"
+check "detect --board of another family exits 2" rc_is 2
+check "detect --board of another family says so" stderr_has_fixed "the board is of family tag25h9, not tag36h11"
+check "detect --board of another family prints nothing" test ! -s "$TMP/stdout"
 
 # --- summary ---------------------------------------------------------------------
 echo "$PASSED passed, $FAILED failed"

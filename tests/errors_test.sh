@@ -4,20 +4,23 @@
 # give no FAIL verdict, write nothing (its working and temporary folders
 # stay empty) and leave every fixture as it was.
 #
-#   bash tests/errors_test.sh <chromatag-gen> <chromatag-detect> <chromatag-verify> <docs/errors.md>
+#   bash tests/errors_test.sh <chromatag-gen> <chromatag-detect> <chromatag-verify> <docs/errors.md> \
+#        <chromatag-calibrate> <chromatag-test-views>
 #
 # Prints "ok - ..." / "not ok - ..." per row, then "N passed, M failed";
 # exits 0 only if every row passed (2 on bad usage of this script).
 set -u
 
-if [ "$#" -ne 4 ]; then
-    echo "usage: bash $0 <chromatag-gen> <chromatag-detect> <chromatag-verify> <errors.md>" >&2
+if [ "$#" -ne 6 ]; then
+    echo "usage: bash $0 <chromatag-gen> <chromatag-detect> <chromatag-verify> <errors.md> <chromatag-calibrate> <chromatag-test-views>" >&2
     exit 2
 fi
 abspath() { case "$1" in /*) printf '%s\n' "$1" ;; *) printf '%s/%s\n' "$PWD" "$1" ;; esac; }
-declare -A PROGRAM=([chromatag-gen]=$(abspath "$1") [chromatag-detect]=$(abspath "$2") [chromatag-verify]=$(abspath "$3"))
+declare -A PROGRAM=([chromatag-gen]=$(abspath "$1") [chromatag-detect]=$(abspath "$2") [chromatag-verify]=$(abspath "$3")
+                    [chromatag-calibrate]=$(abspath "$5"))
 TABLE=$4
-for prog in "${PROGRAM[@]}"; do
+VIEWS_TOOL=$(abspath "$6")
+for prog in "${PROGRAM[@]}" "$VIEWS_TOOL"; do
     [ -x "$prog" ] || { echo "errors_test.sh: not an executable file: $prog" >&2; exit 2; }
 done
 [ -r "$TABLE" ] || { echo "errors_test.sh: cannot read $TABLE" >&2; exit 2; }
@@ -127,10 +130,17 @@ ANNOTATE_FIFO=$FX/annotate-fifo
 mkdir -p "$ANNOTATE_FIFO"
 mkfifo "$ANNOTATE_FIFO/$(printf '%s' "${SHEET_PNG#/}" | tr '/ ' '__')-p1.png"
 LONG=$(printf 'x%.0s' $(seq 300))
+# A 4x6 board of tag36h11 and views of it (tests/board_views.hpp), a board
+# of tag25h9, and the board with a tag size of -1.
+SCENE=$FX/scene
+"$VIEWS_TOOL" "$SCENE" || { echo "errors_test.sh: cannot write the board views" >&2; exit 2; }
+BOARD=$SCENE/board.json BOARD_25H9=$SCENE/board-tag25h9.json BOARD_BAD=$SCENE/board-bad.json
+VIEWS=$SCENE/views VIEW_PNG=$SCENE/views/view-00.png
+sed 's/"tag_size": [0-9.e+-]*/"tag_size": -1/' "$BOARD" >"$BOARD_BAD"
 FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
-          LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST)
+          LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST SCENE BOARD BOARD_25H9 BOARD_BAD VIEWS VIEW_PNG)
 
 # What the fixtures are: names, kinds, modes, sizes, link targets, and
 # inodes and modification times (a file replaced or written to changes them).
@@ -177,7 +187,7 @@ FAILED=0
 ROWS=0
 if command -v timeout >/dev/null 2>&1; then LIMIT=(timeout 60); else LIMIT=(); fi
 while IFS= read -r line; do
-    case "$line" in '| gen-'* | '| detect-'* | '| verify-'*) ;; *) continue ;; esac
+    case "$line" in '| gen-'* | '| detect-'* | '| verify-'* | '| calibrate-'*) ;; *) continue ;; esac
     IFS='|' read -r _ id program _ args code message _ <<<"$line"
     for column in id program args code message; do cell "$column" "${!column}"; done
     [ -n "${PROGRAM[$program]:-}" ] || { FAILED=$((FAILED + 1)); echo "not ok - $id: unknown program '$program'"; continue; }

@@ -8,7 +8,6 @@
 #include "chromatag/calibrate.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/manifest.hpp"
-#include "perspective.hpp"
 
 using namespace chromatag;
 
@@ -16,22 +15,11 @@ namespace {
 
 const ChromaFamily& f36() { return ChromaFamily::get("tag36h11"); }
 
-std::vector<TagSpec> ids(std::uint32_t first, int n) {
-    std::vector<TagSpec> v;
-    for (int i = 0; i < n; ++i) v.push_back({first + static_cast<std::uint32_t>(i), first + static_cast<std::uint32_t>(i)});
-    return v;
-}
-
-// 4x6 tags of 3 cm, 1.5 cm apart: the pitch is 12 cells, so the picture is exact.
-const Board& board() {
-    static const Board b = make_board(f36(), {4, 6}, 0.03, 0.5, ids(0, 24));
-    return b;
-}
-
-const ViewCamera& camera() {
-    static const ViewCamera c{cv::Matx33d(820, 0, 486.5, 0, 824, 355.25, 0, 0, 1), {-0.18, 0.09, 0.0012, -0.0008, 0}, {960, 720}};
-    return c;
-}
+std::vector<TagSpec> ids(std::uint32_t first, int n) { return scene::ids(first, n); }
+const Board& board() { return scene::board(); }
+const ViewCamera& camera() { return scene::camera(); }
+using scene::Placement;
+using scene::place;
 
 const BoardViews& views() {
     static const Palette palette = choose_palette(Profile::srgb());
@@ -45,18 +33,6 @@ CameraModel true_camera() {
     m.distortion = camera().distortion;
     m.image_size = camera().size;
     return m;
-}
-
-// The board centred `d` metres ahead, turned by (rx, ry, rz) degrees about its centre, moved by (dx, dy).
-struct Placement {
-    cv::Matx33d R;
-    cv::Vec3d t;
-};
-Placement place(double rx, double ry, double rz, double d, double dx = 0, double dy = 0) {
-    const cv::Size2d s = board().size_m();
-    const cv::Matx33d R = rotation_xyz(rx, ry, rz);
-    const cv::Vec3d centre(s.width / 2, s.height / 2, 0);
-    return {R, cv::Vec3d(dx, dy, d) - R * centre};
 }
 
 std::vector<Detection> detect(const cv::Mat& frame) {
@@ -75,18 +51,6 @@ Detection fake(int a, std::optional<int> b, float x = 0) {
     if (b) d.b = CodeRead{*b, 0, 50};
     for (std::size_t k = 0; k < 4; ++k) d.corners[k] = {x + 10.0 * static_cast<double>(k), 20.0 + static_cast<double>(k)};
     return d;
-}
-
-// The views calibration is tried on: the board turned up to 35 degrees, 0.33 to 0.5 m away.
-const std::vector<Placement>& calibration_placements() {
-    static const std::vector<Placement> p = {
-        place(0, 0, 0, 0.42),          place(25, 0, 0, 0.42),          place(-25, 0, 5, 0.42),
-        place(0, 28, 0, 0.42),         place(0, -28, -5, 0.42),        place(20, 20, 10, 0.45, 0.02, 0.01),
-        place(-20, 22, -10, 0.45),     place(18, -22, 90, 0.40),       place(-15, -25, 80, 0.40, -0.02, 0),
-        place(30, 10, 0, 0.48, 0, 0.02), place(-10, 32, 0, 0.46, 0.03, 0), place(10, -8, 3, 0.34),
-        place(0, 35, 0, 0.5, 0, 0.03), place(35, -5, 0, 0.5),
-    };
-    return p;
 }
 
 }  // namespace
@@ -126,11 +90,11 @@ TEST(BoardPose, RecoveredFromEveryTagAndFromFewer) {
         if (i % 4 != 1 || i < 4) all_but_six.insert(i);
     }
     const Case cases[] = {
-        {place(20, -25, 10, 0.45), {}, 0.2, 0.005},
-        {place(-30, 15, 60, 0.40, 0.02, -0.01), {}, 0.2, 0.005},
-        {place(15, 30, -20, 0.45), {0, 1, 2, 5, 6, 7, 12, 13, 20, 21, 22, 23}, 0.3, 0.01},  // half the board covered
-        {place(-20, -20, 0, 0.42), all_but_six, 0.4, 0.01},                                  // one column of five tags
-        {place(25, 20, 0, 0.40), all_but_one, 1.0, 0.01},                                    // one tag
+        {place(20, -25, 10, 0.45), {}, 0.05, 0.002},
+        {place(-30, 15, 60, 0.40, 0.02, -0.01), {}, 0.05, 0.002},
+        {place(15, 30, -20, 0.45), {0, 1, 2, 5, 6, 7, 12, 13, 20, 21, 22, 23}, 0.1, 0.003},  // half the board covered
+        {place(-20, -20, 0, 0.42), all_but_six, 0.1, 0.003},                                 // one column of five tags
+        {place(25, 20, 0, 0.40), all_but_one, 0.3, 0.005},                                   // one tag
     };
     for (const Case& c : cases) {
         const cv::Mat frame = views().render(c.at.R, c.at.t, views().picture(c.hidden));
@@ -146,7 +110,7 @@ TEST(BoardPose, RecoveredFromEveryTagAndFromFewer) {
         EXPECT_EQ(pose->tags, v.tag_count());
         EXPECT_LT(rot, c.max_rotation_deg);
         EXPECT_LT(trans, c.max_translation);
-        EXPECT_LT(pose->rms_px, 0.3);
+        EXPECT_LT(pose->rms_px, 0.1);
         EXPECT_NEAR(pose->distance_m(), cv::norm(c.at.t), 0.01 * cv::norm(c.at.t));
     }
 }
@@ -165,7 +129,7 @@ TEST(BoardPose, RefusesABadCamera) {
 
 TEST(Calibrate, RecoversTheCamera) {
     std::vector<BoardView> vs;
-    for (const Placement& p : calibration_placements())
+    for (const Placement& p : scene::calibration_placements())
         vs.push_back(match_board(board(), detect(views().render(p.R, p.t, views().picture()))));
     const Calibration c = calibrate_camera(vs, camera().size);
     ASSERT_EQ(c.used_views(), static_cast<int>(vs.size()));
@@ -191,7 +155,7 @@ TEST(Calibrate, RecoversTheCamera) {
     for (std::size_t i = 0; i < vs.size(); ++i) {
         cv::Matx33d R;
         cv::Rodrigues(c.views[i].rvec, R);
-        EXPECT_LT(rotation_error_deg(R, calibration_placements()[i].R), 0.3) << "view " << i;
+        EXPECT_LT(rotation_error_deg(R, scene::calibration_placements()[i].R), 0.3) << "view " << i;
         EXPECT_LE(c.views[i].rms_px, 0.3) << "view " << i;
     }
 

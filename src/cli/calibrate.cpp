@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
     if (const int code = cli::parse(app, argc, argv, kProgram); code >= 0) return code;
     // A signal ends the run at once; the staged camera file goes with it.
     const CancelGuard guard(CancelGuard::Policy::end_now);
-    return cli::guarded(kProgram, [&] {
+    return cli::guarded(kProgram, [&]() -> int {
         try {
             return run(args);
         } catch (const Refusal& r) {

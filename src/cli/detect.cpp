@@ -263,19 +263,16 @@ void print_board(const Board& board, const BoardResult& r) {
         others.push_back(std::to_string(r.view.code_b_mismatch) + " with code A on the board but another code B (not used)");
     if (r.view.repeated) others.push_back(std::to_string(r.view.repeated) + " of a board tag seen more than once (not used)");
     for (std::size_t i = 0; i < others.size(); ++i) std::printf("%s%s", i ? ", " : "; other detections: ", others[i].c_str());
-    std::printf("
-");
+    std::printf("\n");
     if (!r.pose) {
-        std::printf("  board pose %s
-", r.no_pose);
+        std::printf("  board pose %s\n", r.no_pose);
         return;
     }
     const BoardPose& p = *r.pose;
     const double angle = cv::norm(p.rvec);
     const cv::Vec3d axis = angle > 0 ? p.rvec / angle : cv::Vec3d(0, 0, 1);
     std::printf("  board pose t (%.4f, %.4f, %.4f) m, %.3f m away, rotated %.2f deg about (%.3f, %.3f, %.3f), "
-                "RMS reprojection error %.3f px over %d tags
-",
+                "RMS reprojection error %.3f px over %d tags\n",
                 p.tvec[0], p.tvec[1], p.tvec[2], p.distance_m(), angle * 180 / CV_PI, axis[0], axis[1], axis[2], p.rms_px, p.tags);
     std::printf("            rvec (%.6f, %.6f, %.6f)  R [%.6f %.6f %.6f; %.6f %.6f %.6f; %.6f %.6f %.6f]\n", p.rvec[0],
                 p.rvec[1], p.rvec[2], p.R(0, 0), p.R(0, 1), p.R(0, 2), p.R(1, 0), p.R(1, 1), p.R(1, 2), p.R(2, 0), p.R(2, 1),
