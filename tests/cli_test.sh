@@ -572,7 +572,7 @@ sys.exit(0 if b["pose"] is None and "intrinsics" in b["no_pose"] and len(b["tags
 run "$DET" --board "$SCENE/board.json" --fx 820 --fy 824 --cx 486.5 --cy 355.25 "$SCENE/views/view-00.png"
 check "detect --board --fx --fy --cx --cy reports a pose" stdout_has "board pose t .* 0\.4[0-9]+ m away"
 run "$DET" --board "$SCENE/board.json" "$SHEET"
-check "detect --board on a sheet of other tags counts them" stdout_has "board 4x6: 0 of its 24 tags; other detections: 2 not on the board"
+check "detect --board on the sheet finds tag 12 of the board and counts tag 40 as not on it" stdout_has "board 4x6: 1 of its 24 tags; other detections: 1 not on the board"
 run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" --fx 820 --fy 824 --cx 486.5 --cy 355.25 "$SHEET"
 check "detect --camera with --fx exits 2" rc_is 2
 run "$DET" --board "$SCENE/board-tag25h9.json" "$SHEET"
