@@ -1,5 +1,6 @@
 // A camera calibrated from views of a board: OpenCV's calibrateCamera on
 // the views with enough of the board's tags.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -57,7 +58,12 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
     K.convertTo(K, CV_64F);
     dist.convertTo(dist, CV_64F);
     c.camera.matrix = cv::Matx33d(K.ptr<double>());
-    c.camera.distortion.assign(dist.ptr<double>(), dist.ptr<double>() + dist.total());
+    // As many coefficients as the flags' model has (OpenCV may hand back 14, the rest 0).
+    const std::size_t model = (options.flags & cv::CALIB_TILTED_MODEL)       ? 14
+                              : (options.flags & cv::CALIB_THIN_PRISM_MODEL) ? 12
+                              : (options.flags & cv::CALIB_RATIONAL_MODEL)   ? 8
+                                                                             : 5;
+    c.camera.distortion.assign(dist.ptr<double>(), dist.ptr<double>() + std::min(model, dist.total()));
     c.camera.image_size = image_size;
     per_view.convertTo(per_view, CV_64F);
     for (std::size_t k = 0; k < used.size(); ++k) {
