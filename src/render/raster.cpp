@@ -25,6 +25,21 @@ void fill_box(IndexedImage& img, const Box& b, double ppm) {
         std::memset(img.index.data() + static_cast<std::size_t>(y) * img.width + x0, static_cast<int>(b.ink), xe - x0);
 }
 
+// Every font option set: Cairo resolves a font face once a process, with
+// the options of whichever surface first draws it (the SVG writer's, when
+// it runs first), so options left to the surface would make a PNG's text
+// depend on what else the process drew.
+void set_font(cairo_t* cr) {
+    cairo_select_font_face(cr, kFontFamily, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_font_options_t* o = cairo_font_options_create();
+    cairo_font_options_set_antialias(o, CAIRO_ANTIALIAS_GRAY);
+    cairo_font_options_set_subpixel_order(o, CAIRO_SUBPIXEL_ORDER_DEFAULT);
+    cairo_font_options_set_hint_style(o, CAIRO_HINT_STYLE_NONE);
+    cairo_font_options_set_hint_metrics(o, CAIRO_HINT_METRICS_OFF);
+    cairo_set_font_options(cr, o);
+    cairo_font_options_destroy(o);
+}
+
 // Text through Cairo onto a small coverage mask, then into the page as
 // grey levels. Text only ever sits on paper.
 void draw_text(IndexedImage& img, const TextRun& t, double ppm, cairo_t* measure) {
@@ -37,7 +52,7 @@ void draw_text(IndexedImage& img, const TextRun& t, double ppm, cairo_t* measure
     if (w <= 2 * pad || h <= 2 * pad) return;
     const io::CairoSurface mask(cairo_image_surface_create(CAIRO_FORMAT_A8, w, h));
     const io::CairoContext cr(cairo_create(mask.get()));
-    cairo_select_font_face(cr.get(), kFontFamily, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    set_font(cr.get());
     cairo_set_font_size(cr.get(), size_px);
     // Origin so that the baseline start lands on a whole pixel of the page.
     const int ox = static_cast<int>(std::lround(t.x * ppm + ext.x_bearing)) - pad;
@@ -76,7 +91,7 @@ IndexedImage rasterise(const Scene& scene, double ppm) {
     for (const Box& b : scene.boxes) fill_box(img, b, ppm);
     const io::CairoSurface scratch(cairo_image_surface_create(CAIRO_FORMAT_A8, 1, 1));
     const io::CairoContext measure(cairo_create(scratch.get()));
-    cairo_select_font_face(measure.get(), kFontFamily, CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    set_font(measure.get());
     for (const TextRun& t : scene.texts) draw_text(img, t, ppm, measure.get());
     return img;
 }
