@@ -7,6 +7,7 @@
 // out sheet, and the sheet's mode is declared here.
 #include <array>
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,11 @@ class ReadError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+// The whole text of an input file (`what` names it in messages: "board
+// description"). Throws ReadError "<path>: no such file", "<path>: is a
+// folder, not a <what>" or "<path>: cannot read the <what>".
+std::string read_input_text(const std::filesystem::path& path, const std::string& what);
 
 // The run a file belongs to. Every file of one chromatag-gen run carries
 // the same set, so a verifier can tell a missing page or tag from one that

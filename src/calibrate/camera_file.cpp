@@ -1,8 +1,6 @@
 // The camera file: OpenCV's calibration sample layout in FileStorage YAML,
 // written from a calibration and read back with every field checked.
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <opencv2/core/persistence.hpp>
 
@@ -143,14 +141,7 @@ CameraModel parse_camera(const std::string& text, const std::string& where) {
 }
 
 CameraModel read_camera(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ReadError(path.string() + ": is a folder, not a camera file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ReadError(path.string() + ": cannot open the camera file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw ReadError(path.string() + ": cannot read the camera file");
-    return parse_camera(text.str(), path.string());
+    return parse_camera(read_input_text(path, "camera file"), path.string());
 }
 
 }  // namespace chromatag

@@ -3,9 +3,7 @@
 // carry the same fields; the YAML is read by turning it into the JSON's
 // layout, so that one set of checks applies to both.
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <opencv2/core/persistence.hpp>
 
@@ -213,14 +211,7 @@ Board parse_board(const std::string& text, const std::string& where) {
 }
 
 Board read_board(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ReadError(path.string() + ": is a folder, not a board description");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ReadError(path.string() + ": cannot open the board description");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw ReadError(path.string() + ": cannot read the board description");
-    return parse_board(text.str(), path.string());
+    return parse_board(read_input_text(path, "board description"), path.string());
 }
 
 void check_board_family(const Board& board, const ChromaFamily& family, const std::string& where) {
