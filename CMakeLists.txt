@@ -102,6 +102,7 @@ add_library(chromatag
   src/simulate/sensor.cpp
   src/simulate/capture.cpp
   src/simulate/presets.cpp
+  src/simulate/view.cpp
   src/verify/check.cpp
   src/verify/read.cpp
   src/verify/open.cpp

@@ -4,6 +4,7 @@
 #include <optional>
 #include <set>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -472,4 +473,190 @@ TEST(Simulate, CameraRejectsWhatItCannotSimulate) {
     c = capture();
     c.blur_sigma_px = -1;
     EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+}
+
+namespace {
+
+// A camera with the kind of distortion a wide phone or webcam lens has.
+ViewCamera view_camera() {
+    ViewCamera c;
+    c.matrix = cv::Matx33d(420, 0, 166.3, 0, 415, 118.7, 0, 0, 1);
+    c.distortion = {-0.22, 0.05, 0.001, -0.0008, 0};
+    c.image_size = {320, 240};
+    return c;
+}
+
+// A checkerboard print at 10 px a millimetre: `n` x `n` squares of 10 mm
+// on a 10 mm white margin.
+cv::Mat checker(int n = 6) {
+    constexpr int sq = 100, margin = 100;
+    cv::Mat img(n * sq + 2 * margin, n * sq + 2 * margin, CV_8UC3, cv::Scalar::all(255));
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+            if ((x + y) % 2 == 0) img(cv::Rect(margin + x * sq, margin + y * sq, sq, sq)).setTo(cv::Scalar::all(0));
+    return img;
+}
+
+const cv::Vec3d kRvec(0.45, -0.3, 0.2), kTvec(-0.045, -0.035, 0.19);
+
+double srgb_to_linear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+
+// Where the projected line from `a` to `b` (metres, the print's frame)
+// crosses image row (or column, `along_x` false) `at`, by projectPoints
+// at every hundredth of a millimetre.
+std::optional<double> crossing(const ViewCamera& cam, const cv::Vec3d& rvec, const cv::Vec3d& tvec, cv::Point3d a, cv::Point3d b,
+                               double at, bool along_x) {
+    std::vector<cv::Point3d> line;
+    const int steps = static_cast<int>(cv::norm(b - a) * 1e5);
+    for (int i = 0; i <= steps; ++i) line.push_back(a + (b - a) * (static_cast<double>(i) / steps));
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(line, rvec, tvec, cam.matrix, cam.distortion, img);
+    for (std::size_t i = 0; i + 1 < img.size(); ++i) {
+        const double p = along_x ? img[i].y : img[i].x, q = along_x ? img[i + 1].y : img[i + 1].x;
+        if ((p - at) * (q - at) <= 0 && p != q) {
+            const double f = (at - p) / (q - p);
+            const cv::Point2d c = img[i] + (img[i + 1] - img[i]) * f;
+            return along_x ? c.x : c.y;
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+TEST(SimulateView, EdgesLandWhereProjectPointsPutsThem) {
+    // A black square 40 mm wide on white, its centre 40 mm into the print.
+    cv::Mat print(800, 800, CV_8UC3, cv::Scalar::all(255));
+    print(cv::Rect(200, 200, 400, 400)).setTo(cv::Scalar::all(0));
+    const ViewCamera cam = view_camera();
+    // Tilted, turned, off the frame's centre, where the distortion bends it.
+    const cv::Vec3d rvec(0.35, -0.3, 0.15);
+    cv::Matx33d r;
+    cv::Rodrigues(rvec, r);
+    const cv::Vec3d tvec = cv::Vec3d(0.028, 0.018, 0.15) - r * cv::Vec3d(0.04, 0.04, 0);
+    const cv::Mat view = simulate_view(print, 10, cam, rvec, tvec, capture(), 1);
+    ASSERT_EQ(view.size(), cam.image_size);
+    ASSERT_EQ(view.type(), CV_8UC3);
+
+    // A box-filtered edge from paper to ink puts the edge at the paper it
+    // leaves: the sum of the linear values across it, from the window's start.
+    cv::Mat grey;
+    cv::cvtColor(view, grey, cv::COLOR_BGR2GRAY);
+    const double lo = 0.02, hi = 0.06;  // the square's sides, in metres
+    struct Side { cv::Point3d a, b; bool along_x; };  // along_x: scanned along rows
+    const std::vector<Side> sides = {{{lo, lo, 0}, {lo, hi, 0}, true}, {{hi, lo, 0}, {hi, hi, 0}, true},
+                                     {{lo, lo, 0}, {hi, lo, 0}, false}, {{lo, hi, 0}, {hi, hi, 0}, false}};
+    std::vector<cv::Point2d> straight, bent;
+    cv::projectPoints(std::vector<cv::Point3d>{{lo, lo, 0}, {hi, hi, 0}}, rvec, tvec, cam.matrix, cv::noArray(), straight);
+    cv::projectPoints(std::vector<cv::Point3d>{{lo, lo, 0}, {hi, hi, 0}}, rvec, tvec, cam.matrix, cam.distortion, bent);
+    const double moved = std::max(cv::norm(straight[0] - bent[0]), cv::norm(straight[1] - bent[1]));
+    std::vector<cv::Point2d> ends;
+    cv::projectPoints(std::vector<cv::Point3d>{{lo, lo, 0}, {hi, lo, 0}, {hi, hi, 0}, {lo, hi, 0}}, rvec, tvec, cam.matrix, cam.distortion, ends);
+    for (const cv::Point2d& e : ends)
+        ASSERT_TRUE(cv::Rect(10, 10, cam.image_size.width - 20, cam.image_size.height - 20).contains(e)) << "the square leaves the frame";
+    double worst = 0;
+    int scans = 0;
+    for (const Side& side : sides) {
+        const cv::Point2d centre = [&] {
+            std::vector<cv::Point2d> m;
+            cv::projectPoints(std::vector<cv::Point3d>{(side.a + side.b) * 0.5}, rvec, tvec, cam.matrix, cam.distortion, m);
+            return m[0];
+        }();
+        for (int k = -12; k <= 12; k += 3) {
+            const int at = static_cast<int>(std::lround(side.along_x ? centre.y : centre.x)) + k;
+            const auto truth = crossing(cam, rvec, tvec, side.a, side.b, at, side.along_x);
+            ASSERT_TRUE(truth);
+            const int c = static_cast<int>(std::lround(*truth)), from = c - 5, to = c + 5;
+            auto value = [&](int i) {
+                return srgb_to_linear((side.along_x ? grey.at<std::uint8_t>(at, i) : grey.at<std::uint8_t>(i, at)) / 255.0);
+            };
+            const bool paper_first = value(from) > value(to);
+            double paper = 0;
+            for (int i = from; i <= to; ++i) paper += value(i);
+            // Pixel i covers [i - 0.5, i + 0.5): the paper's share ends at the edge.
+            const double found = paper_first ? from - 0.5 + paper : to + 0.5 - paper;
+            worst = std::max(worst, std::abs(found - *truth));
+            ++scans;
+        }
+    }
+    std::printf("view: %d edge crossings, worst %.3f px from projectPoints; distortion moves the corners %.1f px\n", scans, worst, moved);
+    EXPECT_LT(worst, 0.05);
+    EXPECT_GT(moved, 3) << "the pose should put the square where the distortion matters";
+
+    // Off the print: the neutral background, darker than the paper, grey.
+    const cv::Vec3b corner = view.at<cv::Vec3b>(2, 2);
+    EXPECT_LT(corner[1], 200);
+    EXPECT_LE(std::abs(corner[0] - corner[2]), 2);
+}
+
+TEST(SimulateView, SameSeedSameBytes) {
+    const cv::Mat board = checker(4);
+    const ViewRenderer renderer(view_camera(), 2);
+    Capture c = capture();
+    c.blur_sigma_px = 0.8, c.noise = 0.01, c.bayer = true, c.jpeg_quality = 90;
+    const cv::Mat a = renderer.render(board, 10, kRvec, kTvec, c, 7);
+    const cv::Mat b = renderer.render(board, 10, kRvec, kTvec, c, 7);
+    const cv::Mat other = renderer.render(board, 10, kRvec, kTvec, c, 8);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(a, simulate_view(board, 10, renderer.camera(), kRvec, kTvec, c, 7), cv::NORM_INF) == 0,
+              renderer.supersample() == 3)
+        << "simulate_view supersamples 3x3";
+    EXPECT_GT(cv::norm(a, other, cv::NORM_INF), 0) << "another seed, other noise";
+}
+
+TEST(SimulateView, TheTagIsFoundWhereTheCameraPutsIt) {
+    // The test print at 26 px a cell, taken as 10 px a millimetre.
+    const Print& p = print();
+    const ViewCamera cam = view_camera();
+    const cv::Vec3d rvec(0.3, 0.25, 0.1), tvec(-0.03, -0.025, 0.12);
+    const cv::Mat view = simulate_view(p.img, 10, cam, rvec, tvec, capture(), 3);
+    const auto d = find_tag(view);
+    ASSERT_TRUE(d);
+    std::vector<cv::Point3d> corners;
+    for (const cv::Point2d& c : p.corners) corners.emplace_back(c.x / 10 / 1000, c.y / 10 / 1000, 0);
+    std::vector<cv::Point2d> truth;
+    cv::projectPoints(corners, rvec, tvec, cam.matrix, cam.distortion, truth);
+    double worst = 0;
+    // The detector's pixel centres are at i + 0.5, OpenCV's at i.
+    for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, cv::norm(d->corners[3 - i] - cv::Point2d(0.5, 0.5) - truth[i]));
+    std::printf("view: the detector's corners within %.3f px of projectPoints\n", worst);
+    EXPECT_LT(worst, 0.5);
+}
+
+TEST(SimulateView, RejectsWhatItCannotRender) {
+    const cv::Mat board = checker(2);
+    ViewCamera cam = view_camera();
+    const ViewRenderer renderer(cam, 1);
+    EXPECT_THROW(renderer.render(cv::Mat(), 10, kRvec, kTvec, capture(), 1), std::invalid_argument);
+    cv::Mat grey;
+    cv::cvtColor(board, grey, cv::COLOR_BGR2GRAY);
+    EXPECT_THROW(renderer.render(grey, 10, kRvec, kTvec, capture(), 1), std::invalid_argument);
+    EXPECT_THROW(renderer.render(board, 0, kRvec, kTvec, capture(), 1), std::invalid_argument);
+    EXPECT_THROW(renderer.render(board, std::nan(""), kRvec, kTvec, capture(), 1), std::invalid_argument);
+    EXPECT_THROW(renderer.render(board, 10, kRvec, cv::Vec3d(0, 0, std::nan("")), capture(), 1), std::invalid_argument);
+    // Looking along the plane: the camera on it.
+    EXPECT_THROW(renderer.render(board, 10, cv::Vec3d(CV_PI / 2, 0, 0), cv::Vec3d(0, 0, 0), capture(), 1), std::invalid_argument);
+    Capture c = capture();
+    c.blur_sigma_px = 60;
+    EXPECT_THROW(renderer.render(board, 10, kRvec, kTvec, c, 1), std::invalid_argument);
+    c = capture();
+    c.jpeg_quality = -1;
+    EXPECT_THROW(renderer.render(board, 10, kRvec, kTvec, c, 1), std::invalid_argument);
+
+    EXPECT_THROW(ViewRenderer(cam, 0), std::invalid_argument);
+    EXPECT_THROW(ViewRenderer(cam, 9), std::invalid_argument);
+    cam.distortion = {0.1, 0.2, 0.3};
+    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    cam = view_camera();
+    cam.matrix(0, 0) = -400;
+    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    cam = view_camera();
+    cam.matrix(0, 1) = 0.5;
+    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    cam = view_camera();
+    cam.image_size = {8, 240};
+    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    cam = view_camera();
+    cam.distortion[0] = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
 }

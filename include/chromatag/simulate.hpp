@@ -74,6 +74,60 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
 // frame, or blur, noise, exposure or JPEG quality out of the ranges above.
 cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed);
 
+// A camera looking at a printed, planar target (a board, a page): its
+// intrinsics and distortion in OpenCV's model and convention (pixel (i, j)
+// centred on (i, j), as cv::projectPoints puts points), and its frame size.
+struct ViewCamera {
+    cv::Matx33d matrix = cv::Matx33d::eye();
+    std::vector<double> distortion;  // 0, 4, 5, 8, 12 or 14 coefficients, as OpenCV takes them
+    cv::Size image_size;
+};
+
+// Renders views of printed targets through one camera. The rays of the
+// camera's pixels (undistorted once, `supersample` x `supersample` a pixel)
+// are kept, so that views after the first cost only the sampling.
+class ViewRenderer {
+public:
+    // Throws std::invalid_argument for a frame size outside 16..8192 a side,
+    // a matrix that is not a finite pinhole (fx, fy > 0, no skew, bottom row
+    // 0 0 1), a distortion of another length or not finite, or a supersample
+    // outside 1..8.
+    explicit ViewRenderer(const ViewCamera& camera, int supersample = 3);
+
+    // `print`: 8-bit BGR sRGB image of the target as a D65 white-balanced
+    // camera sees it face on, at `px_per_mm` pixels a millimetre. The
+    // target's frame: origin at the print's top-left corner (the outer
+    // corner of pixel (0, 0)), x right, y down, z into the print, in metres,
+    // so a point (x, y, 0) lies at print pixel coordinates 1000 x px_per_mm
+    // (x, y) with pixel i spanning [i, i + 1). (rvec, tvec_m) takes target
+    // points into the camera's frame, as cv::solvePnP and cv::projectPoints
+    // have it. Each pixel averages the print, sampled bilinearly in linear
+    // light, at its supersample points (the print first area-averaged, by a
+    // whole factor, down to about the samples' spacing where they are
+    // finest); what sees no print sees a neutral grey gradient. Then the
+    // capture's camera: simulate_camera's stages on the linear frame, its
+    // white balance measured on the frame's brightest neutral pixels (the
+    // paper); the capture's geometry fields are ignored. Same inputs and
+    // seed, same bytes. Throws std::invalid_argument for an empty or
+    // non-8-bit-BGR print, px_per_mm outside (0, 1000], a pose not finite
+    // or with the camera on the target's plane, or camera values out of
+    // simulate_camera's ranges.
+    cv::Mat render(const cv::Mat& print, double px_per_mm, const cv::Vec3d& rvec, const cv::Vec3d& tvec_m,
+                   const Capture& capture, std::uint64_t seed) const;
+
+    const ViewCamera& camera() const { return camera_; }
+    int supersample() const { return supersample_; }
+
+private:
+    ViewCamera camera_;
+    int supersample_ = 3;
+    cv::Mat rays_;  // CV_32FC2, the frame supersample times larger: normalised image coordinates
+};
+
+// One view through a renderer made for it (ViewRenderer for several views).
+cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const ViewCamera& camera, const cv::Vec3d& rvec,
+                      const cv::Vec3d& tvec_m, const Capture& capture, std::uint64_t seed);
+
 // The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`
 // (1..100), 4:2:0 chroma subsampling. simulate_capture decodes exactly these bytes.
 std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality);
