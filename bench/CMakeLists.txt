@@ -1,6 +1,7 @@
 # The benchmarks (README.md here says what each measures and how to run it):
-# chromatag-bench-gen, chromatag-bench-detect, chromatag-bench-robustness and
-# chromatag-bench-false. Included from the top level with add_subdirectory(bench).
+# chromatag-bench-gen, chromatag-bench-detect, chromatag-bench-robustness,
+# chromatag-bench-false and chromatag-bench-calibrate. Included from the top
+# level with add_subdirectory(bench).
 
 # chromatag-bench-gen: chromatag-gen's speed against a plain OpenCV aruco loop,
 # and its peak memory against the number of pages.
@@ -38,3 +39,10 @@ target_compile_options(chromatag-bench-robustness PRIVATE ${CHROMATAG_WARNINGS})
 add_executable(chromatag-bench-false false_bench.cpp)
 target_link_libraries(chromatag-bench-false PRIVATE chromatag)
 target_compile_options(chromatag-bench-false PRIVATE ${CHROMATAG_WARNINGS})
+
+# chromatag-bench-calibrate: a camera calibrated from a ChromaTag board and
+# from a ChArUco board of the same size, through the same simulated views.
+add_executable(chromatag-bench-calibrate calib_bench.cpp)
+target_link_libraries(chromatag-bench-calibrate PRIVATE chromatag nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(chromatag-bench-calibrate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(chromatag-bench-calibrate PRIVATE ${CHROMATAG_WARNINGS})

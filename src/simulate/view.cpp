@@ -94,18 +94,38 @@ int reduction(const cv::Mat& rays, int s, const PlaneMap& map, cv::Size print) {
     return std::clamp(static_cast<int>(std::floor(finest)), 1, std::max(1, std::min(print.width, print.height) / 4));
 }
 
-// The print in linear light, each k x k block averaged (light adds in
-// linear values); the last blocks padded by repeating the edge, which the
-// coverage test leaves out anyway.
-cv::Mat reduced_linear(const cv::Mat& print, int k) {
-    cv::Mat linear = simulate::decode_to_linear(print);
-    if (k == 1) return linear;
-    const int pw = (print.cols + k - 1) / k * k, ph = (print.rows + k - 1) / k * k;
-    if (pw != print.cols || ph != print.rows)
-        cv::copyMakeBorder(linear, linear, 0, ph - print.rows, 0, pw - print.cols, cv::BORDER_REPLICATE);
-    cv::Mat small;
-    cv::resize(linear, small, cv::Size(pw / k, ph / k), 0, 0, cv::INTER_AREA);
-    return small;
+// The part `area` of the print in linear light, each k x k block averaged
+// (light adds in linear values), straight from the 8-bit pixels: a page at
+// 600 dpi would be half a gigabyte as float. Blocks cut by the print's
+// edge average what they hold.
+cv::Mat reduced_linear(const cv::Mat& print, cv::Rect area, int k) {
+    static const std::vector<float> lut = [] {
+        cv::Mat ramp(1, 256, CV_8UC3);
+        for (int i = 0; i < 256; ++i) ramp.at<cv::Vec3b>(0, i) = cv::Vec3b::all(static_cast<std::uint8_t>(i));
+        const cv::Mat lin = simulate::decode_to_linear(ramp);
+        std::vector<float> t(256);
+        for (int i = 0; i < 256; ++i) t[static_cast<std::size_t>(i)] = lin.at<cv::Vec3f>(0, i)[0];
+        return t;
+    }();
+    const int w = (area.width + k - 1) / k, h = (area.height + k - 1) / k;
+    cv::Mat out(h, w, CV_32FC3);
+    cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& range) {
+        for (int j = range.start; j < range.end; ++j) {
+            const int rows = std::min(k, area.height - j * k);
+            float* o = out.ptr<float>(j);
+            for (int i = 0; i < w; ++i) {
+                const int cols = std::min(k, area.width - i * k);
+                float sum[3] = {0, 0, 0};
+                for (int y = 0; y < rows; ++y) {
+                    const std::uint8_t* in = print.ptr<std::uint8_t>(area.y + j * k + y) + 3 * (area.x + i * k);
+                    for (int x = 0; x < 3 * cols; x += 3) sum[0] += lut[in[x]], sum[1] += lut[in[x + 1]], sum[2] += lut[in[x + 2]];
+                }
+                const float n = static_cast<float>(rows * cols);
+                o[3 * i] = sum[0] / n, o[3 * i + 1] = sum[1] / n, o[3 * i + 2] = sum[2] / n;
+            }
+        }
+    });
+    return out;
 }
 
 }  // namespace
@@ -116,33 +136,37 @@ ViewRenderer::ViewRenderer(const ViewCamera& camera, int supersample) : camera_(
     const int s = supersample, w = camera.image_size.width * s, h = camera.image_size.height * s;
     rays_.create(h, w, CV_32FC2);
     const cv::Matx33d& k = camera.matrix;
-    std::vector<cv::Point2d> in(static_cast<std::size_t>(w)), out;
-    for (int y = 0; y < h; ++y) {
-        // Sample (a, b) of pixel (i, j), kept at (i s + a, j s + b), sits in
-        // the pixel's cell (a, b) of s x s, at the a s + b-th of s^2 places
-        // across and the b s + a-th down: no two samples share a column or a
-        // row, so an edge along either axis is antialiased in s^2 steps,
-        // not s. The pixel centre is OpenCV's (i, j).
-        const int j = y / s, b = y % s;
-        for (int x = 0; x < w; ++x) {
-            const int i = x / s, a = x % s;
-            in[static_cast<std::size_t>(x)] = {i - 0.5 + (a * s + b + 0.5) / (s * s), j - 0.5 + (b * s + a + 0.5) / (s * s)};
+    // Rows side by side: undistorting a frame's samples is the costliest
+    // step of all, and done once.
+    cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& range) {
+        std::vector<cv::Point2d> in(static_cast<std::size_t>(w)), out;
+        for (int y = range.start; y < range.end; ++y) {
+            // Sample (a, b) of pixel (i, j), kept at (i s + a, j s + b), sits in
+            // the pixel's cell (a, b) of s x s, at the a s + b-th of s^2 places
+            // across and the b s + a-th down: no two samples share a column or
+            // a row, so an edge along either axis is antialiased in s^2 steps,
+            // not s. The pixel centre is OpenCV's (i, j).
+            const int j = y / s, b = y % s;
+            for (int x = 0; x < w; ++x) {
+                const int i = x / s, a = x % s;
+                in[static_cast<std::size_t>(x)] = {i - 0.5 + (a * s + b + 0.5) / (s * s), j - 0.5 + (b * s + a + 0.5) / (s * s)};
+            }
+            if (camera.distortion.empty()) {
+                out.resize(in.size());
+                for (std::size_t q = 0; q < in.size(); ++q) out[q] = {(in[q].x - k(0, 2)) / k(0, 0), (in[q].y - k(1, 2)) / k(1, 1)};
+            } else {
+                // OpenCV's default of 5 iterations leaves hundredths of a pixel
+                // near the corners of a strongly distorted frame.
+                cv::undistortPoints(in, out, k, camera.distortion, cv::noArray(), cv::noArray(),
+                                    cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+            }
+            cv::Vec2f* row = rays_.ptr<cv::Vec2f>(y);
+            for (int x = 0; x < w; ++x) {
+                const cv::Point2d& p = out[static_cast<std::size_t>(x)];
+                row[x] = cv::Vec2f(static_cast<float>(p.x), static_cast<float>(p.y));
+            }
         }
-        if (camera.distortion.empty()) {
-            out.resize(in.size());
-            for (std::size_t i = 0; i < in.size(); ++i) out[i] = {(in[i].x - k(0, 2)) / k(0, 0), (in[i].y - k(1, 2)) / k(1, 1)};
-        } else {
-            // OpenCV's default of 5 iterations leaves hundredths of a pixel
-            // near the corners of a strongly distorted frame.
-            cv::undistortPoints(in, out, k, camera.distortion, cv::noArray(), cv::noArray(),
-                                cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
-        }
-        cv::Vec2f* row = rays_.ptr<cv::Vec2f>(y);
-        for (int x = 0; x < w; ++x) {
-            const cv::Point2d& p = out[static_cast<std::size_t>(x)];
-            row[x] = cv::Vec2f(static_cast<float>(p.x), static_cast<float>(p.y));
-        }
-    }
+    });
 }
 
 cv::Mat ViewRenderer::render(const cv::Mat& print, double px_per_mm, const cv::Vec3d& rvec, const cv::Vec3d& tvec_m,
@@ -161,56 +185,79 @@ cv::Mat ViewRenderer::render(const cv::Mat& print, double px_per_mm, const cv::V
     if (!(std::abs(on_plane) > 1e-9 * std::max(1e-3, cv::norm(tvec_m)))) bad("the camera lies on the target's plane");
     const PlaneMap map{to_image.inv(), 1000 * px_per_mm};
 
+    const int k = reduction(rays_, supersample_, map, print.size());
+    const int s = supersample_, width = camera_.image_size.width, height = camera_.image_size.height;
+    const double pw = print.cols, ph = print.rows;
+
+    // The part of the print the samples reach, so that only that part is
+    // decoded (a page at 600 dpi is half a gigabyte as float).
+    double x0 = pw, y0 = ph, x1 = 0, y1 = 0;
+    for (int y = 0; y < rays_.rows; ++y) {
+        const cv::Vec2f* ray = rays_.ptr<cv::Vec2f>(y);
+        for (int x = 0; x < rays_.cols; ++x) {
+            double px = -1, py = -1;
+            if (map(ray[x][0], ray[x][1], px, py) && px >= 0 && py >= 0 && px < pw && py < ph)
+                x0 = std::min(x0, px), y0 = std::min(y0, py), x1 = std::max(x1, px), y1 = std::max(y1, py);
+        }
+    }
+    cv::Mat small;
+    cv::Point2d offset;
+    if (x1 >= x0) {
+        // Two blocks of margin, for the bilinear neighbours at the area's edge.
+        const int ax = std::max(0, static_cast<int>(std::floor(x0)) - 2 * k), ay = std::max(0, static_cast<int>(std::floor(y0)) - 2 * k);
+        const int bx = std::min(print.cols, static_cast<int>(std::ceil(x1)) + 2 * k),
+                  by = std::min(print.rows, static_cast<int>(std::ceil(y1)) + 2 * k);
+        small = reduced_linear(print, cv::Rect(ax, ay, bx - ax, by - ay), k);
+        offset = {static_cast<double>(ax), static_cast<double>(ay)};
+    }
+
     cv::RNG rng(splitmix64(seed));
     Background bg;
     const double angle = rng.uniform(0.0, 2 * CV_PI);
     bg.level = rng.uniform(0.14, 0.22), bg.ca = std::cos(angle), bg.sa = std::sin(angle);
 
-    const int k = reduction(rays_, supersample_, map, print.size());
-    const cv::Mat small = reduced_linear(print, k);
-    const int s = supersample_, width = camera_.image_size.width, height = camera_.image_size.height;
-    const double pw = print.cols, ph = print.rows;
-    const float inv = 1.0f / static_cast<float>(s * s);
-
     cv::Mat frame(camera_.image_size, CV_32FC3);
-    // A strip of rows at a time keeps the maps and samples small.
+    const float inv = 1.0f / static_cast<float>(s * s);
+    // Strips of rows, side by side: each sample's place in the reduced
+    // print (NaN where it sees none), remapped, then averaged a pixel.
     constexpr int strip = 32;
-    cv::Mat mapx, mapy, inside, sampled;
-    for (int y0 = 0; y0 < height; y0 += strip) {
-        const int rows = std::min(strip, height - y0);
-        mapx.create(rows * s, width * s, CV_32F);
-        mapy.create(rows * s, width * s, CV_32F);
-        inside.create(rows * s, width * s, CV_8U);
-        for (int y = 0; y < rows * s; ++y) {
-            const cv::Vec2f* ray = rays_.ptr<cv::Vec2f>(y0 * s + y);
-            float* mx = mapx.ptr<float>(y);
-            float* my = mapy.ptr<float>(y);
-            std::uint8_t* in = inside.ptr<std::uint8_t>(y);
-            for (int x = 0; x < width * s; ++x) {
-                double px = -1, py = -1;
-                const bool hit = map(ray[x][0], ray[x][1], px, py) && px >= 0 && py >= 0 && px < pw && py < ph;
-                in[x] = hit ? 1 : 0;
-                // remap centres pixel i on i, the print's pixel i spans [i, i + 1).
-                mx[x] = hit ? static_cast<float>(px / k - 0.5) : 0.0f;
-                my[x] = hit ? static_cast<float>(py / k - 0.5) : 0.0f;
-            }
-        }
-        cv::remap(small, sampled, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-        for (int j = 0; j < rows; ++j) {
-            cv::Vec3f* out = frame.ptr<cv::Vec3f>(y0 + j);
-            const double v = (y0 + j + 0.5) / height - 0.5;
-            for (int i = 0; i < width; ++i) {
-                const float back = bg.at((i + 0.5) / width - 0.5, v);
-                cv::Vec3f sum;
-                for (int b = 0; b < s; ++b) {
-                    const cv::Vec3f* sp = sampled.ptr<cv::Vec3f>(j * s + b) + i * s;
-                    const std::uint8_t* in = inside.ptr<std::uint8_t>(j * s + b) + i * s;
-                    for (int a = 0; a < s; ++a) sum += in[a] ? sp[a] : cv::Vec3f::all(back);
+    cv::parallel_for_(cv::Range(0, (height + strip - 1) / strip), [&](const cv::Range& range) {
+        cv::Mat sx, sy, sampled;
+        for (int n = range.start; n < range.end; ++n) {
+            const int r0 = n * strip, rows = std::min(strip, height - r0);
+            sx.create(rows * s, width * s, CV_32F);
+            sy.create(rows * s, width * s, CV_32F);
+            for (int y = 0; y < rows * s; ++y) {
+                const cv::Vec2f* ray = rays_.ptr<cv::Vec2f>(r0 * s + y);
+                float* mx = sx.ptr<float>(y);
+                float* my = sy.ptr<float>(y);
+                for (int x = 0; x < width * s; ++x) {
+                    double px = -1, py = -1;
+                    if (map(ray[x][0], ray[x][1], px, py) && px >= 0 && py >= 0 && px < pw && py < ph) {
+                        // remap centres pixel i on i; the print's pixel i spans [i, i + 1).
+                        mx[x] = static_cast<float>((px - offset.x) / k - 0.5), my[x] = static_cast<float>((py - offset.y) / k - 0.5);
+                    } else {
+                        mx[x] = my[x] = std::numeric_limits<float>::quiet_NaN();
+                    }
                 }
-                out[i] = sum * inv;
+            }
+            if (!small.empty()) cv::remap(small, sampled, sx, sy, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+            for (int j = 0; j < rows; ++j) {
+                cv::Vec3f* out = frame.ptr<cv::Vec3f>(r0 + j);
+                const double v = (r0 + j + 0.5) / height - 0.5;
+                for (int i = 0; i < width; ++i) {
+                    const float back = bg.at((i + 0.5) / width - 0.5, v);
+                    cv::Vec3f sum;
+                    for (int b = 0; b < s; ++b) {
+                        const float* hit = sx.ptr<float>(j * s + b) + i * s;
+                        const cv::Vec3f* sp = small.empty() ? nullptr : sampled.ptr<cv::Vec3f>(j * s + b) + i * s;
+                        for (int a = 0; a < s; ++a) sum += std::isnan(hit[a]) ? cv::Vec3f::all(back) : sp[a];
+                    }
+                    out[i] = sum * inv;
+                }
             }
         }
-    }
+    });
 
     // The camera, as simulate_camera has it: the paper is the frame's
     // brightest neutral, so white balance finds it there.

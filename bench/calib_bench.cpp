@@ -1,0 +1,536 @@
+// chromatag-bench-calibrate: a camera calibrated from a ChromaTag board and
+// from an OpenCV ChArUco board of the same size, printed and captured
+// alike: both pages at the same resolution, the same simulated camera (a
+// known lens, with distortion), the same poses, the same capture stages and
+// seeds. Each system calibrates OpenCV's 5-coefficient model with
+// cv::calibrateCamera's default flags; the recovered intrinsics are
+// compared with the truth. Then with fewer views, and with a third of each
+// board hidden. Prints tables (and --json FILE); progress on stderr.
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "chromatag/board.hpp"
+#include "chromatag/detect.hpp"
+#include "chromatag/render.hpp"
+#include "chromatag/sheet.hpp"
+#include "chromatag/simulate.hpp"
+#include "chromatag/verify.hpp"
+
+using namespace chromatag;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The camera to be recovered: 4:3, the principal point off the centre, fy
+// a little under fx, barrel distortion as a wide webcam lens has.
+ViewCamera truth_camera() {
+    ViewCamera c;
+    c.image_size = {1280, 960};
+    c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
+    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
+    return c;
+}
+
+constexpr int kViews = 20;
+constexpr double kDpi = 600;
+// ChArUco: 6 x 9 squares of 25 mm (150 x 225 mm, the ChromaTag board's
+// 147 x 225 mm between its outer size-square corners), markers 3/4 of a
+// square, from DICT_5X5_100: the smallest predefined 5x5 dictionary that
+// holds the board's 27 markers (5x5 bits, nearer tag36h11's 6x6 than 4x4
+// and with cells large enough to read at this distance).
+constexpr int kSquaresX = 6, kSquaresY = 9;
+constexpr double kSquareMm = 25, kMarkerShare = 0.75;
+// Below this, a view is left out of a calibration, by either system.
+constexpr std::size_t kMinPoints = 8;
+
+struct ViewPose {
+    cv::Vec3d rvec, tvec;  // the print's frame to the camera's
+    double tilt_deg = 0, roll_deg = 0;
+};
+
+// One view's points: in the board's own frame (what calibration gets) and
+// in the print's (for the error against the true projection).
+struct ViewPoints {
+    std::vector<cv::Point3f> object;
+    std::vector<cv::Point2f> image;
+    std::vector<cv::Point3d> in_print;
+    // ChArUco only: the corners and their ids, as calibrateCameraCharuco takes them.
+    std::vector<cv::Point2f> charuco;
+    std::vector<int> ids;
+};
+
+struct Calibration {
+    bool ok = false;
+    std::string error;
+    cv::Matx33d matrix;
+    std::vector<double> distortion;
+    double rms = 0;
+    int views = 0;
+};
+
+struct CornerTruth {
+    double rms = -1;
+    cv::Point2d mean;
+};
+
+struct SystemRun {
+    std::string name;
+    std::vector<ViewPoints> views;  // by pose
+    CornerTruth corners;            // detected corners against the true projection
+    Calibration all;
+    std::map<int, Calibration> first;  // calibrated on the first N poses' views
+};
+
+// The ChromaTag side's calibration, on the points chromatag_points matched:
+// the two are what the library's own calibration will replace.
+Calibration calibrate_from_points(const std::vector<ViewPoints>& views, cv::Size size) {
+    std::vector<std::vector<cv::Point3f>> object;
+    std::vector<std::vector<cv::Point2f>> image;
+    for (const ViewPoints& v : views)
+        if (v.object.size() >= kMinPoints) object.push_back(v.object), image.push_back(v.image);
+    Calibration c;
+    c.views = static_cast<int>(object.size());
+    if (object.size() < 3) {
+        c.error = "fewer than 3 usable views";
+        return c;
+    }
+    try {
+        cv::Mat k, d;
+        std::vector<cv::Mat> rvecs, tvecs;
+        c.rms = cv::calibrateCamera(object, image, size, k, d, rvecs, tvecs);
+        c.matrix = cv::Matx33d(k);
+        c.distortion.assign(d.begin<double>(), d.end<double>());
+        c.ok = true;
+    } catch (const cv::Exception& e) {
+        c.error = e.what();
+    }
+    return c;
+}
+
+// Detections matched to the board by code A (code B, when read, must be
+// the board's too), four corners a tag. The detector's pixel centres are at
+// i + 0.5 (libapriltag's), OpenCV's at i: its corners move half a pixel
+// back for OpenCV.
+ViewPoints chromatag_points(const std::vector<Detection>& found, const Board& board, const cv::Point3d& board_in_print) {
+    ViewPoints v;
+    std::vector<std::uint32_t> seen;
+    for (const Detection& d : found) {
+        const BoardTag* tag = board.find(static_cast<std::uint32_t>(d.a.id));
+        if (!tag || (d.b && static_cast<std::uint32_t>(d.b->id) != tag->spec.b)) continue;
+        if (std::find(seen.begin(), seen.end(), tag->spec.a) != seen.end()) continue;  // a code twice: keep the first
+        seen.push_back(tag->spec.a);
+        for (std::size_t i = 0; i < 4; ++i) {
+            const cv::Point3d& p = tag->corners[i];
+            v.object.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), 0.0f);
+            v.image.emplace_back(static_cast<float>(d.corners[i].x - 0.5), static_cast<float>(d.corners[i].y - 0.5));
+            v.in_print.push_back(p + board_in_print);
+        }
+    }
+    return v;
+}
+
+// ChArUco as its documentation has it: markers with the default
+// parameters, then the chessboard corners interpolated between them and
+// refined (interpolateCornersCharuco runs cornerSubPix on them).
+ViewPoints charuco_points(const cv::Mat& frame, const cv::Ptr<cv::aruco::CharucoBoard>& board, const cv::Point3d& board_in_print) {
+    ViewPoints v;
+    std::vector<std::vector<cv::Point2f>> markers;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(frame, board->dictionary, markers, ids);
+    if (ids.empty()) return v;
+    cv::aruco::interpolateCornersCharuco(markers, ids, frame, board, v.charuco, v.ids);
+    for (std::size_t i = 0; i < v.ids.size(); ++i) {
+        const cv::Point3f& p = board->chessboardCorners[static_cast<std::size_t>(v.ids[i])];
+        v.object.push_back(p);
+        v.image.push_back(v.charuco[i]);
+        v.in_print.push_back(cv::Point3d(p.x, p.y, p.z) + board_in_print);
+    }
+    return v;
+}
+
+Calibration calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Ptr<cv::aruco::CharucoBoard>& board, cv::Size size) {
+    std::vector<std::vector<cv::Point2f>> corners;
+    std::vector<std::vector<int>> ids;
+    for (const ViewPoints& v : views)
+        if (v.ids.size() >= kMinPoints) corners.push_back(v.charuco), ids.push_back(v.ids);
+    Calibration c;
+    c.views = static_cast<int>(corners.size());
+    if (corners.size() < 3) {
+        c.error = "fewer than 3 usable views";
+        return c;
+    }
+    try {
+        cv::Mat k, d;
+        c.rms = cv::aruco::calibrateCameraCharuco(corners, ids, board, size, k, d);
+        c.matrix = cv::Matx33d(k);
+        c.distortion.assign(d.begin<double>(), d.end<double>());
+        c.ok = true;
+    } catch (const cv::Exception& e) {
+        c.error = e.what();
+    }
+    return c;
+}
+
+// The detected corners against where the true camera puts them: the RMS
+// distance, and the mean offset (what a pose absorbs and a principal point
+// may take up).
+CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector<ViewPose>& poses, const ViewCamera& cam) {
+    double sum = 0;
+    cv::Point2d mean;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        if (views[i].in_print.empty()) continue;
+        std::vector<cv::Point2d> truth;
+        cv::projectPoints(views[i].in_print, poses[i].rvec, poses[i].tvec, cam.matrix, cam.distortion, truth);
+        for (std::size_t j = 0; j < truth.size(); ++j) {
+            const cv::Point2d e = cv::Point2d(views[i].image[j]) - truth[j];
+            sum += e.dot(e), mean += e, ++n;
+        }
+    }
+    if (!n) return {};
+    return {std::sqrt(sum / static_cast<double>(n)), mean * (1.0 / static_cast<double>(n))};
+}
+
+cv::Matx33d rotation(const cv::Vec3d& axis_angle) {
+    cv::Matx33d r;
+    cv::Rodrigues(axis_angle, r);
+    return r;
+}
+
+// Twenty poses from one seed: the board's centre 0.33-0.5 m away, tilted
+// 5-45 degrees about an axis in any direction, rolled within +-60 degrees,
+// off the frame's centre; every fifth pushed so that about a quarter of the
+// board leaves the frame.
+std::vector<ViewPose> make_poses(const ViewCamera& cam, const cv::Point3d& centre_in_print) {
+    cv::RNG rng(20240611);
+    std::vector<ViewPose> poses;
+    const double fx = cam.matrix(0, 0), fy = cam.matrix(1, 1);
+    for (int i = 0; i < kViews; ++i) {
+        ViewPose p;
+        p.tilt_deg = rng.uniform(5.0, 45.0);
+        const double dir = rng.uniform(0.0, 2 * CV_PI);
+        p.roll_deg = rng.uniform(-60.0, 60.0);
+        const double z = rng.uniform(0.33, 0.5);
+        double ox = rng.uniform(-0.12, 0.12) * cam.image_size.width, oy = rng.uniform(-0.1, 0.1) * cam.image_size.height;
+        if (i % 5 == 4) {  // partly out of the frame
+            const double side = rng.uniform(0.0, 2 * CV_PI);
+            ox = 0.38 * cam.image_size.width * std::cos(side), oy = 0.36 * cam.image_size.height * std::sin(side);
+        }
+        const double t = p.tilt_deg * CV_PI / 180;
+        const cv::Matx33d r = rotation(cv::Vec3d(0, 0, p.roll_deg * CV_PI / 180)) *
+                              rotation(cv::Vec3d(std::cos(dir) * t, std::sin(dir) * t, 0));
+        cv::Rodrigues(r, p.rvec);
+        const cv::Vec3d at(ox * z / fx, oy * z / fy, z);
+        p.tvec = at - r * cv::Vec3d(centre_in_print.x, centre_in_print.y, 0);
+        poses.push_back(p);
+    }
+    return poses;
+}
+
+struct Setting {
+    std::string name;
+    Capture capture;
+};
+
+struct Prints {
+    cv::Mat chroma, charuco;
+    double ppm = 0;
+    Board board;
+    cv::Point3d chroma_origin, charuco_origin;  // each board's frame origin in the print's frame, metres
+    cv::Point3d centre;                         // the boards' shared centre, in the print's frame
+    cv::Rect occluder;                          // print pixels
+};
+
+// The ChromaTag board as a user makes it: chromatag-gen's sheet, its PNG
+// written and read back as the verifier reads it, its description written
+// and read back; the ChArUco board drawn on a page of the same size at the
+// same resolution, centred where the ChromaTag board is.
+Prints make_prints(const fs::path& dir, const cv::Ptr<cv::aruco::CharucoBoard>& charuco) {
+    SheetRequest request;
+    request.board = "4x6", request.size = "3cm", request.spacing = 0.3, request.ids = "0-23";
+    const Sheet sheet = make_sheet(request);
+    PngReport report;
+    const std::vector<std::uint8_t> png = render_png(sheet, 0, kDpi, &report);
+    const fs::path png_path = dir / "board.png", json_path = dir / "board.json";
+    std::ofstream(png_path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    std::ofstream(json_path) << board_json(board_of(sheet));
+    Prints p;
+    p.board = read_board(json_path);
+    const auto file = OutputFile::open(png_path, report.dpi);
+    p.chroma = file->page(0);
+    p.ppm = report.dpi / 25.4;
+    const BoardGeometry& g = *file->manifest().board;
+    p.chroma_origin = {g.origin_x_mm / 1000, g.origin_y_mm / 1000, 0};
+    const cv::Size2d size = p.board.size_m();
+    p.centre = p.chroma_origin + cv::Point3d(size.width / 2, size.height / 2, 0);
+
+    // Whole pixels a square, so that every square is the same size; the
+    // board's square length is then what the pixels make it.
+    const int sq = static_cast<int>(std::lround(kSquareMm * p.ppm));
+    cv::Mat drawn;
+    charuco->draw(cv::Size(kSquaresX * sq, kSquaresY * sq), drawn, 0, 1);
+    p.charuco = cv::Mat(p.chroma.size(), CV_8UC3, cv::Scalar::all(255));
+    const int x0 = static_cast<int>(std::lround(p.centre.x * 1000 * p.ppm - kSquaresX * sq / 2.0));
+    const int y0 = static_cast<int>(std::lround(p.centre.y * 1000 * p.ppm - kSquaresY * sq / 2.0));
+    cv::cvtColor(drawn, p.charuco(cv::Rect(x0, y0, drawn.cols, drawn.rows)), cv::COLOR_GRAY2BGR);
+    p.charuco_origin = {x0 / p.ppm / 1000, y0 / p.ppm / 1000, 0};
+
+    // A third of the board hidden, as an object laid on it would: the right
+    // half, over the middle three fifths of the height (mid grey).
+    const double bw = 150 * p.ppm, bh = 225 * p.ppm, cx = p.centre.x * 1000 * p.ppm, cy = p.centre.y * 1000 * p.ppm;
+    p.occluder = cv::Rect(static_cast<int>(cx), static_cast<int>(cy - 0.3 * bh), static_cast<int>(0.56 * bw), static_cast<int>(0.6 * bh));
+    return p;
+}
+
+double square_length_m(const Prints& p) { return static_cast<double>(std::lround(kSquareMm * p.ppm)) / p.ppm / 1000; }
+
+struct RunResult {
+    std::string setting;
+    bool occluded = false;
+    SystemRun chroma, charuco;
+};
+
+RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::vector<ViewPose>& poses, const ViewRenderer& renderer,
+              Detector& detector, const cv::Ptr<cv::aruco::CharucoBoard>& charuco, double* render_seconds) {
+    RunResult r;
+    r.setting = s.name, r.occluded = occluded;
+    r.chroma.name = "ChromaTag", r.charuco.name = "ChArUco";
+    cv::Mat chroma_print = prints.chroma, charuco_print = prints.charuco;
+    if (occluded) {
+        chroma_print = prints.chroma.clone(), charuco_print = prints.charuco.clone();
+        chroma_print(prints.occluder).setTo(cv::Scalar::all(128));
+        charuco_print(prints.occluder).setTo(cv::Scalar::all(128));
+    }
+    const cv::Size size = renderer.camera().image_size;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+        std::fprintf(stderr, "\r%s%s: view %zu/%zu", s.name.c_str(), occluded ? ", occluded" : "", i + 1, poses.size());
+        const std::uint64_t seed = 1000 + i;
+        const auto t0 = std::chrono::steady_clock::now();
+        const cv::Mat a = renderer.render(chroma_print, prints.ppm, poses[i].rvec, poses[i].tvec, s.capture, seed);
+        const cv::Mat b = renderer.render(charuco_print, prints.ppm, poses[i].rvec, poses[i].tvec, s.capture, seed);
+        *render_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (const char* dump = std::getenv("CHROMATAG_CALIB_DUMP")) {
+            cv::imwrite(std::string(dump) + "/chroma-" + std::to_string(i) + ".png", a);
+            cv::imwrite(std::string(dump) + "/charuco-" + std::to_string(i) + ".png", b);
+        }
+        r.chroma.views.push_back(chromatag_points(detector.detect(a), prints.board, prints.chroma_origin));
+        r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin));
+    }
+    std::fprintf(stderr, "\n");
+    const ViewCamera& cam = renderer.camera();
+    r.chroma.corners = corner_truth(r.chroma.views, poses, cam);
+    r.charuco.corners = corner_truth(r.charuco.views, poses, cam);
+    r.chroma.all = calibrate_from_points(r.chroma.views, size);
+    r.charuco.all = calibrate_charuco(r.charuco.views, charuco, size);
+    for (int n : {5, 10, 15}) {
+        const std::vector<ViewPoints> a(r.chroma.views.begin(), r.chroma.views.begin() + n);
+        const std::vector<ViewPoints> b(r.charuco.views.begin(), r.charuco.views.begin() + n);
+        r.chroma.first[n] = calibrate_from_points(a, size);
+        r.charuco.first[n] = calibrate_charuco(b, charuco, size);
+    }
+    r.chroma.first[kViews] = r.chroma.all, r.charuco.first[kViews] = r.charuco.all;
+    return r;
+}
+
+// Relative errors of fx, fy, cx, cy, in percent.
+std::array<double, 4> errors(const Calibration& c, const ViewCamera& truth) {
+    const cv::Matx33d& k = c.matrix;
+    const cv::Matx33d& t = truth.matrix;
+    return {100 * (k(0, 0) - t(0, 0)) / t(0, 0), 100 * (k(1, 1) - t(1, 1)) / t(1, 1), 100 * (k(0, 2) - t(0, 2)) / t(0, 2),
+            100 * (k(1, 2) - t(1, 2)) / t(1, 2)};
+}
+
+double worst(const std::array<double, 4>& e) {
+    double w = 0;
+    for (double v : e) w = std::max(w, std::abs(v));
+    return w;
+}
+
+double points_per_view(const SystemRun& s) {
+    std::size_t n = 0, v = 0;
+    for (const ViewPoints& p : s.views)
+        if (p.object.size() >= kMinPoints) n += p.object.size(), ++v;
+    return v ? static_cast<double>(n) / static_cast<double>(v) : 0;
+}
+
+void print_run(const RunResult& r, const ViewCamera& truth) {
+    std::printf("\n### %s%s\n\n", r.setting.c_str(), r.occluded ? ", a third of each board hidden" : "");
+    std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    for (const SystemRun* s : {&r.chroma, &r.charuco}) {
+        const Calibration& c = s->all;
+        if (!c.ok) {
+            std::printf("| %s | %d/%d | %.1f | failed: %s | | | | | %.3f | %+.2f %+.2f |\n", s->name.c_str(), c.views, kViews,
+                        points_per_view(*s), c.error.c_str(), s->corners.rms, s->corners.mean.x, s->corners.mean.y);
+            continue;
+        }
+        const auto e = errors(c, truth);
+        std::printf("| %s | %d/%d | %.1f | %.2f (%+.3f%%) | %.2f (%+.3f%%) | %.2f (%+.3f%%) | %.2f (%+.3f%%) | %.3f | %.3f | %+.2f %+.2f |\n",
+                    s->name.c_str(), c.views, kViews, points_per_view(*s), c.matrix(0, 0), e[0], c.matrix(1, 1), e[1], c.matrix(0, 2),
+                    e[2], c.matrix(1, 2), e[3], c.rms, s->corners.rms, s->corners.mean.x, s->corners.mean.y);
+    }
+    std::printf("\n| system | k1 | k2 | p1 | p2 | k3 |\n| --- | --- | --- | --- | --- | --- |\n");
+    std::printf("| truth | %.4f | %.4f | %.5f | %.5f | %.4f |\n", truth.distortion[0], truth.distortion[1], truth.distortion[2],
+                truth.distortion[3], truth.distortion[4]);
+    for (const SystemRun* s : {&r.chroma, &r.charuco})
+        if (s->all.ok && s->all.distortion.size() >= 5) {
+            const std::vector<double>& d = s->all.distortion;
+            std::printf("| %s | %.4f | %.4f | %.5f | %.5f | %.4f |\n", s->name.c_str(), d[0], d[1], d[2], d[3], d[4]);
+        }
+    std::printf("\nFrames needed: calibrated on the first N poses' views; the worst of the four relative errors, and RMS.\n\n");
+    std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | ChArUco views | ChArUco worst error | ChArUco RMS px |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
+    for (const auto& [n, c] : r.chroma.first) {
+        const Calibration& d = r.charuco.first.at(n);
+        auto cell = [&](const Calibration& x) {
+            char buf[96];
+            if (x.ok) std::snprintf(buf, sizeof buf, "%d | %.3f%% | %.3f", x.views, worst(errors(x, truth)), x.rms);
+            else std::snprintf(buf, sizeof buf, "%d | failed | -", x.views);
+            return std::string(buf);
+        };
+        std::printf("| %d | %s | %s |\n", n, cell(c).c_str(), cell(d).c_str());
+    }
+}
+
+nlohmann::json to_json(const Calibration& c, const ViewCamera& truth) {
+    nlohmann::json j = {{"ok", c.ok}, {"views", c.views}};
+    if (!c.ok) {
+        j["error"] = c.error;
+        return j;
+    }
+    const auto e = errors(c, truth);
+    j["fx"] = c.matrix(0, 0), j["fy"] = c.matrix(1, 1), j["cx"] = c.matrix(0, 2), j["cy"] = c.matrix(1, 2);
+    j["error_percent"] = {{"fx", e[0]}, {"fy", e[1]}, {"cx", e[2]}, {"cy", e[3]}};
+    j["distortion"] = c.distortion;
+    j["rms_px"] = c.rms;
+    return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string json_file;
+    bool hard = false;
+    // The capture: optics blur, noise, Bayer, JPEG.
+    Capture first;
+    first.name = "calibration";
+    first.blur_sigma_px = 0.8, first.noise = 0.01, first.bayer = true, first.jpeg_quality = 90;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--json" && i + 1 < argc) json_file = argv[++i];
+        else if (a == "--hard") hard = true;
+        else if (a == "--blur" && i + 1 < argc) first.blur_sigma_px = std::atof(argv[++i]);
+        else if (a == "--noise" && i + 1 < argc) first.noise = std::atof(argv[++i]);
+        else if (a == "--jpeg" && i + 1 < argc) first.jpeg_quality = std::atoi(argv[++i]);
+        else if (a == "--no-bayer") first.bayer = false;
+        else {
+            std::fprintf(stderr, "usage: chromatag-bench-calibrate [--hard] [--json FILE] [--blur SIGMA_PX] [--noise SIGMA] [--jpeg QUALITY|0] [--no-bayer]\n");
+            return 2;
+        }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    std::string tmpl = (fs::temp_directory_path() / "chromatag-calib-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) {
+        std::fprintf(stderr, "cannot create a temp dir: %s\n", std::strerror(errno));
+        return 1;
+    }
+    const fs::path dir = tmpl;
+    try {
+        const ViewCamera truth = truth_camera();
+        std::fprintf(stderr, "boards: writing and reading back the ChromaTag board, drawing the ChArUco board\n");
+        // The ChArUco board's square length is fixed once the pixels are:
+        // make it from a first guess, then again at the printed size.
+        const cv::Ptr<cv::aruco::Dictionary> dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_5X5_100);
+        cv::Ptr<cv::aruco::CharucoBoard> charuco = cv::aruco::CharucoBoard::create(
+            kSquaresX, kSquaresY, static_cast<float>(kSquareMm / 1000), static_cast<float>(kSquareMm * kMarkerShare / 1000), dict);
+        const Prints prints = make_prints(dir, charuco);
+        const double sq = square_length_m(prints);
+        charuco = cv::aruco::CharucoBoard::create(kSquaresX, kSquaresY, static_cast<float>(sq), static_cast<float>(sq * kMarkerShare), dict);
+        const std::vector<ViewPose> poses = make_poses(truth, prints.centre);
+
+        std::fprintf(stderr, "camera: undistorting %dx%d rays, 3x3 a pixel\n", truth.image_size.width, truth.image_size.height);
+        const ViewRenderer renderer(truth);
+        Detector detector(ChromaFamily::get(prints.board.family));
+
+        std::vector<Setting> settings;
+        auto describe = [](const Capture& c) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "blur %.2g px, noise %.2g, %s, %s", c.blur_sigma_px, c.noise, c.bayer ? "Bayer" : "no Bayer",
+                          c.jpeg_quality ? ("JPEG " + std::to_string(c.jpeg_quality)).c_str() : "no JPEG");
+            return std::string(buf);
+        };
+        settings.push_back({describe(first), first});
+        if (hard) {
+            Capture h;
+            h.name = "calibration, hard";
+            h.blur_sigma_px = 1.5, h.noise = 0.02, h.bayer = true, h.jpeg_quality = 75;
+            settings.push_back({describe(h), h});
+        }
+
+        double render_seconds = 0;
+        std::vector<RunResult> results;
+        for (const Setting& s : settings)
+            for (bool occluded : {false, true}) results.push_back(run(s, occluded, prints, poses, renderer, detector, charuco, &render_seconds));
+
+        const cv::Matx33d& k = truth.matrix;
+        std::printf("## Camera calibration: a ChromaTag board against ChArUco\n\n");
+        std::printf("Truth: %dx%d, fx %.2f fy %.2f cx %.2f cy %.2f, k1 %.3f k2 %.3f p1 %.4f p2 %.4f k3 0. %d poses, tilt 5-45 deg, "
+                    "roll within +-60 deg, 0.33-0.5 m; poses 5, 10, 15, 20 partly out of the frame.\n",
+                    truth.image_size.width, truth.image_size.height, k(0, 0), k(1, 1), k(0, 2), k(1, 2), truth.distortion[0],
+                    truth.distortion[1], truth.distortion[2], truth.distortion[3], kViews);
+        std::printf("ChromaTag: 4x6 tag36h11 board, 30 mm tags, spacing 0.3 (%.0f x %.0f mm), %zu corners. ChArUco: %dx%d squares of "
+                    "%.3f mm, DICT_5X5_100 markers of %.3f mm, %d corners. Both printed at %.1f dpi.\n",
+                    prints.board.size_m().width * 1000, prints.board.size_m().height * 1000, prints.board.tags.size() * 4, kSquaresX,
+                    kSquaresY, sq * 1000, sq * kMarkerShare * 1000, (kSquaresX - 1) * (kSquaresY - 1), prints.ppm * 25.4);
+        for (const RunResult& r : results) print_run(r, truth);
+
+        const Calibration& c = results[0].chroma.all;
+        const bool met = c.ok && worst(errors(c, truth)) <= 0.5 && c.rms <= 0.3;
+        std::printf("\nTargets (the first setting, ChromaTag): fx, fy, cx, cy within 0.5%% of the truth and RMS <= 0.3 px -> %s\n",
+                    met ? "met" : "NOT met");
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("Run: %.0f s in all, %.0f s of it rendering %zu views.\n", seconds, render_seconds, results.size() * poses.size() * 2);
+
+        if (!json_file.empty()) {
+            nlohmann::json j;
+            j["truth"] = {{"fx", k(0, 0)}, {"fy", k(1, 1)}, {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"distortion", truth.distortion}};
+            for (const RunResult& r : results) {
+                nlohmann::json run_json = {{"setting", r.setting}, {"occluded", r.occluded}};
+                for (const SystemRun* s : {&r.chroma, &r.charuco}) {
+                    nlohmann::json sj = to_json(s->all, truth);
+                    sj["corner_rms_px"] = s->corners.rms;
+                    sj["corner_mean_offset_px"] = {s->corners.mean.x, s->corners.mean.y};
+                    sj["points_per_view"] = points_per_view(*s);
+                    for (const auto& [n, cal] : s->first) sj["first"][std::to_string(n)] = to_json(cal, truth);
+                    run_json[s->name] = sj;
+                }
+                j["runs"].push_back(run_json);
+            }
+            std::ofstream(json_file) << j.dump(2) << "\n";
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "chromatag-bench-calibrate: %s\n", e.what());
+        fs::remove_all(dir);
+        return 1;
+    }
+    fs::remove_all(dir);
+    return 0;
+}
