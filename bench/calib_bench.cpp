@@ -89,6 +89,7 @@ struct Calibration {
 struct CornerTruth {
     double rms = -1;
     cv::Point2d mean;
+    double outward = 0;  // ChromaTag: the mean offset away from its tag's centre (a tag seen larger or smaller)
 };
 
 struct SystemRun {
@@ -192,8 +193,8 @@ Calibration calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Pt
 // The detected corners against where the true camera puts them: the RMS
 // distance, and the mean offset (what a pose absorbs and a principal point
 // may take up).
-CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector<ViewPose>& poses, const ViewCamera& cam) {
-    double sum = 0;
+CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector<ViewPose>& poses, const ViewCamera& cam, bool by_tag) {
+    double sum = 0, outward = 0;
     cv::Point2d mean;
     std::size_t n = 0;
     for (std::size_t i = 0; i < views.size(); ++i) {
@@ -203,10 +204,16 @@ CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector
         for (std::size_t j = 0; j < truth.size(); ++j) {
             const cv::Point2d e = cv::Point2d(views[i].image[j]) - truth[j];
             sum += e.dot(e), mean += e, ++n;
+            if (by_tag) {
+                const std::size_t t = j / 4 * 4;
+                const cv::Point2d centre = (truth[t] + truth[t + 1] + truth[t + 2] + truth[t + 3]) * 0.25, out = truth[j] - centre;
+                outward += e.dot(out) / cv::norm(out);
+            }
         }
     }
     if (!n) return {};
-    return {std::sqrt(sum / static_cast<double>(n)), mean * (1.0 / static_cast<double>(n))};
+    const double k = 1.0 / static_cast<double>(n);
+    return {std::sqrt(sum * k), mean * k, outward * k};
 }
 
 cv::Matx33d rotation(const cv::Vec3d& axis_angle) {
@@ -336,8 +343,8 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
     }
     std::fprintf(stderr, "\n");
     const ViewCamera& cam = renderer.camera();
-    r.chroma.corners = corner_truth(r.chroma.views, poses, cam);
-    r.charuco.corners = corner_truth(r.charuco.views, poses, cam);
+    r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
+    r.charuco.corners = corner_truth(r.charuco.views, poses, cam, false);
     r.chroma.all = calibrate_from_points(r.chroma.views, size);
     r.charuco.all = calibrate_charuco(r.charuco.views, charuco, size);
     for (int n : {5, 10, 15}) {
@@ -387,6 +394,8 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
                     s->name.c_str(), c.views, kViews, points_per_view(*s), c.matrix(0, 0), e[0], c.matrix(1, 1), e[1], c.matrix(0, 2),
                     e[2], c.matrix(1, 2), e[3], c.rms, s->corners.rms, s->corners.mean.x, s->corners.mean.y);
     }
+    std::printf("\nChromaTag's corners sit %+.3f px outward of their tags' true corners on average (negative: inward).\n",
+                r.chroma.corners.outward);
     std::printf("\n| system | k1 | k2 | p1 | p2 | k3 |\n| --- | --- | --- | --- | --- | --- |\n");
     std::printf("| truth | %.4f | %.4f | %.5f | %.5f | %.4f |\n", truth.distortion[0], truth.distortion[1], truth.distortion[2],
                 truth.distortion[3], truth.distortion[4]);
@@ -518,6 +527,7 @@ int main(int argc, char** argv) {
                     nlohmann::json sj = to_json(s->all, truth);
                     sj["corner_rms_px"] = s->corners.rms;
                     sj["corner_mean_offset_px"] = {s->corners.mean.x, s->corners.mean.y};
+                    if (s == &r.chroma) sj["corner_outward_px"] = s->corners.outward;
                     sj["points_per_view"] = points_per_view(*s);
                     for (const auto& [n, cal] : s->first) sj["first"][std::to_string(n)] = to_json(cal, truth);
                     run_json[s->name] = sj;
