@@ -94,37 +94,12 @@ struct CornerTruth {
 
 struct SystemRun {
     std::string name;
+    std::vector<std::vector<Detection>> detections;  // ChromaTag's, by pose
     std::vector<ViewPoints> views;  // by pose
     CornerTruth corners;            // detected corners against the true projection
     Calibration all;
     std::map<int, Calibration> first;  // calibrated on the first N poses' views
 };
-
-// The ChromaTag side's calibration, on the points chromatag_points matched:
-// the two are what the library's own calibration will replace.
-Calibration calibrate_from_points(const std::vector<ViewPoints>& views, cv::Size size) {
-    std::vector<std::vector<cv::Point3f>> object;
-    std::vector<std::vector<cv::Point2f>> image;
-    for (const ViewPoints& v : views)
-        if (v.object.size() >= kMinPoints) object.push_back(v.object), image.push_back(v.image);
-    Calibration c;
-    c.views = static_cast<int>(object.size());
-    if (object.size() < 3) {
-        c.error = "fewer than 3 usable views";
-        return c;
-    }
-    try {
-        cv::Mat k, d;
-        std::vector<cv::Mat> rvecs, tvecs;
-        c.rms = cv::calibrateCamera(object, image, size, k, d, rvecs, tvecs);
-        c.matrix = cv::Matx33d(k);
-        c.distortion.assign(d.begin<double>(), d.end<double>());
-        c.ok = true;
-    } catch (const cv::Exception& e) {
-        c.error = e.what();
-    }
-    return c;
-}
 
 // Detections matched to the board by code A (code B, when read, must be
 // the board's too), four corners a tag. The detector's pixel centres are at
@@ -146,6 +121,34 @@ ViewPoints chromatag_points(const std::vector<Detection>& found, const Board& bo
         }
     }
     return v;
+}
+
+// The ChromaTag side's calibration, from each view's detections and the
+// board: one step, for the library's own calibration to take over.
+Calibration calibrate_chromatag(const std::vector<std::vector<Detection>>& detections, const Board& board, cv::Size size) {
+    std::vector<std::vector<cv::Point3f>> object;
+    std::vector<std::vector<cv::Point2f>> image;
+    for (const std::vector<Detection>& found : detections) {
+        const ViewPoints v = chromatag_points(found, board, {});
+        if (v.object.size() >= kMinPoints) object.push_back(v.object), image.push_back(v.image);
+    }
+    Calibration c;
+    c.views = static_cast<int>(object.size());
+    if (object.size() < 3) {
+        c.error = "fewer than 3 usable views";
+        return c;
+    }
+    try {
+        cv::Mat k, d;
+        std::vector<cv::Mat> rvecs, tvecs;
+        c.rms = cv::calibrateCamera(object, image, size, k, d, rvecs, tvecs);
+        c.matrix = cv::Matx33d(k);
+        c.distortion.assign(d.begin<double>(), d.end<double>());
+        c.ok = true;
+    } catch (const cv::Exception& e) {
+        c.error = e.what();
+    }
+    return c;
 }
 
 // ChArUco as its documentation has it: markers with the default
@@ -338,19 +341,20 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
             cv::imwrite(std::string(dump) + "/chroma-" + std::to_string(i) + ".png", a);
             cv::imwrite(std::string(dump) + "/charuco-" + std::to_string(i) + ".png", b);
         }
-        r.chroma.views.push_back(chromatag_points(detector.detect(a), prints.board, prints.chroma_origin));
+        r.chroma.detections.push_back(detector.detect(a));
+        r.chroma.views.push_back(chromatag_points(r.chroma.detections.back(), prints.board, prints.chroma_origin));
         r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin));
     }
     std::fprintf(stderr, "\n");
     const ViewCamera& cam = renderer.camera();
     r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
     r.charuco.corners = corner_truth(r.charuco.views, poses, cam, false);
-    r.chroma.all = calibrate_from_points(r.chroma.views, size);
+    r.chroma.all = calibrate_chromatag(r.chroma.detections, prints.board, size);
     r.charuco.all = calibrate_charuco(r.charuco.views, charuco, size);
     for (int n : {5, 10, 15}) {
-        const std::vector<ViewPoints> a(r.chroma.views.begin(), r.chroma.views.begin() + n);
+        const std::vector<std::vector<Detection>> a(r.chroma.detections.begin(), r.chroma.detections.begin() + n);
         const std::vector<ViewPoints> b(r.charuco.views.begin(), r.charuco.views.begin() + n);
-        r.chroma.first[n] = calibrate_from_points(a, size);
+        r.chroma.first[n] = calibrate_chromatag(a, prints.board, size);
         r.charuco.first[n] = calibrate_charuco(b, charuco, size);
     }
     r.chroma.first[kViews] = r.chroma.all, r.charuco.first[kViews] = r.charuco.all;
