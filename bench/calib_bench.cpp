@@ -28,6 +28,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/board.hpp"
+#include "chromatag/calibrate.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/sheet.hpp"
@@ -77,7 +78,7 @@ struct ViewPoints {
     std::vector<int> ids;
 };
 
-struct Calibration {
+struct Solved {
     bool ok = false;
     std::string error;
     cv::Matx33d matrix;
@@ -97,8 +98,8 @@ struct SystemRun {
     std::vector<std::vector<Detection>> detections;  // ChromaTag's, by pose
     std::vector<ViewPoints> views;  // by pose
     CornerTruth corners;            // detected corners against the true projection
-    Calibration all;
-    std::map<int, Calibration> first;  // calibrated on the first N poses' views
+    Solved all;
+    std::map<int, Solved> first;  // calibrated on the first N poses' views
 };
 
 // Detections matched to the board by code A (code B, when read, must be
@@ -123,29 +124,25 @@ ViewPoints chromatag_points(const std::vector<Detection>& found, const Board& bo
     return v;
 }
 
-// The ChromaTag side's calibration, from each view's detections and the
-// board: one step, for the library's own calibration to take over.
-Calibration calibrate_chromatag(const std::vector<std::vector<Detection>>& detections, const Board& board, cv::Size size) {
-    std::vector<std::vector<cv::Point3f>> object;
-    std::vector<std::vector<cv::Point2f>> image;
-    for (const std::vector<Detection>& found : detections) {
-        const ViewPoints v = chromatag_points(found, board, {});
-        if (v.object.size() >= kMinPoints) object.push_back(v.object), image.push_back(v.image);
-    }
-    Calibration c;
-    c.views = static_cast<int>(object.size());
-    if (object.size() < 3) {
-        c.error = "fewer than 3 usable views";
-        return c;
-    }
+// The ChromaTag side's calibration: the library's, as chromatag-calibrate
+// runs it (match_board, then calibrate_camera), over views of at least the
+// 8 points a ChArUco view needs.
+Solved calibrate_chromatag(const std::vector<std::vector<Detection>>& detections, const Board& board, cv::Size size) {
+    std::vector<BoardView> views;
+    for (const std::vector<Detection>& found : detections) views.push_back(match_board(board, found));
+    CalibrationOptions options;
+    options.min_tags = static_cast<int>(kMinPoints / 4);  // the same 8 points a view as ChArUco's
+    options.min_views = 3;
+    Solved c;
     try {
-        cv::Mat k, d;
-        std::vector<cv::Mat> rvecs, tvecs;
-        c.rms = cv::calibrateCamera(object, image, size, k, d, rvecs, tvecs);
-        c.matrix = cv::Matx33d(k);
-        c.distortion.assign(d.begin<double>(), d.end<double>());
+        const chromatag::Calibration cal = calibrate_camera(views, size, options);
+        c.views = cal.used_views();
+        c.rms = cal.rms_px;
+        c.matrix = cal.camera.matrix;
+        c.distortion = cal.camera.distortion;
         c.ok = true;
-    } catch (const cv::Exception& e) {
+    } catch (const CalibrationError& e) {
+        c.views = e.usable();
         c.error = e.what();
     }
     return c;
@@ -170,12 +167,12 @@ ViewPoints charuco_points(const cv::Mat& frame, const cv::Ptr<cv::aruco::Charuco
     return v;
 }
 
-Calibration calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Ptr<cv::aruco::CharucoBoard>& board, cv::Size size) {
+Solved calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Ptr<cv::aruco::CharucoBoard>& board, cv::Size size) {
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<std::vector<int>> ids;
     for (const ViewPoints& v : views)
         if (v.ids.size() >= kMinPoints) corners.push_back(v.charuco), ids.push_back(v.ids);
-    Calibration c;
+    Solved c;
     c.views = static_cast<int>(corners.size());
     if (corners.size() < 3) {
         c.error = "fewer than 3 usable views";
@@ -362,7 +359,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
 }
 
 // Relative errors of fx, fy, cx, cy, in percent.
-std::array<double, 4> errors(const Calibration& c, const ViewCamera& truth) {
+std::array<double, 4> errors(const Solved& c, const ViewCamera& truth) {
     const cv::Matx33d& k = c.matrix;
     const cv::Matx33d& t = truth.matrix;
     return {100 * (k(0, 0) - t(0, 0)) / t(0, 0), 100 * (k(1, 1) - t(1, 1)) / t(1, 1), 100 * (k(0, 2) - t(0, 2)) / t(0, 2),
@@ -387,7 +384,7 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (const SystemRun* s : {&r.chroma, &r.charuco}) {
-        const Calibration& c = s->all;
+        const Solved& c = s->all;
         if (!c.ok) {
             std::printf("| %s | %d/%d | %.1f | failed: %s | | | | | %.3f | %+.2f %+.2f |\n", s->name.c_str(), c.views, kViews,
                         points_per_view(*s), c.error.c_str(), s->corners.rms, s->corners.mean.x, s->corners.mean.y);
@@ -412,8 +409,8 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | ChArUco views | ChArUco worst error | ChArUco RMS px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
     for (const auto& [n, c] : r.chroma.first) {
-        const Calibration& d = r.charuco.first.at(n);
-        auto cell = [&](const Calibration& x) {
+        const Solved& d = r.charuco.first.at(n);
+        auto cell = [&](const Solved& x) {
             char buf[96];
             if (x.ok) std::snprintf(buf, sizeof buf, "%d | %.3f%% | %.3f", x.views, worst(errors(x, truth)), x.rms);
             else std::snprintf(buf, sizeof buf, "%d | failed | -", x.views);
@@ -423,7 +420,7 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     }
 }
 
-nlohmann::json to_json(const Calibration& c, const ViewCamera& truth) {
+nlohmann::json to_json(const Solved& c, const ViewCamera& truth) {
     nlohmann::json j = {{"ok", c.ok}, {"views", c.views}};
     if (!c.ok) {
         j["error"] = c.error;
@@ -515,7 +512,7 @@ int main(int argc, char** argv) {
                     kSquaresY, sq * 1000, sq * kMarkerShare * 1000, (kSquaresX - 1) * (kSquaresY - 1), prints.ppm * 25.4);
         for (const RunResult& r : results) print_run(r, truth);
 
-        const Calibration& c = results[0].chroma.all;
+        const Solved& c = results[0].chroma.all;
         const bool met = c.ok && worst(errors(c, truth)) <= 0.5 && c.rms <= 0.3;
         std::printf("\nTargets (the first setting, ChromaTag): fx, fy, cx, cy within 0.5%% of the truth and RMS <= 0.3 px -> %s\n",
                     met ? "met" : "NOT met");
