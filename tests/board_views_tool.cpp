@@ -1,12 +1,14 @@
 // Writes the shared scene (board_views.hpp) for the command-line tests:
 // OUT/board.json, OUT/board.yml, OUT/board-tag25h9.json (a board of another
 // family) and OUT/views/view-NN.png, the board as the test camera sees it
-// at each calibration placement.
+// at each calibration placement; and OUT/views.avi, the same views as a
+// Motion JPEG video (OpenCV's own encoder, as a webcam's stream would be).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "board_views.hpp"
 
@@ -25,11 +27,18 @@ int main(int argc, char** argv) {
     const Palette palette = choose_palette(Profile::srgb());
     const BoardViews views(scene::board(), ChromaFamily::get("tag36h11"), palette, scene::camera());
     const cv::Mat picture = views.picture();
+    cv::VideoWriter video;
     int i = 0;
     for (const scene::Placement& p : scene::calibration_placements()) {
         char name[32];
         std::snprintf(name, sizeof name, "view-%02d.png", i++);
-        if (!cv::imwrite((out / "views" / name).string(), views.render(p.R, p.t, picture))) return 1;
+        const cv::Mat frame = views.render(p.R, p.t, picture);
+        if (!cv::imwrite((out / "views" / name).string(), frame)) return 1;
+        if (!video.isOpened() &&
+            !video.open((out / "views.avi").string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                        frame.size()))
+            return 1;
+        video.write(frame);
     }
     return 0;
 }

@@ -610,7 +610,11 @@ ok = ok and len(r["frames"]) == 14 and r["frames_used"] + r["frames_skipped"] ==
 ok = ok and all(f["used"] == (f["tags"] >= 24) for f in r["frames"]) and r["image_width"] == 960
 sys.exit(0 if ok else 1)
 ' <"$TMP/stdout"
-check "calibrate without -o writes nothing" exactly_files "$SCENE" board.json board.yml board-tag25h9.json views camera.yml camera-2.yml camera.before
+check "calibrate without -o writes nothing" exactly_files "$SCENE" board.json board.yml board-tag25h9.json views views.avi camera.yml camera-2.yml camera.before
+run "$CAL" --board "$SCENE/board.json" "$SCENE/views.avi"
+check "calibrate from a Motion JPEG video of the views exits 0" rc_is 0
+check "calibrate from the video uses its 14 frames and recovers fx within 0.5%" \
+    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\)" && stdout_has "fx 8(1[6-9]|2[0-4])\.[0-9]+"'
 
 run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" "$SCENE/views/view-05.png"
 check "detect --board --camera exits 0" rc_is 0
