@@ -159,6 +159,7 @@ int main(int argc, char** argv) {
     DetectorOptions co;  // the detector's defaults unless asked otherwise
     std::string profile = "srgb";  // the ChromaTags' palette
     std::string only;              // one section: presets, distance or jpeg
+    std::string capture_filter;    // presets: only the captures whose name holds this text
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
@@ -178,10 +179,12 @@ int main(int argc, char** argv) {
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
         else if (a == "--no-retry") co.retry_undecoded = false;
+        else if (a == "--no-average") co.average_noisy = false;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
-        else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg")) continue;
+        else if (a == "--captures" && i + 1 < argc) capture_filter = argv[++i];
+        else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg" || only == "noise")) continue;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--profile P] [--only presets|distance|jpeg]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--no-average] [--profile P] [--only presets|distance|jpeg|noise] [--captures TEXT]\n");
             return 2;
         }
     }
@@ -211,6 +214,7 @@ int main(int argc, char** argv) {
     for (const SimPreset& p : section("presets") ? simulation_presets() : std::vector<SimPreset>{}) {
         if (p.name == "default" || p.name == "distance") continue;
         for (std::size_t c = 0; c < p.captures.size(); ++c) {
+            if (p.captures[c].name.find(capture_filter) == std::string::npos) continue;
             const Rate rc = rate(systems[0], specs, p.captures[c], 1000 * c), ra = rate(systems[1], specs, p.captures[c], 1000 * c);
             std::printf("| %s | %s | %.0f%% | %.0f%% | %.0f%% |%s\n", p.name.c_str(), p.captures[c].name.c_str(), 100 * rc.found,
                         100 * rc.pair, 100 * ra.found, rc.found < ra.found ? " worse" : "");
@@ -284,6 +288,25 @@ int main(int argc, char** argv) {
                                     100 * ra.found, rc.found < ra.found ? " worse" : "");
                     }
         }
+    }
+    if (only == "noise") {
+        // Sensor noise against tag edge, with and without a colour cast the
+        // camera does not balance: the cast shrinks the palette's contrast on
+        // the channel, so the same noise weighs more. Any roll and phase.
+        std::printf("\nNoise sweep, any roll and phase:\n| light | noise | tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n");
+        for (Illuminant light : {Illuminant::d65, Illuminant::a, Illuminant::f11})
+            for (double noise : {0.0, 0.01, 0.02, 0.03, 0.04})
+                for (double e : {20.0, 24.0, 30.0, 40.0, 60.0}) {
+                    Capture c;
+                    c.name = "noise sweep";
+                    c.illuminant = light;
+                    c.white_balance = light == Illuminant::d65;
+                    c.edge_px = e, c.noise = noise;
+                    const Rate rc = rate(systems[0], specs, c, 900, true), ra = rate(systems[1], specs, c, 900, true);
+                    std::printf("| %s | %.2f | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n",
+                                light == Illuminant::d65 ? "D65, balanced" : light == Illuminant::a ? "A, not balanced" : "F11, not balanced",
+                                noise, e, 100 * rc.found, 100 * rc.pair, 100 * ra.found, rc.found < ra.found ? " worse" : "");
+                }
     }
     if (section("presets")) {
         plot_hard(hard_names, hard_rates, hard_file.c_str());

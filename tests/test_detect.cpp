@@ -217,6 +217,55 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     EXPECT_GE(retried_regions, 6 - opponent);
 }
 
+// Tungsten light the camera does not balance shrinks the SWOP palette's
+// contrast on the opponent channel, and sensor noise (which the channel's
+// weights add up) then breaks the one-cell ring round the border at about
+// 4 px a cell: no quad forms. Decimating with block means instead of single
+// pixels (average_noisy, the default) keeps it; a clean capture of the same
+// tags is handed to libapriltag as it is.
+TEST(Detect, NoisyCapturesSearchedOnBlockMeans) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette swop = choose_palette(Profile::load("swop"));
+    const int px = 24, margin = 2 * px;
+    DetectorOptions point;
+    point.average_noisy = false;
+    int averaged = 0, pointwise = 0;
+    for (std::uint32_t id = 0; id < 10; ++id) {
+        const CellGrid g = compose(f, {id * 37, id * 37 + 5});
+        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
+        for (int y = 0; y < g.width; ++y)
+            for (int x = 0; x < g.width; ++x) {
+                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
+                print(cv::Rect(margin + x * px, margin + y * px, px, px))
+                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
+            }
+        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
+        Capture c;
+        c.illuminant = Illuminant::a;
+        c.white_balance = false;
+        c.edge_px = 30;
+        const auto found_by = [&](const DetectorOptions& o, const SimFrame& frame, DetectStats& stats) {
+            for (const Detection& d : Detector(f, o).detect(frame.bgr, &stats))
+                if (d.a.id == static_cast<int>(id * 37)) return 1;
+            return 0;
+        };
+        DetectStats stats;
+        EXPECT_EQ(found_by({}, simulate_capture(print, corners, c, id), stats), 1) << id;
+        EXPECT_EQ(stats.averaged, 0) << id;  // clean: nothing to average
+        c.noise = 0.03;
+        const SimFrame noisy = simulate_capture(print, corners, c, id);
+        averaged += found_by({}, noisy, stats);
+        EXPECT_GT(stats.averaged, 0) << id;
+        pointwise += found_by(point, noisy, stats);
+        EXPECT_EQ(stats.averaged, 0) << id;
+    }
+    std::printf("SWOP tags at 30 px under A without white balance, noise 0.03: block means %d of 10, single pixels %d of 10\n",
+                averaged, pointwise);
+    EXPECT_GE(averaged, 9);
+    EXPECT_LT(pointwise, averaged);
+}
+
 // A cast can move the colours of one a-bit along b* more than the other's:
 // here (a 1, b 0) is a pink whose b* lies above the midpoint between the
 // border's and the ring's, so one threshold would read those cells as b 1.

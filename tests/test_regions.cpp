@@ -147,3 +147,49 @@ TEST(Regions, AprilModeMatchesTheWholeFrameSearch) {
     ASSERT_EQ(a.size(), 2u);
     expect_same(a, b, 0.15);
 }
+
+// The noise estimate reads the flat areas, not a tag's edges: 0 on a clean
+// pattern of cells, the noise's sigma on the same pattern with Gaussian
+// noise, within a step and a half of the estimate (it moves in steps of
+// 1.05 levels, and edges push the median up, not down).
+TEST(Regions, NoiseEstimateIgnoresEdgesAndReadsTheNoise) {
+    cv::Mat cells(240, 320, CV_8UC1);
+    for (int y = 0; y < cells.rows; ++y)
+        for (int x = 0; x < cells.cols; ++x) cells.at<std::uint8_t>(y, x) = ((x / 6 + y / 6) % 3 == 0) ? 90 : 170;
+    EXPECT_EQ(detect::channel_noise(cells, 2), 0);
+    for (double sigma : {3.0, 6.0}) {
+        cv::Mat noise(cells.size(), CV_16SC1), noisy;
+        cv::RNG rng(7);
+        rng.fill(noise, cv::RNG::NORMAL, 0, sigma);
+        cells.convertTo(noisy, CV_16SC1);
+        noisy += noise;
+        noisy.convertTo(noisy, CV_8UC1);
+        EXPECT_NEAR(detect::channel_noise(noisy, 2), sigma, 1.6) << sigma;
+    }
+}
+
+// Only the pixels libapriltag's decimation keeps change, each to the tent
+// mean (1 2 1 each way) of its neighbourhood; the rest stay for its decoder.
+TEST(Regions, AverageDecimatedChangesOnlyTheKeptPixels) {
+    cv::Mat img(16, 16, CV_8UC1);
+    cv::RNG rng(3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat out = img.clone();
+    detect::average_decimated(out, 2);
+    for (int y = 0; y < img.rows; ++y)
+        for (int x = 0; x < img.cols; ++x) {
+            if (y % 2 || x % 2) {
+                EXPECT_EQ(out.at<std::uint8_t>(y, x), img.at<std::uint8_t>(y, x)) << x << "," << y;
+                continue;
+            }
+            int sum = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    sum += (2 - std::abs(dx)) * (2 - std::abs(dy)) *
+                           img.at<std::uint8_t>(std::clamp(y + dy, 0, img.rows - 1), std::clamp(x + dx, 0, img.cols - 1));
+            EXPECT_EQ(out.at<std::uint8_t>(y, x), (sum + 8) / 16) << x << "," << y;
+        }
+    cv::Mat same = img.clone();
+    detect::average_decimated(same, 1);
+    EXPECT_EQ(cv::norm(same, img, cv::NORM_INF), 0);
+}

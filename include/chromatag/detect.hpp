@@ -98,6 +98,13 @@ struct DetectorOptions {
     // benchmark, within the speed target; docs/benchmarks.md), so on by
     // default.
     bool retry_undecoded = true;
+    // Chroma mode, quad_decimate a whole number of 2 or more: in a region
+    // whose channel is noisy (sensor noise; not JPEG or blur), each pixel
+    // libapriltag's decimation keeps is the mean of the block it stands for,
+    // not one pixel of it. The opponent channel adds the three channels'
+    // noise, and one pixel of it can break a tag's one-cell ring; clean
+    // regions are handed over as they are (docs/method.md).
+    bool average_noisy = true;
     // libapriltag searches each region at this many times its size (1 or 2):
     // 2, with quad_decimate 1, finds tags down to about a pixel a cell,
     // at four times the search's cost (the "far" setting: docs/method.md).
@@ -132,6 +139,7 @@ struct DetectStats {
     int rejected_rotation = 0;  // or a b* code not turned as the family says
     double searched = 0;        // share of the frame handed to libapriltag
     int retried = 0;            // regions searched again by retry_undecoded
+    int averaged = 0;           // regions searched with block means (average_noisy)
 };
 
 class Detector {

@@ -107,6 +107,13 @@ constexpr int kMinFrame = 16;  // pixels a side; libapriltag crashes on frames o
 // its quiet zone above its border: a ChromaTag's rings, not a pattern of
 // the scene that happens to decode on the a* channel.
 constexpr double kMinRingContrast = 4;
+// Channel noise (levels, channel_noise) from which a region's decimated
+// pixels are block means rather than single pixels. The 8-bit encode, JPEG
+// and blur leave at most about 1 level (the estimate moves in steps of
+// 1.05); sensor noise of 0.01-0.04 of full scale gives 2-7 on the opponent
+// channel. Averaging a clean region only blurs it: blurred and tilted tags
+// are lost that way (docs/method.md).
+constexpr double kMinAveragedNoise = 2;
 
 // libapriltag allocates each matrix in one block (a flexible array), and
 // does not export matd_destroy.
@@ -199,9 +206,19 @@ void scale_down(apriltag_detection_t* det, double k) {
 // coordinates. (`channel` by value: a header, whose pixels libapriltag
 // reads through a non-const pointer.)
 // `undecoded` is set when libapriltag formed quads there but decoded none.
-zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample, bool& undecoded) {
+// With `average` (chroma mode, whole-number decimation of 2 or more), a
+// region whose noise reaches kMinAveragedNoise is handed to libapriltag
+// with each pixel its decimation keeps made the mean of its block
+// (average_decimated); `averaged` says whether it was.
+zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample, int average, bool& undecoded,
+                     bool& averaged) {
     cv::Mat view = channel(r);
     if (upsample > 1) cv::resize(channel(r), view, {}, upsample, upsample, cv::INTER_LINEAR);
+    averaged = average > 1 && detect::channel_noise(view, average) >= kMinAveragedNoise;
+    if (averaged) {
+        if (upsample == 1) view = view.clone();  // the frame's channel stays as it is, for the refit
+        detect::average_decimated(view, average);
+    }
     image_u8_t im{view.cols, view.rows, static_cast<std::int32_t>(view.step[0]), view.data};
     zarray_t* z = apriltag_detector_detect(td, &im);
     undecoded = td->nquads > 0 && zarray_size(z) == 0;
@@ -218,7 +235,7 @@ zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r
 // among the others, largest first to the least loaded, and searched side by
 // side.
 Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const cv::Mat& channel, std::vector<cv::Rect> regions,
-             int upsample, DetectStats& stats) {
+             int upsample, int average, DetectStats& stats) {
     const cv::Rect whole(0, 0, channel.cols, channel.rows);
     std::erase_if(regions, [](const cv::Rect& r) { return r.width < kMinFrame || r.height < kMinFrame; });
     for (const cv::Rect& r : regions) stats.searched += static_cast<double>(r.area()) / whole.area();
@@ -226,9 +243,10 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
     const bool side_by_side = engines.size() > 1 && !(regions.size() == 1 && regions[0] == whole);
     if (!side_by_side) {
         for (const cv::Rect& r : regions) {
-            bool undecoded = false;
-            found.lists.push_back(search_one(engines[0]->td, channel, r, upsample, undecoded));
+            bool undecoded = false, averaged = false;
+            found.lists.push_back(search_one(engines[0]->td, channel, r, upsample, average, undecoded, averaged));
             if (undecoded) found.undecoded.push_back(r);
+            stats.averaged += averaged;
         }
     } else {
         const std::size_t n = std::min(engines.size() - 1, regions.size());
@@ -242,17 +260,20 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
         }
         std::vector<std::vector<zarray_t*>> lists(n);
         std::vector<std::vector<cv::Rect>> undecoded(n);
+        std::vector<int> averaged(n, 0);
         cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
             for (int k = range.start; k < range.end; ++k)
                 for (const cv::Rect& r : share[static_cast<std::size_t>(k)]) {
                     const std::size_t e = static_cast<std::size_t>(k);
-                    bool u = false;
-                    lists[e].push_back(search_one(engines[e + 1]->td, channel, r, upsample, u));
+                    bool u = false, av = false;
+                    lists[e].push_back(search_one(engines[e + 1]->td, channel, r, upsample, average, u, av));
                     if (u) undecoded[e].push_back(r);
+                    averaged[e] += av;
                 }
         }, static_cast<double>(n));
         for (const auto& l : lists) found.lists.insert(found.lists.end(), l.begin(), l.end());
         for (const auto& u : undecoded) found.undecoded.insert(found.undecoded.end(), u.begin(), u.end());
+        for (int a : averaged) stats.averaged += a;
     }
     for (zarray_t* z : found.lists)
         for (int i = 0; i < zarray_size(z); ++i) {
@@ -347,7 +368,10 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         channel = chroma_channel(bgr, row, regions_on ? step : 0, min_diff, options_.threads, regions);
     }
     DetectStats local;
-    const Found found = search(impl_->engines, channel, regions, options_.upsample, local);
+    // Chroma mode only: april mode is libapriltag as it comes.
+    const bool whole_step = options_.quad_decimate == std::floor(options_.quad_decimate);
+    const int average = chroma && options_.average_noisy && whole_step && step > 1 ? step : 0;
+    const Found found = search(impl_->engines, channel, regions, options_.upsample, average, local);
     // The second search, on the lightness channel: every region for
     // opponent_and_lightness; with retry_undecoded only those where quads
     // formed and none decoded, so that it costs time where a tag was missed.
@@ -360,7 +384,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         for (const cv::Rect& r : again) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
     }
     DetectStats ignored;  // regions searched again count once in the stats
-    const Found found_second = again.empty() ? Found() : search(impl_->engines, second, again, options_.upsample, ignored);
+    const Found found_second = again.empty() ? Found() : search(impl_->engines, second, again, options_.upsample, average, ignored);
     local.retried = static_cast<int>(retry ? again.size() : 0);
     // April mode: a region holds the black border's edges and a tile
     // around them, but libapriltag's decoder also samples the white ring half
@@ -371,7 +395,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     if (!chroma)
         for (const cv::Rect& r : found.undecoded)
             if (const cv::Rect g = detect::grown_region(r, whole, step, 0.25); g != r) grown.push_back(g);
-    const Found found_grown = grown.empty() ? Found() : search(impl_->engines, channel, grown, options_.upsample, ignored);
+    const Found found_grown = grown.empty() ? Found() : search(impl_->engines, channel, grown, options_.upsample, 0, ignored);
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -137,6 +138,42 @@ cv::Rect grown_region(const cv::Rect& region, const cv::Rect& frame, int decimat
 std::vector<cv::Rect> search_regions(const cv::Mat& channel, const RegionOptions& options) {
     const cv::Mat known = tile_spans(channel, options.decimate, options.decimate) >= options.min_contrast;
     return regions_of(known, channel.size(), options.decimate, options.whole_frame_at);
+}
+
+double channel_noise(const cv::Mat& channel, int row_step) {
+    CV_Assert(channel.type() == CV_8UC1 && row_step >= 1);
+    int hist[256] = {};
+    long n = 0;
+    for (int y = 0; y < channel.rows; y += row_step) {
+        const std::uint8_t* p = channel.ptr<std::uint8_t>(y);
+        for (int x = 0; x + 1 < channel.cols; ++x) ++hist[std::abs(p[x + 1] - p[x])];
+        n += std::max(0, channel.cols - 1);
+    }
+    if (n == 0) return 0;
+    long below = 0;
+    int median = 0;
+    while (median < 255 && 2 * (below + hist[median]) < n) below += hist[median++];
+    return 1.4826 / std::sqrt(2.0) * median;
+}
+
+void average_decimated(cv::Mat& image, int step) {
+    CV_Assert(image.type() == CV_8UC1 && step >= 1);
+    if (step == 1) return;
+    // The tent of half-width `step` (weights step - |d|; 1 2 1 for step 2),
+    // centred on the kept pixel, each way. Its window reaches no other kept
+    // pixel, so each is read before it is written, and in place will do.
+    const int r = step - 1, norm = step * step * step * step;
+    for (int y = 0; y < image.rows; y += step)
+        for (int x = 0; x < image.cols; x += step) {
+            int sum = 0;
+            for (int dy = -r; dy <= r; ++dy) {
+                const std::uint8_t* p = image.ptr<std::uint8_t>(std::clamp(y + dy, 0, image.rows - 1));
+                int row = 0;
+                for (int dx = -r; dx <= r; ++dx) row += (step - std::abs(dx)) * p[std::clamp(x + dx, 0, image.cols - 1)];
+                sum += (step - std::abs(dy)) * row;
+            }
+            image.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>((sum + norm / 2) / norm);
+        }
 }
 
 }  // namespace chromatag::detect

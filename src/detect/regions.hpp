@@ -37,4 +37,21 @@ cv::Mat tile_spans(const cv::Mat& channel, int decimate, int row_step);
 // (one pixel a tile), in pixels of a frame of `frame`'s size.
 std::vector<cv::Rect> regions_of(const cv::Mat& searched, cv::Size frame, int decimate, double whole_frame_at);
 
+// The channel's noise, in levels: a robust estimate of its standard
+// deviation from the median absolute difference of horizontally adjacent
+// pixels (1.4826 / sqrt(2) times it), on every `row_step`-th row. Edges are
+// a minority of the differences even in a tag's region, so the median
+// reads the flat areas: 0 on clean, blurred or compressed captures, several
+// levels where the sensor's noise shows.
+double channel_noise(const cv::Mat& channel, int row_step);
+
+// libapriltag's decimation by `step` keeps pixel (step i, step j) and drops
+// the rest. Each kept pixel of `image` becomes a weighted mean of the pixels
+// around it (in place): the tent of half-width `step`, centred on it (1 2 1
+// each way for step 2, 0.375 of the noise), the low-pass a decimation
+// wants, so the quad search sees the neighbourhood's level rather than one
+// noisy pixel of it. The other pixels, which libapriltag's decoder and
+// edge refinement also read, are left as they are.
+void average_decimated(cv::Mat& image, int step);
+
 }  // namespace chromatag::detect
