@@ -208,13 +208,15 @@ void scale_down(apriltag_detection_t* det, double k) {
 // `undecoded` is set when libapriltag formed quads there but decoded none.
 // With `average` (chroma mode, whole-number decimation of 2 or more), a
 // region whose noise reaches kMinAveragedNoise is handed to libapriltag
-// with each pixel its decimation keeps made the mean of its block
+// with each pixel its decimation keeps made the tent mean round it
 // (average_decimated); `averaged` says whether it was.
 zarray_t* search_one(apriltag_detector_t* td, cv::Mat channel, const cv::Rect& r, int upsample, int average, bool& undecoded,
                      bool& averaged) {
     cv::Mat view = channel(r);
     if (upsample > 1) cv::resize(channel(r), view, {}, upsample, upsample, cv::INTER_LINEAR);
-    averaged = average > 1 && detect::channel_noise(view, average) >= kMinAveragedNoise;
+    // On every fourth row the decimation keeps: still a thousand differences
+    // or more in a tag's region, for a quarter of the time every row took.
+    averaged = average > 1 && detect::channel_noise(view, 4 * average) >= kMinAveragedNoise;
     if (averaged) {
         if (upsample == 1) view = view.clone();  // the frame's channel stays as it is, for the refit
         detect::average_decimated(view, average);
