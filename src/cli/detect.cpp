@@ -135,6 +135,8 @@ void add_options(CLI::App& app, Args& a) {
     app.add_flag("--retry-undecoded,!--no-retry-undecoded", a.options.retry_undecoded,
                  "Search again, on the opponent channel less the luma, the regions where quads formed and none decoded\n"
                  "(casts, overexposure; on by default; --no-retry-undecoded searches each region once)");
+    app.add_flag("--average-noisy,!--no-average-noisy", a.options.average_noisy,
+                 "Decimate a noisy region on local means rather than single pixels (on by default)");
     app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
     app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast");
     app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
