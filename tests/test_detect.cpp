@@ -165,6 +165,23 @@ TEST(Detect, RefusesKnobsOutOfRange) {
     EXPECT_NO_THROW(Detector(f, DetectorOptions{}));
 }
 
+namespace {
+
+// A tag as a white-balanced camera sees its print: each cell the swatch's
+// sRGB (not its device values), `px` pixels a cell, `margin` of paper round it.
+cv::Mat swatch_print(const CellGrid& g, const Palette& palette, int px, int margin) {
+    cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int y = 0; y < g.width; ++y)
+        for (int x = 0; x < g.width; ++x) {
+            const auto& rgb = palette.swatches[g.at(x, y)].srgb;
+            print(cv::Rect(margin + x * px, margin + y * px, px, px))
+                .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
+        }
+    return print;
+}
+
+}  // namespace
+
 // Overexposed, the SWOP palette's light inks clip and the opponent
 // channel's gap between (a 1, b 1) and (a 0, b 1) closes; code A is still
 // on L*, which the second search of opponent_and_lightness reads, and so
@@ -184,13 +201,7 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     for (std::uint32_t id = 0; id < 6; ++id) {
         // As a white-balanced camera sees the print: the swatches' sRGB, not their CMYK.
         const CellGrid g = compose(f, {id * 50, id * 50 + 7});
-        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
-        for (int y = 0; y < g.width; ++y)
-            for (int x = 0; x < g.width; ++x) {
-                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
-                print(cv::Rect(margin + x * px, margin + y * px, px, px))
-                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
-            }
+        const cv::Mat print = swatch_print(g, swop, px, margin);
         const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
         const SimFrame frame = simulate_capture(print, {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}}, c, id);
         DetectStats stats;
@@ -232,13 +243,7 @@ TEST(Detect, NoisyCapturesSearchedOnBlockMeans) {
     int averaged = 0, pointwise = 0;
     for (std::uint32_t id = 0; id < 10; ++id) {
         const CellGrid g = compose(f, {id * 37, id * 37 + 5});
-        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
-        for (int y = 0; y < g.width; ++y)
-            for (int x = 0; x < g.width; ++x) {
-                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
-                print(cv::Rect(margin + x * px, margin + y * px, px, px))
-                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
-            }
+        const cv::Mat print = swatch_print(g, swop, px, margin);
         const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
         const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
         Capture c;

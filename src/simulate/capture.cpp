@@ -10,13 +10,6 @@
 namespace chromatag {
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
-
 void fail(const Capture& c, const std::string& what) { throw std::invalid_argument("capture '" + c.name + "': " + what); }
 
 void check_geometry(const Capture& c) {
@@ -42,7 +35,7 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
     if (print.empty() || print.type() != CV_8UC3) throw std::invalid_argument("the print must be a non-empty 8-bit BGR image");
     check_geometry(capture);
     check_camera(capture);
-    cv::RNG rng(splitmix64(seed));
+    cv::RNG rng(simulate::scramble_seed(seed));
 
     // Geometry first, as numbers only: every later stage needs the scale.
     const Placement g = place(corners, capture);
@@ -66,7 +59,7 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
 cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed) {
     if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("the frame must be a non-empty 8-bit BGR image");
     check_camera(capture);
-    cv::RNG rng(splitmix64(seed));
+    cv::RNG rng(simulate::scramble_seed(seed));
     cv::Mat frame = decode_to_linear(bgr);
     const cv::Matx33d illum = illuminant_matrix(capture.illuminant);
     // No paper to measure: white balance on what is grey in the frame.

@@ -4,6 +4,7 @@
 // keeps them; colour matrices are written in RGB and swapped to BGR where
 // they are applied.
 #include <array>
+#include <cstdint>
 
 #include <opencv2/core.hpp>
 
@@ -12,6 +13,14 @@
 #include "common/geometry.hpp"
 
 namespace chromatag::simulate {
+
+// A seed scrambled (splitmix64), so that nearby seeds give unrelated draws.
+inline std::uint64_t scramble_seed(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
 
 // Colour (colour.cpp): the sRGB curve both ways, the light, white balance
 // and exposure.

@@ -19,15 +19,6 @@
 namespace chromatag {
 namespace {
 
-// The seed's scrambling, as simulate_capture's, so that nearby seeds give
-// unrelated draws.
-std::uint64_t splitmix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
-
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("simulate_view: " + what); }
 
 void check_camera_stages(const Capture& c) {
@@ -212,7 +203,7 @@ cv::Mat ViewRenderer::render(const cv::Mat& print, double px_per_mm, const cv::V
         offset = {static_cast<double>(ax), static_cast<double>(ay)};
     }
 
-    cv::RNG rng(splitmix64(seed));
+    cv::RNG rng(simulate::scramble_seed(seed));
     Background bg;
     const double angle = rng.uniform(0.0, 2 * CV_PI);
     bg.level = rng.uniform(0.14, 0.22), bg.ca = std::cos(angle), bg.sa = std::sin(angle);
