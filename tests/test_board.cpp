@@ -1,12 +1,16 @@
 // Boards: geometry, and the description as JSON and FileStorage YAML.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/core/persistence.hpp>
 
 #include "chromatag/board.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/sheet.hpp"
+#include "chromatag/verify.hpp"
+#include "temp_dir.hpp"
 
 using namespace chromatag;
 
@@ -237,4 +241,21 @@ TEST(BoardSheet, TheManifestCarriesTheBoardAndIsCheckedOnReading) {
     EXPECT_NE(lie("\"origin_mm\":[", "\"origin_mm\":[1e6,").find("board.origin_mm"), std::string::npos);
     // A sheet's manifest has no board.
     EXPECT_FALSE(parse_manifest(manifest_json(layout_sheet(f36(), ids(0, 2), s.palette, {})), "s.json").board);
+}
+
+TEST(BoardDescription, TellsDescriptionsFromOtherInputs) {
+    const TempDir dir;
+    const auto write = [&](const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return dir / name;
+    };
+    const Board b = board_4x6();
+    EXPECT_TRUE(is_board_description(write("board.json", board_json(b))));
+    EXPECT_TRUE(is_board_description(write("board.yml", board_yaml(b))));
+    EXPECT_TRUE(is_board_description(write("compact.JSON", "{\"tags\":[],\"format\":\"chromatag-board\"}")));
+    EXPECT_TRUE(is_board_description(write("spaced.yaml", "%YAML:1.0\n---\nformat :  chromatag-board\n")));
+    EXPECT_FALSE(is_board_description(write("manifest.json", "{\"format\": \"chromatag-manifest\"}")));
+    EXPECT_FALSE(is_board_description(write("words.json", "{\"note\": \"the format chromatag-board\"}")));
+    EXPECT_FALSE(is_board_description(write("board.png", board_json(b))));  // a description only by its extension too
+    EXPECT_FALSE(is_board_description(dir / "missing.json"));
 }

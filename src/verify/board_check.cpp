@@ -73,8 +73,17 @@ bool is_board_description(const std::filesystem::path& path) {
     std::string head(512, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(in.gcount()));
-    return head.find(std::string("\"format\": \"") + kBoardFormat + "\"") != std::string::npos ||
-           head.find(std::string("format: ") + kBoardFormat) != std::string::npos;
+    // `"format"`, then a colon (JSON) or `format:` (YAML), then the name, however spaced.
+    for (std::size_t at = head.find("format"); at != std::string::npos; at = head.find("format", at + 1)) {
+        std::size_t i = at + 6;
+        if (i < head.size() && head[i] == '"') ++i;
+        while (i < head.size() && (head[i] == ' ' || head[i] == '\t')) ++i;
+        if (i >= head.size() || head[i] != ':') continue;
+        ++i;
+        while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '"')) ++i;
+        if (head.compare(i, std::string(kBoardFormat).size(), kBoardFormat) == 0) return true;
+    }
+    return false;
 }
 
 BoardResult check_board_description(const std::filesystem::path& description, const std::vector<FileResult>& files,
