@@ -259,3 +259,12 @@ TEST(BoardDescription, TellsDescriptionsFromOtherInputs) {
     EXPECT_FALSE(is_board_description(write("board.png", board_json(b))));  // a description only by its extension too
     EXPECT_FALSE(is_board_description(dir / "missing.json"));
 }
+
+// Found by fuzzing: OpenCV's YAML parser threw std::length_error (not a
+// cv::Exception) on this text, which escaped the reader.
+TEST(Board, BrokenYamlIsAReadErrorWhateverTheParserThrows) {
+    std::ifstream in("tests/fuzz/corpus/board/regress-filestorage-length-error.yml", std::ios::binary);
+    ASSERT_TRUE(in);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_THROW(parse_board(text, "b.yml"), ReadError);
+}

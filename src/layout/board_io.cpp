@@ -83,6 +83,10 @@ json yaml_as_json(const std::string& text, const std::string& where) {
         top = node_json(fs.root());
     } catch (const cv::Exception& e) {
         throw ReadError(where + ": not a FileStorage YAML board description (" + e.err + ")");
+    } catch (const ReadError&) {
+        throw;
+    } catch (const std::exception& e) {  // OpenCV's parser lets std::length_error out on some broken text
+        throw ReadError(where + ": not a FileStorage YAML board description (" + e.what() + ")");
     }
     const Fields f(where);
     if (!top.is_object()) throw ReadError(where + ": not a ChromaTag board description");
