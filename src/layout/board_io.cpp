@@ -171,10 +171,12 @@ std::string board_json(const Board& b) {
     // One field a line, one tag a line: a description reads and diffs well.
     std::string out = "{\n";
     const ojson head = header(b);
-    for (const auto& [key, value] : head.items()) out += "  " + ojson(key).dump() + ": " + value.dump() + ",\n";
+    // A family read from YAML need not be UTF-8; JSON must be.
+    const auto text = [](const ojson& j) { return j.dump(-1, ' ', false, ojson::error_handler_t::replace); };
+    for (const auto& [key, value] : head.items()) out += "  " + ojson(key).dump() + ": " + text(value) + ",\n";
     out += "  \"tags\": [\n";
     for (std::size_t i = 0; i < b.tags.size(); ++i)
-        out += "    " + tag_json(b.tags[i]).dump() + (i + 1 < b.tags.size() ? ",\n" : "\n");
+        out += "    " + text(tag_json(b.tags[i])) + (i + 1 < b.tags.size() ? ",\n" : "\n");
     out += "  ]\n}\n";
     return out;
 }
