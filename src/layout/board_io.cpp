@@ -117,8 +117,10 @@ std::array<cv::Point3d, 4> read_corners(const Fields& f, const json& t, const st
     for (std::size_t k = 0; k < 4; ++k) {
         const std::string ck = item(at + ".corners", k);
         if (!c[k].is_array() || c[k].size() != 3) f.fail(ck, "is not three coordinates");
-        p[k] = {f.number_of(c[k][0], ck + "[0]", -kMaxBoardM, kMaxBoardM), f.number_of(c[k][1], ck + "[1]", -kMaxBoardM, kMaxBoardM),
-                f.number_of(c[k][2], ck + "[2]", -kMaxBoardM, kMaxBoardM)};
+        // + 0.0: a coordinate of -0 is 0 (FileStorage writes both as 0., so a board reads back the same either way).
+        p[k] = {f.number_of(c[k][0], ck + "[0]", -kMaxBoardM, kMaxBoardM) + 0.0,
+                f.number_of(c[k][1], ck + "[1]", -kMaxBoardM, kMaxBoardM) + 0.0,
+                f.number_of(c[k][2], ck + "[2]", -kMaxBoardM, kMaxBoardM) + 0.0};
     }
     for (std::size_t k = 0; k < 4; ++k) {
         const double edge = cv::norm(p[(k + 1) % 4] - p[k]);
