@@ -310,9 +310,13 @@ int main(int argc, char** argv) {
     DetectorOptions ao;
     ao.mode = DetectMode::april;
     ao.search_regions = false;
+    ao.average_noisy = ao.retry_undecoded = false;  // libapriltag as it comes
     systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
     const std::size_t first_tuned = systems.size();
     ao.search_regions = true;
+    // Tuned alike: the means for noisy regions and the second look at
+    // undecoded regions too.
+    ao.average_noisy = co.average_noisy, ao.retry_undecoded = co.retry_undecoded;
     ao.min_white_black_diff = alike_floor;
     systems.push_back(make("April =" + std::to_string(alike_floor), ao, true));
     for (int f : floors) {

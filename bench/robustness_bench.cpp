@@ -197,7 +197,10 @@ int main(int argc, char** argv) {
     Detector chroma(family, co);
     DetectorOptions ao;
     ao.mode = DetectMode::april;
-    ao.search_regions = false;  // libapriltag as it comes: the whole frame
+    ao.search_regions = false;  // libapriltag on the whole frame,
+    // given the means and the second look as ChromaTag is (--no-average,
+    // --no-retry: neither system)
+    ao.average_noisy = co.average_noisy, ao.retry_undecoded = co.retry_undecoded;
     Detector april(family, ao);
     System systems[2] = {{"ChromaTag", false, &chroma, {}}, {"AprilTag", true, &april, {}}};
     for (const TagSpec& s : specs) {
@@ -206,7 +209,9 @@ int main(int argc, char** argv) {
     }
 
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
-                "each capture seeded alike for both; rate = share of tags decoded with the right ids\n\n", n, profile.c_str());
+                "each capture seeded alike for both, both with the means for noisy regions %s and the second look at\n"
+                "undecoded regions %s; rate = share of tags decoded with the right ids\n\n",
+                n, profile.c_str(), co.average_noisy ? "on" : "off", co.retry_undecoded ? "on" : "off");
     const auto section = [&](const char* name) { return only.empty() || only == name; };
     std::vector<std::string> hard_names;
     std::vector<std::array<double, 2>> hard_rates;

@@ -228,6 +228,52 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     EXPECT_GE(retried_regions, 6 - opponent);
 }
 
+// Small tags through blur and JPEG: at 24 px a tag (3 px a cell) the
+// decimated image holds 1.5 px a cell, quads form and do not decode, and
+// under 4:2:0 the chroma channel has half the frame's resolution. The
+// second look (retry_undecoded) searches such regions again without
+// decimation, on both channels; in april mode on grey, as the benchmarks
+// give the AprilTag baseline.
+TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette colour = choose_palette(Profile::srgb()), bw = black_and_white_palette(Profile::srgb());
+    const int px = 24, margin = 2 * px;
+    DetectorOptions once, april_once, april;
+    once.retry_undecoded = april_once.retry_undecoded = false;
+    april_once.mode = april.mode = DetectMode::april;
+    // Chroma searched once, chroma (the defaults), april once, april.
+    Detector detectors[4] = {Detector(f, once), Detector(f), Detector(f, april_once), Detector(f, april)};
+    int found[4] = {0, 0, 0, 0}, retried = 0;
+    const int n = 20;
+    for (int i = 0; i < n; ++i) {
+        const std::uint32_t id = static_cast<std::uint32_t>(i * 29);
+        Capture c;
+        c.edge_px = 24, c.blur_sigma_px = 1, c.jpeg_quality = 70;
+        cv::RNG rng(static_cast<std::uint64_t>(i) + 1);
+        c.roll_deg = rng.uniform(-180.0, 180.0);
+        c.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
+        const SimFrame chroma = simulate_capture(swatch_print(compose(f, {id, id + 3}), colour, px, margin), corners, c, id);
+        const SimFrame twin = simulate_capture(swatch_print(compose(f, {id, id}), bw, px, margin), corners, c, id);
+        cv::Mat grey;
+        cv::cvtColor(twin.bgr, grey, cv::COLOR_BGR2GRAY);
+        for (int k = 0; k < 4; ++k) {
+            DetectStats stats;
+            for (const Detection& d : detectors[k].detect(k < 2 ? chroma.bgr : grey, &stats)) {
+                EXPECT_EQ(d.a.id, static_cast<int>(id)) << "a wrong code, tag " << i << " system " << k;
+                found[k] += d.a.id == static_cast<int>(id);
+            }
+            if (k == 1) retried += stats.retried;
+        }
+    }
+    std::printf("24 px tags, blur 1, JPEG 70, of %d: ChromaTag %d searched once, %d with the second look; AprilTag %d and %d\n", n,
+                found[0], found[1], found[2], found[3]);
+    EXPECT_GT(retried, 0);
+    EXPECT_GE(found[1], found[0] + 3);
+    EXPECT_GE(found[3], found[2] + 3);
+}
+
 // Tungsten light the camera does not balance shrinks the SWOP palette's
 // contrast on the opponent channel, and sensor noise (which the channel's
 // weights add up) then breaks the one-cell ring round the border at about

@@ -89,17 +89,17 @@ struct DetectorOptions {
     // show a ChromaTag's (the quiet zone above the border). True: complete
     // pairs only.
     bool pairs_only = false;
-    // Chroma mode: a region where libapriltag formed quads but decoded none
-    // is searched again on the opponent channel less the luma (as
-    // opponent_and_lightness searches every region). A cast or clipped light
-    // inks can move one of code A's colours across the threshold while the
-    // quad holds; the luma keeps it apart. Costs time only in such regions
-    // (a few a natural scene: about a fifteenth more time on the scene
-    // benchmark, within the speed target; docs/benchmarks.md), so on by
-    // default.
+    // A region where libapriltag formed quads but decoded none is searched
+    // again: at full resolution (quad_decimate 2 or more: a tag too small or
+    // blurred for the decimated image; under JPEG's 4:2:0 a chroma channel
+    // has half the frame's resolution to begin with), and in chroma mode on
+    // the opponent channel less the luma too (a cast or clipped light inks
+    // can move one of code A's colours across the threshold while the quad
+    // holds; the luma keeps it apart). Costs time only in such regions (a
+    // few a natural scene; docs/benchmarks.md), so on by default.
     bool retry_undecoded = true;
-    // Chroma mode, quad_decimate a whole number of 2 or more: in a region
-    // whose channel is noisy (sensor noise; not JPEG or blur), each pixel
+    // quad_decimate a whole number of 2 or more: in a region whose channel
+    // (or grey image, in april mode) is noisy (sensor noise; not JPEG or blur), each pixel
     // libapriltag's decimation keeps is the mean of the block it stands for,
     // not one pixel of it. The opponent channel adds the three channels'
     // noise, and one pixel of it can break a tag's one-cell ring; clean

@@ -133,8 +133,9 @@ void add_options(CLI::App& app, Args& a) {
         ->check(CLI::Range(0, 255));
     app.add_flag("--pairs-only", a.pairs_only, "Report only tags whose code B was read too");
     app.add_flag("--retry-undecoded,!--no-retry-undecoded", a.options.retry_undecoded,
-                 "Search again, on the opponent channel less the luma, the regions where quads formed and none decoded\n"
-                 "(casts, overexposure; on by default; --no-retry-undecoded searches each region once)");
+                 "Search again the regions where quads formed and none decoded: at full resolution, and on the\n"
+                 "opponent channel less the luma (small or blurred tags, casts, overexposure; on by default;\n"
+                 "--no-retry-undecoded searches each region once)");
     app.add_flag("--average-noisy,!--no-average-noisy", a.options.average_noisy,
                  "Decimate a noisy region on local means rather than single pixels (on by default)");
     app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");

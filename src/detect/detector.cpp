@@ -4,7 +4,6 @@
 #include <apriltag/apriltag_pose.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
@@ -206,7 +205,7 @@ void scale_down(apriltag_detection_t* det, double k) {
 // coordinates. (`channel` by value: a header, whose pixels libapriltag
 // reads through a non-const pointer.)
 // `undecoded` is set when libapriltag formed quads there but decoded none.
-// With `average` (chroma mode, whole-number decimation of 2 or more), a
+// With `average` (whole-number decimation of 2 or more), a
 // region whose noise reaches kMinAveragedNoise is handed to libapriltag
 // with each pixel its decimation keeps made the tent mean round it
 // (average_decimated); `averaged` says whether it was.
@@ -284,6 +283,20 @@ Found search(const std::vector<std::unique_ptr<detect::Engine>>& engines, const 
             if (!found.has_twin(det)) found.all.push_back(det);
         }
     return found;
+}
+
+// search() with libapriltag's decimation off, the engines as they were after.
+Found search_undecimated(const std::vector<std::unique_ptr<detect::Engine>>& engines, const cv::Mat& channel,
+                         const std::vector<cv::Rect>& regions, int upsample, DetectStats& stats) {
+    struct Restore {
+        const std::vector<std::unique_ptr<detect::Engine>>& engines;
+        const float decimate = engines[0]->td->quad_decimate;
+        ~Restore() {
+            for (const auto& e : engines) e->td->quad_decimate = decimate;
+        }
+    } restore{engines};
+    for (const auto& e : engines) e->td->quad_decimate = 1;
+    return search(engines, channel, regions, upsample, 0, stats);
 }
 
 // Chroma mode's channel and the regions to search. The region test reads
@@ -370,24 +383,43 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         channel = chroma_channel(bgr, row, regions_on ? step : 0, min_diff, options_.threads, regions);
     }
     DetectStats local;
-    // Chroma mode only: april mode is libapriltag as it comes.
+    // Both modes: a noisy grey region gains from the means as the channel does.
     const bool whole_step = options_.quad_decimate == std::floor(options_.quad_decimate);
-    const int average = chroma && options_.average_noisy && whole_step && step > 1 ? step : 0;
-    const Found found = search(impl_->engines, channel, regions, options_.upsample, average, local);
-    // The second search, on the lightness channel: every region for
-    // opponent_and_lightness; with retry_undecoded only those where quads
-    // formed and none decoded, so that it costs time where a tag was missed.
+    const int average = options_.average_noisy && whole_step && step > 1 ? step : 0;
+    // Each pass's detections, and the channel that found them (the corner
+    // refit reads it); `read_b`: chroma mode, code B to be read.
+    struct Pass {
+        const cv::Mat* channel;
+        Found found;
+        bool read_b;
+    };
+    std::vector<Pass> passes;
+    passes.push_back({&channel, search(impl_->engines, channel, regions, options_.upsample, average, local), chroma});
+    const std::vector<cv::Rect> undecoded = passes[0].found.undecoded;
+    DetectStats ignored;  // regions searched again count once in the stats
+    // The lightness channel: every region for opponent_and_lightness; with
+    // retry_undecoded only those where quads formed and none decoded, so
+    // that it costs time where a tag was missed.
     const bool lightness = chroma && options_.channel == ChromaChannel::opponent_and_lightness;
-    const bool retry = chroma && !lightness && options_.retry_undecoded;
-    const std::vector<cv::Rect> again = lightness ? regions : retry ? found.undecoded : std::vector<cv::Rect>{};
+    const std::vector<cv::Rect> again = lightness                               ? regions
+                                        : chroma && options_.retry_undecoded ? undecoded
+                                                                              : std::vector<cv::Rect>{};
     cv::Mat second;
     if (!again.empty()) {
         second = cv::Mat(bgr.size(), CV_8UC1, cv::Scalar(128));
         for (const cv::Rect& r : again) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
+        passes.push_back({&second, search(impl_->engines, second, again, options_.upsample, average, ignored), true});
     }
-    DetectStats ignored;  // regions searched again count once in the stats
-    const Found found_second = again.empty() ? Found() : search(impl_->engines, second, again, options_.upsample, average, ignored);
-    local.retried = static_cast<int>(retry ? again.size() : 0);
+    // Both modes: the undecoded regions once more without decimation, on
+    // each channel searched: a quad that formed and did not decode may be a
+    // tag too small or blurred for the decimated image (and under JPEG's
+    // 4:2:0 a chroma channel has half the frame's resolution to begin with).
+    if (options_.retry_undecoded && step > 1 && !undecoded.empty()) {
+        passes.push_back({&channel, search_undecimated(impl_->engines, channel, undecoded, options_.upsample, ignored), chroma});
+        if (!second.empty())
+            passes.push_back({&second, search_undecimated(impl_->engines, second, undecoded, options_.upsample, ignored), true});
+    }
+    local.retried = static_cast<int>(options_.retry_undecoded ? undecoded.size() : 0);
     // April mode: a region holds the black border's edges and a tile
     // around them, but libapriltag's decoder also samples the white ring half
     // a cell outside the border; where cells are larger than about two
@@ -395,27 +427,23 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     // a region is searched once more, grown by a quarter of its size.
     std::vector<cv::Rect> grown;
     if (!chroma)
-        for (const cv::Rect& r : found.undecoded)
+        for (const cv::Rect& r : undecoded)
             if (const cv::Rect g = detect::grown_region(r, whole, step, 0.25); g != r) grown.push_back(g);
-    const Found found_grown = grown.empty() ? Found() : search(impl_->engines, channel, grown, options_.upsample, 0, ignored);
+    if (!grown.empty()) passes.push_back({&channel, search(impl_->engines, channel, grown, options_.upsample, average, ignored), false});
 
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     std::vector<Detection> out;
-    for (apriltag_detection_t* det : found.all)
-        if (auto d = accept(det, family_, options_, chroma ? &b_star : nullptr, channel, local)) out.push_back(std::move(*d));
-    // The second search finds most of the first's tags again: only the others.
+    // A later pass finds most of the earlier ones' tags again: only the others.
     const auto seen = [&](const apriltag_detection_t* det) {
         return std::any_of(out.begin(), out.end(), [&](const Detection& o) {
             const double edge = cv::norm(o.corners[0] - o.corners[1]);
             return std::hypot(o.centre.x - det->c[0], o.centre.y - det->c[1]) < std::max(2.0, 0.25 * edge);
         });
     };
-    for (apriltag_detection_t* det : found_second.all)
-        if (!seen(det))
-            if (auto d = accept(det, family_, options_, &b_star, second, local)) out.push_back(std::move(*d));
-    for (apriltag_detection_t* det : found_grown.all)
-        if (!seen(det))
-            if (auto d = accept(det, family_, options_, nullptr, channel, local)) out.push_back(std::move(*d));
+    for (const Pass& p : passes)
+        for (apriltag_detection_t* det : p.found.all)
+            if (&p == &passes.front() || !seen(det))
+                if (auto d = accept(det, family_, options_, p.read_b ? &b_star : nullptr, *p.channel, local)) out.push_back(std::move(*d));
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);
