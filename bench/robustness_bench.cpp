@@ -109,12 +109,13 @@ void plot(const std::vector<double>& edges, const std::vector<std::vector<double
         std::snprintf(t, sizeof t, "%.0f", e);
         cv::putText(img, t, {X(e) - 8, H - B + 24}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
     }
-    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30), cv::Scalar(120, 170, 250), cv::Scalar(150, 150, 150)};
+    const cv::Scalar colours[] = {cv::Scalar(40, 90, 220), cv::Scalar(30, 30, 30), cv::Scalar(120, 170, 250), cv::Scalar(150, 150, 150),
+                                  cv::Scalar(90, 160, 90)};
     for (std::size_t s = 0; s < rates.size(); ++s) {
         for (std::size_t i = 0; i + 1 < edges.size(); ++i)
-            cv::line(img, {X(edges[i]), Y(rates[s][i])}, {X(edges[i + 1]), Y(rates[s][i + 1])}, colours[s % 4], 2, cv::LINE_AA);
-        for (std::size_t i = 0; i < edges.size(); ++i) cv::circle(img, {X(edges[i]), Y(rates[s][i])}, 4, colours[s % 4], -1, cv::LINE_AA);
-        cv::putText(img, names[s], {W - 330, H - B - 140 + 26 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.6, colours[s % 4], 2,
+            cv::line(img, {X(edges[i]), Y(rates[s][i])}, {X(edges[i + 1]), Y(rates[s][i + 1])}, colours[s % 5], 2, cv::LINE_AA);
+        for (std::size_t i = 0; i < edges.size(); ++i) cv::circle(img, {X(edges[i]), Y(rates[s][i])}, 4, colours[s % 5], -1, cv::LINE_AA);
+        cv::putText(img, names[s], {W - 330, H - B - 140 + 26 * static_cast<int>(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.6, colours[s % 5], 2,
                     cv::LINE_AA);
     }
     cv::putText(img, "share of tags found against tag edge (px): D65, frontal, any roll and phase, clean", {L, 30}, cv::FONT_HERSHEY_SIMPLEX,
@@ -235,29 +236,37 @@ int main(int argc, char** argv) {
         cfar.quad_decimate = afar.quad_decimate = 1;
         cfar.upsample = afar.upsample = 2;
         Detector chroma_far(family, cfar), april_far(family, afar);
-        System far_systems[2] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints}, {"AprilTag, same pass", true, &april_far, systems[1].prints}};
-        System* sweep[4] = {&systems[0], &systems[1], &far_systems[0], &far_systems[1]};
+        // And libapriltag as it comes (neither the means nor the second look):
+        // the distance target is set against it.
+        DetectorOptions adef = ao;
+        adef.average_noisy = adef.retry_undecoded = false;
+        Detector april_def(family, adef);
+        System far_systems[3] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints},
+                                 {"AprilTag, same pass", true, &april_far, systems[1].prints},
+                                 {"AprilTag, defaults", true, &april_def, systems[1].prints}};
+        constexpr int kSweep = 5;
+        System* sweep[kSweep] = {&systems[0], &systems[1], &far_systems[0], &far_systems[1], &far_systems[2]};
         std::vector<double> edges;
         for (double e = 6; e <= 24; ++e) edges.push_back(e);
         for (double e : {28.0, 32.0, 40.0, 48.0, 60.0}) edges.push_back(e);
-        std::vector<std::vector<double>> rates(4);
-        std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag | ChromaTag --far found | --far pair | AprilTag, same pass |\n"
-                    "| --- | --- | --- | --- | --- | --- | --- |\n");
+        std::vector<std::vector<double>> rates(kSweep);
+        std::printf("\n| tag edge (px) | ChromaTag found | ChromaTag pair | AprilTag | ChromaTag --far found | --far pair | AprilTag, same pass | AprilTag, defaults |\n"
+                    "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
         std::vector<double> far_pair;
         for (double e : edges) {
             Capture c;
             c.name = "edge";
             c.edge_px = e;
-            Rate r[4];
-            for (int k = 0; k < 4; ++k) r[k] = rate(*sweep[k], specs, c, 77, true), rates[static_cast<std::size_t>(k)].push_back(r[k].found);
+            Rate r[kSweep];
+            for (int k = 0; k < kSweep; ++k) r[k] = rate(*sweep[k], specs, c, 77, true), rates[static_cast<std::size_t>(k)].push_back(r[k].found);
             far_pair.push_back(r[2].pair);
-            std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * r[0].found, 100 * r[0].pair,
-                        100 * r[1].found, 100 * r[2].found, 100 * r[2].pair, 100 * r[3].found);
+            std::printf("| %.0f | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", e, 100 * r[0].found, 100 * r[0].pair,
+                        100 * r[1].found, 100 * r[2].found, 100 * r[2].pair, 100 * r[3].found, 100 * r[4].found);
         }
         // The smallest edge found in 90% of tags, and the one from which every
         // larger edge is (a dip above it would otherwise hide).
-        double smallest[4] = {0, 0, 0, 0};
-        for (int k = 0; k < 4; ++k) {
+        double smallest[kSweep] = {};
+        for (int k = 0; k < kSweep; ++k) {
             double first = 0, from = 0;
             for (std::size_t i = 0; i < edges.size(); ++i)
                 if (rates[static_cast<std::size_t>(k)][i] >= 0.9 && first == 0) first = edges[i];
@@ -266,12 +275,13 @@ int main(int argc, char** argv) {
             std::printf("\n%-20s smallest edge found in at least 90%% of tags: %.0f px; at least 90%% at every edge from %.0f px",
                         sweep[k]->name, first, from);
         }
-        std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6)", smallest[2] / smallest[1]);
+        std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6); against AprilTag with"
+                    " the means and the second look: %.2f", smallest[2] / smallest[4], smallest[2] / smallest[1]);
         for (std::size_t i = 0; i < edges.size(); ++i)
             if (edges[i] == smallest[2]) std::printf("; the pair read there in %.0f%% of tags", 100 * far_pair[i]);
         std::printf("\n");
 
-        plot(edges, rates, {"ChromaTag", "AprilTag", "ChromaTag --far", "AprilTag, same pass"}, plot_file.c_str());
+        plot(edges, rates, {"ChromaTag", "AprilTag, tuned alike", "ChromaTag --far", "AprilTag, same pass", "AprilTag, defaults"}, plot_file.c_str());
         std::printf("plot: %s\n", plot_file.c_str());
     }
     if (section("jpeg")) {

@@ -113,6 +113,11 @@ constexpr double kMinRingContrast = 4;
 // channel. Averaging a clean region only blurs it: blurred and tilted tags
 // are lost that way (docs/method.md).
 constexpr double kMinAveragedNoise = 2;
+// The largest undecoded region searched again without decimation, in
+// decimated pixels a side: 128 px at quad_decimate 2 holds a tag of 40 px
+// turned 45 degrees with its ring and a tile round it, and tags of 40 px
+// and more decode decimated (docs/benchmarks.md, the JPEG sweep).
+constexpr int kMaxUndecimatedSide = 64;
 
 // libapriltag allocates each matrix in one block (a flexible array), and
 // does not export matd_destroy.
@@ -410,14 +415,19 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         for (const cv::Rect& r : again) detect::fill_channel(bgr, r, detect::lightness_row_fn(), second);
         passes.push_back({&second, search(impl_->engines, second, again, options_.upsample, average, ignored), true});
     }
-    // Both modes: the undecoded regions once more without decimation, on
-    // each channel searched: a quad that formed and did not decode may be a
-    // tag too small or blurred for the decimated image (and under JPEG's
+    // Both modes: the small undecoded regions once more without decimation,
+    // on each channel searched: a quad that formed and did not decode may be
+    // a tag too small or blurred for the decimated image (and under JPEG's
     // 4:2:0 a chroma channel has half the frame's resolution to begin with).
-    if (options_.retry_undecoded && step > 1 && !undecoded.empty()) {
-        passes.push_back({&channel, search_undecimated(impl_->engines, channel, undecoded, options_.upsample, ignored), chroma});
+    // Such a tag lies in a small region; a large one is left out, as a full
+    // resolution search costs step squared times the decimated one.
+    std::vector<cv::Rect> small;
+    for (const cv::Rect& r : undecoded)
+        if (std::max(r.width, r.height) <= kMaxUndecimatedSide * step) small.push_back(r);
+    if (options_.retry_undecoded && step > 1 && !small.empty()) {
+        passes.push_back({&channel, search_undecimated(impl_->engines, channel, small, options_.upsample, ignored), chroma});
         if (!second.empty())
-            passes.push_back({&second, search_undecimated(impl_->engines, second, undecoded, options_.upsample, ignored), true});
+            passes.push_back({&second, search_undecimated(impl_->engines, second, small, options_.upsample, ignored), true});
     }
     local.retried = static_cast<int>(options_.retry_undecoded ? undecoded.size() : 0);
     // April mode: a region holds the black border's edges and a tile
