@@ -312,14 +312,16 @@ double square_length_m(const Prints& p) { return static_cast<double>(std::lround
 struct RunResult {
     std::string setting;
     bool occluded = false;
-    SystemRun chroma, charuco;
+    // charuco_fixed: ChArUco's corners with OpenCV 4.6's half pixel taken
+    // off (interpolateCornersCharuco returns them +0.5 px in x and y).
+    SystemRun chroma, charuco, charuco_fixed;
 };
 
 RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::vector<ViewPose>& poses, const ViewRenderer& renderer,
               Detector& detector, const cv::Ptr<cv::aruco::CharucoBoard>& charuco, double* render_seconds) {
     RunResult r;
     r.setting = s.name, r.occluded = occluded;
-    r.chroma.name = "ChromaTag", r.charuco.name = "ChArUco";
+    r.chroma.name = "ChromaTag", r.charuco.name = "ChArUco", r.charuco_fixed.name = "ChArUco, half pixel off";
     cv::Mat chroma_print = prints.chroma, charuco_print = prints.charuco;
     if (occluded) {
         chroma_print = prints.chroma.clone(), charuco_print = prints.charuco.clone();
@@ -343,18 +345,25 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
         r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin));
     }
     std::fprintf(stderr, "\n");
+    r.charuco_fixed.views = r.charuco.views;
+    for (ViewPoints& v : r.charuco_fixed.views) {
+        for (cv::Point2f& p : v.charuco) p -= cv::Point2f(0.5f, 0.5f);
+        for (cv::Point2f& p : v.image) p -= cv::Point2f(0.5f, 0.5f);
+    }
     const ViewCamera& cam = renderer.camera();
     r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
-    r.charuco.corners = corner_truth(r.charuco.views, poses, cam, false);
     r.chroma.all = calibrate_chromatag(r.chroma.detections, prints.board, size);
-    r.charuco.all = calibrate_charuco(r.charuco.views, charuco, size);
     for (int n : {5, 10, 15}) {
         const std::vector<std::vector<Detection>> a(r.chroma.detections.begin(), r.chroma.detections.begin() + n);
-        const std::vector<ViewPoints> b(r.charuco.views.begin(), r.charuco.views.begin() + n);
         r.chroma.first[n] = calibrate_chromatag(a, prints.board, size);
-        r.charuco.first[n] = calibrate_charuco(b, charuco, size);
     }
-    r.chroma.first[kViews] = r.chroma.all, r.charuco.first[kViews] = r.charuco.all;
+    r.chroma.first[kViews] = r.chroma.all;
+    for (SystemRun* c : {&r.charuco, &r.charuco_fixed}) {
+        c->corners = corner_truth(c->views, poses, cam, false);
+        c->all = calibrate_charuco(c->views, charuco, size);
+        for (int n : {5, 10, 15}) c->first[n] = calibrate_charuco({c->views.begin(), c->views.begin() + n}, charuco, size);
+        c->first[kViews] = c->all;
+    }
     return r;
 }
 
@@ -383,7 +392,7 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     std::printf("\n### %s%s\n\n", r.setting.c_str(), r.occluded ? ", a third of each board hidden" : "");
     std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    for (const SystemRun* s : {&r.chroma, &r.charuco}) {
+    for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed}) {
         const Solved& c = s->all;
         if (!c.ok) {
             std::printf("| %s | %d/%d | %.1f | failed: %s | | | | | %.3f | %+.2f %+.2f |\n", s->name.c_str(), c.views, kViews,
@@ -400,23 +409,25 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     std::printf("\n| system | k1 | k2 | p1 | p2 | k3 |\n| --- | --- | --- | --- | --- | --- |\n");
     std::printf("| truth | %.4f | %.4f | %.5f | %.5f | %.4f |\n", truth.distortion[0], truth.distortion[1], truth.distortion[2],
                 truth.distortion[3], truth.distortion[4]);
-    for (const SystemRun* s : {&r.chroma, &r.charuco})
+    for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed})
         if (s->all.ok && s->all.distortion.size() >= 5) {
             const std::vector<double>& d = s->all.distortion;
             std::printf("| %s | %.4f | %.4f | %.5f | %.5f | %.4f |\n", s->name.c_str(), d[0], d[1], d[2], d[3], d[4]);
         }
     std::printf("\nFrames needed: calibrated on the first N poses' views; the worst of the four relative errors, and RMS.\n\n");
-    std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | ChArUco views | ChArUco worst error | ChArUco RMS px |\n");
-    std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
+    std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | ChArUco views | ChArUco worst error | ChArUco RMS px "
+                "| ChArUco, half pixel off: views | worst error | RMS px |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (const auto& [n, c] : r.chroma.first) {
         const Solved& d = r.charuco.first.at(n);
+        const Solved& f = r.charuco_fixed.first.at(n);
         auto cell = [&](const Solved& x) {
             char buf[96];
             if (x.ok) std::snprintf(buf, sizeof buf, "%d | %.3f%% | %.3f", x.views, worst(errors(x, truth)), x.rms);
             else std::snprintf(buf, sizeof buf, "%d | failed | -", x.views);
             return std::string(buf);
         };
-        std::printf("| %d | %s | %s |\n", n, cell(c).c_str(), cell(d).c_str());
+        std::printf("| %d | %s | %s | %s |\n", n, cell(c).c_str(), cell(d).c_str(), cell(f).c_str());
     }
 }
 
@@ -439,7 +450,7 @@ nlohmann::json to_json(const Solved& c, const ViewCamera& truth) {
 int main(int argc, char** argv) {
     std::string json_file;
     bool hard = false;
-    // The capture: optics blur, noise, Bayer, JPEG.
+    // The default capture: optics blur, noise, Bayer, JPEG.
     Capture first;
     first.name = "calibration";
     first.blur_sigma_px = 0.8, first.noise = 0.01, first.bayer = true, first.jpeg_quality = 90;
@@ -524,7 +535,7 @@ int main(int argc, char** argv) {
             j["truth"] = {{"fx", k(0, 0)}, {"fy", k(1, 1)}, {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"distortion", truth.distortion}};
             for (const RunResult& r : results) {
                 nlohmann::json run_json = {{"setting", r.setting}, {"occluded", r.occluded}};
-                for (const SystemRun* s : {&r.chroma, &r.charuco}) {
+                for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed}) {
                     nlohmann::json sj = to_json(s->all, truth);
                     sj["corner_rms_px"] = s->corners.rms;
                     sj["corner_mean_offset_px"] = {s->corners.mean.x, s->corners.mean.y};
