@@ -149,6 +149,62 @@ void plot_hard(const std::vector<std::string>& names, const std::vector<std::arr
     cv::imwrite(file, img);
 }
 
+// One cell of the JPEG sweep: its edge, JPEG quality, blur and both rates.
+struct SweepCell {
+    double edge;
+    int quality;
+    double blur;
+    double chroma, april;
+};
+
+// The JPEG sweep as two grids (any phase; axis-aligned), a row an edge and a
+// column a JPEG setting: each cell the rates ChromaTag / AprilTag, green
+// where ChromaTag finds as many or more, red where fewer, the deeper the
+// larger the difference; grey where both find none.
+void plot_jpeg(const std::vector<SweepCell> (&grids)[2], const std::string& palette, const char* file) {
+    const int cw = 112, ch = 30, left = 70, top = 80, gap = 60;
+    const std::vector<SweepCell>& g0 = grids[0];
+    std::vector<double> edges;
+    for (const SweepCell& c : g0)
+        if (std::find(edges.begin(), edges.end(), c.edge) == edges.end()) edges.push_back(c.edge);
+    const int cols = 6, rows = static_cast<int>(edges.size());
+    const int gw = cols * cw;
+    cv::Mat img(top + rows * ch + 50, left + 2 * gw + gap + 20, CV_8UC3, cv::Scalar(255, 255, 255));
+    const std::string title = "JPEG 4:2:0 sweep, " + palette + " palette: ChromaTag found / AprilTag found (40 tags a cell)";
+    cv::putText(img, title, {left, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    for (int k = 0; k < 2; ++k) {
+        const int x0 = left + k * (gw + gap);
+        cv::putText(img, k == 0 ? "any roll and phase" : "axis-aligned, centre on a pixel corner", {x0, top - 34},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+        for (const SweepCell& c : grids[k]) {
+            const int row = static_cast<int>(std::find(edges.begin(), edges.end(), c.edge) - edges.begin());
+            const int col = (c.blur > 0 ? 3 : 0) + (c.quality == 60 ? 0 : c.quality == 75 ? 1 : 2);
+            const cv::Rect r(x0 + col * cw, top + row * ch, cw - 2, ch - 2);
+            const double d = c.chroma - c.april;
+            cv::Scalar fill(235, 235, 235);
+            if (c.chroma > 0 || c.april > 0) {
+                const double t = std::min(1.0, std::abs(d) / 0.5);
+                fill = d >= 0 ? cv::Scalar(225 - 120 * t, 245 - 40 * t, 225 - 120 * t) : cv::Scalar(225 - 150 * t, 225 - 150 * t, 250);
+            }
+            cv::rectangle(img, r, fill, cv::FILLED);
+            char t[32];
+            std::snprintf(t, sizeof t, "%.0f / %.0f", 100 * c.chroma, 100 * c.april);
+            cv::putText(img, t, {r.x + 14, r.y + 19}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+            if (row == 0) {
+                std::snprintf(t, sizeof t, "Q%d%s", c.quality, c.blur > 0 ? ", blur 1" : "");
+                cv::putText(img, t, {r.x + 10, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+            }
+            if (k == 0 && col == 0) {
+                std::snprintf(t, sizeof t, "%.0f px", c.edge);
+                cv::putText(img, t, {10, r.y + 19}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+            }
+        }
+    }
+    cv::putText(img, "green: ChromaTag finds as many or more; red: fewer (deeper: by more); AprilTag tuned alike", {left, top + rows * ch + 30},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    cv::imwrite(file, img);
+}
+
 }  // namespace
 
 // Long, and left so: the benchmark's procedure top to bottom (options, the
@@ -156,7 +212,7 @@ void plot_hard(const std::vector<std::string>& names, const std::vector<std::arr
 // step used once.
 int main(int argc, char** argv) {
     int n = 40;
-    std::string plot_file = "robustness-distance.png", hard_file = "robustness-hard.png";
+    std::string plot_file = "robustness-distance.png", hard_file = "robustness-hard.png", jpeg_file = "robustness-jpeg.png";
     DetectorOptions co;  // the detector's defaults unless asked otherwise
     std::string profile = "srgb";  // the ChromaTags' palette
     std::string only;              // one section: presets, distance or jpeg
@@ -166,6 +222,7 @@ int main(int argc, char** argv) {
         if (a == "--tags" && i + 1 < argc) n = std::max(1, std::atoi(argv[++i]));
         else if (a == "--plot" && i + 1 < argc) plot_file = argv[++i];
         else if (a == "--plot-hard" && i + 1 < argc) hard_file = argv[++i];
+        else if (a == "--plot-jpeg" && i + 1 < argc) jpeg_file = argv[++i];
         else if (a == "--channel" && i + 1 < argc) {
             const std::string c = argv[++i];
             if (c == "lab_a") co.channel = ChromaChannel::lab_a;
@@ -185,7 +242,7 @@ int main(int argc, char** argv) {
         else if (a == "--captures" && i + 1 < argc) capture_filter = argv[++i];
         else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg" || only == "noise")) continue;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--no-average] [--profile P] [--only presets|distance|jpeg|noise] [--captures TEXT]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--plot-jpeg FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--no-average] [--profile P] [--only presets|distance|jpeg|noise] [--captures TEXT]\n");
             return 2;
         }
     }
@@ -289,6 +346,7 @@ int main(int argc, char** argv) {
         // webcams (MJPEG) and phones live, and where the codec halves chroma.
         // Each tag at its own roll and phase, then all of them axis-aligned with
         // the centre on a pixel corner (the presets' placement, kind to small tags).
+        std::vector<SweepCell> grids[2];
         for (bool jitter : {true, false}) {
             std::printf("\n%s\n| tag edge (px) | JPEG | blur | ChromaTag found | ChromaTag pair | AprilTag |\n| --- | --- | --- | --- | --- | --- |\n",
                         jitter ? "JPEG 4:2:0 sweep, any roll and phase:" : "JPEG 4:2:0 sweep, axis-aligned, centre on a pixel corner:");
@@ -301,8 +359,11 @@ int main(int argc, char** argv) {
                         const Rate rc = rate(systems[0], specs, c, 500, jitter), ra = rate(systems[1], specs, c, 500, jitter);
                         std::printf("| %.0f | %d | %.0f | %.0f%% | %.0f%% | %.0f%% |%s\n", e, q, blur, 100 * rc.found, 100 * rc.pair,
                                     100 * ra.found, rc.found < ra.found ? " worse" : "");
+                        grids[jitter ? 0 : 1].push_back({e, q, blur, rc.found, ra.found});
                     }
         }
+        plot_jpeg(grids, profile, jpeg_file.c_str());
+        std::printf("plot: %s\n", jpeg_file.c_str());
     }
     if (only == "noise") {
         // Sensor noise against tag edge, with and without a colour cast the
