@@ -262,6 +262,29 @@ TEST(BoardDescription, TellsDescriptionsFromOtherInputs) {
 
 // Found by fuzzing: OpenCV's YAML parser threw std::length_error (not a
 // cv::Exception) on this text, which escaped the reader.
+// Text on which OpenCV 4.6's YAML parser loops for ever (found by the board
+// fuzz target), and nesting on which it overflows the stack: both refused
+// before it sees them.
+TEST(Board, YamlTheParserCannotTakeIsAReadError) {
+    std::ifstream in("tests/fuzz/corpus/board/regress-filestorage-hang.yml", std::ios::binary);
+    ASSERT_TRUE(in);
+    const std::string hang((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::pair<std::string, std::string> bad[] = {
+        {hang, "b.yml: not a FileStorage YAML board description (line 2: text after a document marker)"},
+        {"%YAML:1.0\n---\nformat: chromatag-board\n-Q--\n", "b.yml: not a FileStorage YAML board description (line 4: a sequence item at the top level)"},
+        {"%YAML:1.0\n---\nids_a: " + std::string(100000, '[') + "\n", "b.yml: not a FileStorage YAML board description (nested more than 32 deep)"},
+        {"%YAML:1.0\n---\na:\n" + std::string(200, ' ') + "b: 1\n", "b.yml: not a FileStorage YAML board description (line 4: nested more than 32 deep)"},
+    };
+    for (const auto& [text, message] : bad) {
+        try {
+            parse_board(text, "b.yml");
+            ADD_FAILURE() << "accepted: " << text.substr(0, 40);
+        } catch (const ReadError& e) {
+            EXPECT_EQ(std::string(e.what()), message);
+        }
+    }
+}
+
 TEST(Board, BrokenYamlIsAReadErrorWhateverTheParserThrows) {
     std::ifstream in("tests/fuzz/corpus/board/regress-filestorage-length-error.yml", std::ios::binary);
     ASSERT_TRUE(in);

@@ -251,3 +251,26 @@ TEST(CameraFile, EveryFieldChecked) {
     }
     EXPECT_THROW(read_camera("/nonexistent/camera.yml"), ReadError);
 }
+
+// OpenCV's FileStorage parsers recurse a level at a time without a limit: a
+// deeply nested camera file (any of its formats) is refused before them,
+// not a stack overflow (the file this toolkit writes reads back: above).
+TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    std::string xml = "<?xml version=\"1.0\"?>\n<opencv_storage>";
+    for (int i = 0; i < 100000; ++i) xml += "<a>";
+    const std::pair<std::string, std::string> bad[] = {
+        {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
+        {"{ \"image_width\": " + deep + " }", "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
+        {xml, "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
+        {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage: line 2: text after a document marker)"},
+    };
+    for (const auto& [text, message] : bad) {
+        try {
+            parse_camera(text, "c.yml");
+            ADD_FAILURE() << "accepted: " << text.substr(0, 40);
+        } catch (const ReadError& e) {
+            EXPECT_EQ(std::string(e.what()), message);
+        }
+    }
+}

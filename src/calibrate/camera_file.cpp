@@ -6,6 +6,7 @@
 
 #include "chromatag/calibrate.hpp"
 #include "chromatag/manifest.hpp"
+#include "io/filestorage_text.hpp"
 
 namespace chromatag {
 
@@ -97,6 +98,8 @@ private:
 }  // namespace
 
 CameraModel parse_camera(const std::string& text, const std::string& where) {
+    if (const std::string problem = io::filestorage_text_problem(text); !problem.empty())
+        throw ReadError(where + ": not a camera file (OpenCV FileStorage: " + problem + ")");
     cv::FileStorage fs;
     try {
         if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY) || !fs.root().isMap())

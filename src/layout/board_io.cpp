@@ -9,6 +9,7 @@
 
 #include "chromatag/board.hpp"
 #include "chromatag/version.hpp"
+#include "io/filestorage_text.hpp"
 #include "layout/json_fields.hpp"
 
 namespace chromatag {
@@ -77,6 +78,8 @@ json node_json(const cv::FileNode& n) {
 // matrix gathered into one object a tag.
 json yaml_as_json(const std::string& text, const std::string& where) {
     json top;
+    if (const std::string problem = io::filestorage_text_problem(text); !problem.empty())
+        throw ReadError(where + ": not a FileStorage YAML board description (" + problem + ")");
     try {
         cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
         if (!fs.isOpened()) throw ReadError(where + ": not a FileStorage YAML board description");
