@@ -4,7 +4,7 @@
 #   bash scripts/fuzz.sh [options] [SECONDS] [TARGET...]
 #
 #   SECONDS      how long each target runs (default 60)
-#   TARGET       spec units manifest png svg pdf family profile icc detect
+#   TARGET       spec units manifest board camera png svg pdf family profile icc detect
 #                (default: all of them)
 #   --jobs N     targets run side by side (default 1; one core each)
 #   --merge      afterwards, add to the seed corpus (tests/fuzz/corpus/)
@@ -21,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(spec units manifest board png svg pdf family profile icc detect)
+all_targets=(spec units manifest board camera png svg pdf family profile icc detect)
 seconds=60
 jobs=1
 merge=0

@@ -252,6 +252,19 @@ TEST(CameraFile, EveryFieldChecked) {
     EXPECT_THROW(read_camera("/nonexistent/camera.yml"), ReadError);
 }
 
+// OpenCV's calibration sample writes YAML or XML by the file's name, and
+// FileStorage writes JSON too: each is read (the camera fuzz target's seeds).
+TEST(CameraFile, ReadInEachFileStorageFormat) {
+    for (const char* name : {"seed-camera.yml", "seed-camera.xml", "seed-camera.json"}) {
+        const CameraModel c = read_camera(std::string("tests/fuzz/corpus/camera/") + name);
+        EXPECT_EQ(c.image_size, cv::Size(640, 480)) << name;
+        EXPECT_EQ(c.intrinsics().fx, 600) << name;
+        EXPECT_EQ(c.intrinsics().cy, 240) << name;
+        ASSERT_EQ(c.distortion.size(), 5u) << name;
+        EXPECT_EQ(c.distortion[1], 0.01) << name;
+    }
+}
+
 // OpenCV's FileStorage parsers recurse a level at a time without a limit: a
 // deeply nested camera file (any of its formats) is refused before them,
 // not a stack overflow (the file this toolkit writes reads back: above).

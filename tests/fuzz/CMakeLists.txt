@@ -1,6 +1,6 @@
 # libFuzzer targets, one a parser or reader (docs/fuzzing.md). Each replays
 # its seed corpus as a test; scripts/fuzz.sh runs them for longer.
-set(CHROMATAG_FUZZ_TARGETS spec units manifest board png svg pdf family profile icc detect)
+set(CHROMATAG_FUZZ_TARGETS spec units manifest board camera png svg pdf family profile icc detect)
 foreach(t ${CHROMATAG_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -16,7 +16,7 @@ corpus=$here/corpus
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-for t in spec units manifest board png svg pdf family profile icc detect; do
+for t in spec units manifest board camera png svg pdf family profile icc detect; do
   mkdir -p "$corpus/$t"
   rm -f "$corpus/$t"/seed-*
 done
@@ -40,6 +40,55 @@ sheet k3 216 --ids 9 --size 24pt --per-tag --format png
 # A board: its description as JSON and as YAML; its PNG and manifest below.
 "$gen" -q --board 2x2 --size 20mm --dpi 72 --format png --out "$tmp/board" --manifest "$tmp/board.json"
 for f in "$tmp"/board/board.json "$tmp"/board/board.yml; do cp "$f" "$corpus/board/seed-$(basename "$f")"; done
+
+# Camera files: OpenCV's calibration sample layout in FileStorage YAML (as
+# chromatag-calibrate writes it), and the same in XML and JSON.
+cat > "$corpus/camera/seed-camera.yml" <<'YML'
+%YAML:1.0
+---
+nr_of_frames: 2
+image_width: 640
+image_height: 480
+flags: 0
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 5
+   cols: 1
+   dt: d
+   data: [ -0.1, 0.01, 0., 0., 0. ]
+avg_reprojection_error: 0.2
+YML
+cat > "$corpus/camera/seed-camera.xml" <<'XML'
+<?xml version="1.0"?>
+<opencv_storage>
+<image_width>640</image_width>
+<image_height>480</image_height>
+<camera_matrix type_id="opencv-matrix">
+  <rows>3</rows>
+  <cols>3</cols>
+  <dt>d</dt>
+  <data>600. 0. 320. 0. 600. 240. 0. 0. 1.</data></camera_matrix>
+<distortion_coefficients type_id="opencv-matrix">
+  <rows>5</rows>
+  <cols>1</cols>
+  <dt>d</dt>
+  <data>-0.1 0.01 0. 0. 0.</data></distortion_coefficients>
+</opencv_storage>
+XML
+cat > "$corpus/camera/seed-camera.json" <<'JSON'
+{
+    "image_width": 640,
+    "image_height": 480,
+    "camera_matrix": { "type_id": "opencv-matrix", "rows": 3, "cols": 3, "dt": "d",
+        "data": [ 600.0, 0.0, 320.0, 0.0, 600.0, 240.0, 0.0, 0.0, 1.0 ] },
+    "distortion_coefficients": { "type_id": "opencv-matrix", "rows": 5, "cols": 1, "dt": "d",
+        "data": [ -0.1, 0.01, 0.0, 0.0, 0.0 ] }
+}
+JSON
 
 for f in "$tmp"/*/*.png "$tmp"/*/*.pdf; do
   cp "$f" "$corpus/${f##*.}/seed-$(basename "$(dirname "$f")")-$(basename "$f")"
