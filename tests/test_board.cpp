@@ -138,6 +138,12 @@ TEST(Board, MalformedDescriptionsNameTheField) {
     EXPECT_NE(expect_read_error(with("{\"a\":1,", "{\"a\":0,")).find("tags[1].a repeats code 0"), std::string::npos);
     EXPECT_NE(expect_read_error(with("\"col\":1,", "\"col\":9,")).find("tags[1].col is 9, out of range 0-3"), std::string::npos);
     EXPECT_NE(expect_read_error(with("\"family\": \"tag36h11\"", "\"family\": 7")).find("family is not a string"), std::string::npos);
+    // A name that YAML would not read back alike (found by the board fuzz target), or that names no file.
+    for (const char* name : {"tag36h11 ", "", "../tag36h11", "tag 36", "tag36h11\\u00e9"})
+        EXPECT_NE(expect_read_error(with("\"family\": \"tag36h11\"", std::string("\"family\": \"") + name + "\""))
+                      .find("family is not a family name"),
+                  std::string::npos)
+            << name;
     // A YAML with its matrix cut short.
     std::string yaml = board_yaml(board_4x6());
     const auto rows = yaml.find("rows: 96");

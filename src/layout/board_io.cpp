@@ -2,6 +2,8 @@
 // (so that OpenCV code can read a board with cv::FileStorage alone). Both
 // carry the same fields; the YAML is read by turning it into the JSON's
 // layout, so that one set of checks applies to both.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -146,6 +148,11 @@ Board board_of_json(const json& j, const std::string& where) {
                               std::to_string(kBoardVersion) + ")");
     Board b;
     b.family = f.text(j, "family");
+    // A family's name names its file (families/NAME.json): letters, digits,
+    // '_' and '-', which read back alike from JSON and from unquoted YAML.
+    const auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+    if (b.family.empty() || b.family.size() > 64 || !std::all_of(b.family.begin(), b.family.end(), name_char))
+        f.fail("family", "is not a family name (1-64 letters, digits, '_' or '-')");
     b.grid.cols = static_cast<int>(f.whole(j, "cols", 1, kMaxBoardSide));
     b.grid.rows = static_cast<int>(f.whole(j, "rows", 1, kMaxBoardSide));
     b.tag_size_m = f.number(j, "tag_size", 0, kMaxBoardM, /*positive=*/true);
@@ -176,7 +183,8 @@ std::string board_json(const Board& b) {
     // One field a line, one tag a line: a description reads and diffs well.
     std::string out = "{\n";
     const ojson head = header(b);
-    // A family read from YAML need not be UTF-8; JSON must be.
+    // Any board's text is UTF-8 (a family name is checked on reading), but a
+    // Board built in code need not be: replaced, not thrown on.
     const auto text = [](const ojson& j) { return j.dump(-1, ' ', false, ojson::error_handler_t::replace); };
     for (const auto& [key, value] : head.items()) out += "  " + ojson(key).dump() + ": " + text(value) + ",\n";
     out += "  \"tags\": [\n";
