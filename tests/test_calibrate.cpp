@@ -240,6 +240,13 @@ TEST(CameraFile, EveryFieldChecked) {
         {replaced("flags: 0", "flags: 0\nfisheye_model: 1"), "c.yml: camera field fisheye_model is 1: a fisheye camera is not supported"},
         {replaced("data: [ 0.1, 0.3 ]", "data: [ 0.1, -0.3 ]"), "c.yml: camera field per_view_reprojection_errors has a negative error"},
         {replaced("flags: 0", "flags: 0\nsquare_size: 0"), "c.yml: camera field square_size must be a positive number"},
+        // The matrix's size is checked before OpenCV allocates it (the camera fuzz target asked for 51 GB).
+        {replaced("rows: 3\n   cols: 3", "rows: 3\n   cols: u"),
+         "c.yml: camera field camera_matrix is not an opencv-matrix (rows and cols must be whole numbers)"},
+        {replaced("rows: 3\n   cols: 3", "rows: 100000\n   cols: 100000"),
+         "c.yml: camera field camera_matrix is 100000x100000, not a camera file's size (at most 1000000 values)"},
+        {replaced("data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]", "data: [ 600., 0., 320. ]"),
+         "c.yml: camera field camera_matrix has 3 values, not rows x cols = 9"},
     };
     for (const auto& [text, message] : bad) {
         try {

@@ -40,6 +40,9 @@ std::string camera_yaml(const Calibration& c, const Board& board, const std::str
 
 namespace {
 
+// The most values a camera file's matrix has: per-view errors, one a frame.
+constexpr long long kMaxMatrixValues = 1000000;
+
 class Fields {
 public:
     Fields(const cv::FileNode& root, const std::string& where) : root_(root), where_(where) {}
@@ -72,6 +75,16 @@ public:
     cv::Mat matrix(const char* key, int rows, int cols) const {
         const cv::FileNode n = node(key);
         if (!n.isMap() || n["data"].empty()) fail(key, "is not an opencv-matrix");
+        // Its size checked before OpenCV allocates it: a rows or cols that is
+        // not a number reads as anything (a fuzzed file asked for 51 GB).
+        const cv::FileNode rows_node = n["rows"], cols_node = n["cols"], data = n["data"];
+        if (!rows_node.isInt() || !cols_node.isInt()) fail(key, "is not an opencv-matrix (rows and cols must be whole numbers)");
+        const long long rr = static_cast<int>(rows_node), cc = static_cast<int>(cols_node);
+        if (rr < 0 || cc < 0 || rr * cc > kMaxMatrixValues)
+            fail(key, "is " + std::to_string(rr) + "x" + std::to_string(cc) + ", not a camera file's size (at most " +
+                          std::to_string(kMaxMatrixValues) + " values)");
+        if (!data.isSeq() || static_cast<long long>(data.size()) != rr * cc)
+            fail(key, "has " + std::to_string(data.isSeq() ? data.size() : 1) + " values, not rows x cols = " + std::to_string(rr * cc));
         cv::Mat m;
         try {
             n >> m;
