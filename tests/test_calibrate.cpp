@@ -259,31 +259,35 @@ TEST(CameraFile, EveryFieldChecked) {
     EXPECT_THROW(read_camera("/nonexistent/camera.yml"), ReadError);
 }
 
-// OpenCV's calibration sample writes YAML or XML by the file's name, and
-// FileStorage writes JSON too: each is read (the camera fuzz target's seeds).
-TEST(CameraFile, ReadInEachFileStorageFormat) {
-    for (const char* name : {"seed-camera.yml", "seed-camera.xml", "seed-camera.json"}) {
-        const CameraModel c = read_camera(std::string("tests/fuzz/corpus/camera/") + name);
-        EXPECT_EQ(c.image_size, cv::Size(640, 480)) << name;
-        EXPECT_EQ(c.intrinsics().fx, 600) << name;
-        EXPECT_EQ(c.intrinsics().cy, 240) << name;
-        ASSERT_EQ(c.distortion.size(), 5u) << name;
-        EXPECT_EQ(c.distortion[1], 0.01) << name;
+// YAML is read; XML and JSON are refused before OpenCV's parsers see them
+// (its XML parser crashes on some broken text): the camera fuzz target's
+// seeds.
+TEST(CameraFile, YamlReadXmlAndJsonRefused) {
+    const CameraModel c = read_camera("tests/fuzz/corpus/camera/seed-camera.yml");
+    EXPECT_EQ(c.image_size, cv::Size(640, 480));
+    EXPECT_EQ(c.intrinsics().fx, 600);
+    ASSERT_EQ(c.distortion.size(), 5u);
+    EXPECT_EQ(c.distortion[1], 0.01);
+    for (const char* name : {"seed-camera.xml", "seed-camera.json", "regress-xml-attribute-at-the-end.xml"}) {
+        const std::string path = std::string("tests/fuzz/corpus/camera/") + name;
+        try {
+            read_camera(path);
+            ADD_FAILURE() << "read: " << name;
+        } catch (const ReadError& e) {
+            EXPECT_EQ(std::string(e.what()), path + ": not a camera file (OpenCV FileStorage YAML, which starts with %YAML; XML and "
+                                                   "JSON camera files are not read)");
+        }
     }
 }
 
 // OpenCV's FileStorage parsers recurse a level at a time without a limit: a
-// deeply nested camera file (any of its formats) is refused before them,
-// not a stack overflow (the file this toolkit writes reads back: above).
+// deeply nested camera file is refused before them, not a stack overflow
+// (the file this toolkit writes reads back: above).
 TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
     const std::string deep = std::string(100000, '[') + std::string(100000, ']');
-    std::string xml = "<?xml version=\"1.0\"?>\n<opencv_storage>";
-    for (int i = 0; i < 100000; ++i) xml += "<a>";
     const std::pair<std::string, std::string> bad[] = {
-        {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
-        {"{ \"image_width\": " + deep + " }", "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
-        {xml, "c.yml: not a camera file (OpenCV FileStorage: nested more than 32 deep)"},
-        {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage: line 2: text after a document marker)"},
+        {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
+        {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 2: text after a document marker)"},
     };
     for (const auto& [text, message] : bad) {
         try {

@@ -111,11 +111,15 @@ private:
 }  // namespace
 
 CameraModel parse_camera(const std::string& text, const std::string& where) {
+    // YAML only: OpenCV 4.6's XML parser crashes on some broken text (the
+    // camera fuzz target found `<?xml version=` at the end of the text).
+    if (text.rfind("%YAML", 0) != 0)
+        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML, which starts with %YAML; XML and JSON camera files are not read)");
     if (const std::string problem = io::filestorage_text_problem(text); !problem.empty())
-        throw ReadError(where + ": not a camera file (OpenCV FileStorage: " + problem + ")");
+        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + problem + ")");
     cv::FileStorage fs;
     try {
-        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY) || !fs.root().isMap())
+        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML) || !fs.root().isMap())
             throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML)");
     } catch (const cv::Exception& e) {
         throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.err + ")");

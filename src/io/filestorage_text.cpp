@@ -9,8 +9,7 @@ namespace {
 
 std::string too_deep() { return "nested more than " + std::to_string(kMaxFileStorageDepth) + " deep"; }
 
-// Brackets and braces outside double-quoted strings (JSON, YAML flow
-// collections).
+// Brackets and braces (YAML flow collections) outside double-quoted strings.
 std::string bracket_problem(std::string_view text) {
     int depth = 0;
     bool quoted = false;
@@ -26,21 +25,6 @@ std::string bracket_problem(std::string_view text) {
         } else if (c == ']' || c == '}') {
             depth = std::max(0, depth - 1);
         }
-    }
-    return {};
-}
-
-// XML elements: an opening tag deepens, a closing or self-closing one does
-// not; comments, declarations and processing instructions are skipped.
-std::string xml_problem(std::string_view text) {
-    int depth = 0;
-    for (std::size_t at = text.find('<'); at != std::string_view::npos; at = text.find('<', at + 1)) {
-        const std::size_t end = text.find('>', at);
-        if (end == std::string_view::npos) break;
-        const std::string_view tag = text.substr(at + 1, end - at - 1);
-        if (tag.empty() || tag[0] == '?' || tag[0] == '!') continue;
-        if (tag[0] == '/') depth = std::max(0, depth - 1);
-        else if (tag.back() != '/' && ++depth > kMaxFileStorageDepth) return too_deep();
     }
     return {};
 }
@@ -73,10 +57,8 @@ std::string yaml_problem(std::string_view text) {
 }  // namespace
 
 std::string filestorage_text_problem(const std::string& text) {
+    if (text.rfind("%YAML", 0) != 0) return "no %YAML header";
     if (std::string p = bracket_problem(text); !p.empty()) return p;
-    const std::size_t first = text.find_first_not_of(" \t\r\n");
-    if (first != std::string::npos && text[first] == '<') return xml_problem(text);
-    if (first != std::string::npos && (text[first] == '{' || text[first] == '[')) return {};  // JSON: brackets only
     return yaml_problem(text);
 }
 

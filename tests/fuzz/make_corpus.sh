@@ -42,7 +42,8 @@ sheet k3 216 --ids 9 --size 24pt --per-tag --format png
 for f in "$tmp"/board/board.json "$tmp"/board/board.yml; do cp "$f" "$corpus/board/seed-$(basename "$f")"; done
 
 # Camera files: OpenCV's calibration sample layout in FileStorage YAML (as
-# chromatag-calibrate writes it), and the same in XML and JSON.
+# chromatag-calibrate writes it), and the same in XML and JSON, which the
+# reader refuses.
 cat > "$corpus/camera/seed-camera.yml" <<'YML'
 %YAML:1.0
 ---
