@@ -4,6 +4,7 @@
 #include <apriltag/apriltag_pose.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
