@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include "board_views.hpp"
 #include "chromatag/calibrate.hpp"
@@ -289,6 +290,10 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
         {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
         {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 2: text after a document marker)"},
     };
+    // Text on which OpenCV's parser throws std::length_error (the camera fuzz target).
+    std::ifstream in("tests/fuzz/corpus/camera/regress-filestorage-length-error.yml", std::ios::binary);
+    ASSERT_TRUE(in);
+    EXPECT_THROW(parse_camera(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "c.yml"), ReadError);
     for (const auto& [text, message] : bad) {
         try {
             parse_camera(text, "c.yml");

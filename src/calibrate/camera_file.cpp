@@ -123,6 +123,10 @@ CameraModel parse_camera(const std::string& text, const std::string& where) {
             throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML)");
     } catch (const cv::Exception& e) {
         throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.err + ")");
+    } catch (const ReadError&) {
+        throw;
+    } catch (const std::exception& e) {  // OpenCV's parser lets std::length_error out on some broken text
+        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.what() + ")");
     }
     const Fields f(fs.root(), where);
     CameraModel c;
