@@ -289,7 +289,18 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
     const std::pair<std::string, std::string> bad[] = {
         {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
         {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 2: text after a document marker)"},
+        {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no item or number)"},
+        {"%YAML:1.0framnts: 1\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 1: not the header %YAML:1.0)"},
+        {"%YAML:1.0\n---\na: \x08\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a control character)"},
     };
+    // Indented runs of dashes, on which the parser loops for ever (the camera fuzz target).
+    for (const char* name : {"regress-filestorage-hang-dashes.yml", "regress-filestorage-hang.yml"}) {
+        std::ifstream hang(std::string("tests/fuzz/corpus/camera/") + name, std::ios::binary);
+        ASSERT_TRUE(hang) << name;
+        EXPECT_THROW(parse_camera(std::string((std::istreambuf_iterator<char>(hang)), std::istreambuf_iterator<char>()), "c.yml"),
+                     ReadError)
+            << name;
+    }
     // Text on which OpenCV's parser throws std::length_error (the camera fuzz target).
     std::ifstream in("tests/fuzz/corpus/camera/regress-filestorage-length-error.yml", std::ios::binary);
     ASSERT_TRUE(in);

@@ -29,7 +29,7 @@ std::string bracket_problem(std::string_view text) {
     return {};
 }
 
-// YAML lines: indentation, document markers, top-level sequence items.
+// YAML lines: the header, indentation, document markers, dashes.
 std::string yaml_problem(std::string_view text) {
     std::size_t line_no = 0;
     for (std::size_t start = 0; start < text.size();) {
@@ -39,16 +39,28 @@ std::string yaml_problem(std::string_view text) {
         start = end + 1;
         ++line_no;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        const std::string at = "line " + std::to_string(line_no) + ": ";
+        for (const char c : line)
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t') return at + "a control character";
+        while (!line.empty() && line.back() == ' ') line.remove_suffix(1);
+        if (line_no == 1) {
+            if (line != "%YAML:1.0" && line != "%YAML 1.0") return at + "not the header %YAML:1.0";
+            continue;
+        }
         const std::size_t indent = line.find_first_not_of(' ');
         if (indent == std::string_view::npos) continue;
         // A level is at least one column; FileStorage indents by 3.
-        if (indent > static_cast<std::size_t>(3 * kMaxFileStorageDepth)) return "line " + std::to_string(line_no) + ": " + too_deep();
-        if (indent > 0 || line[0] == '#' || line[0] == '%') continue;
-        if (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) {
-            if (line.find_first_not_of(' ', 3) != std::string_view::npos)
-                return "line " + std::to_string(line_no) + ": text after a document marker";
-        } else if (line[0] == '-') {
-            return "line " + std::to_string(line_no) + ": a sequence item at the top level";
+        if (indent > static_cast<std::size_t>(3 * kMaxFileStorageDepth)) return at + too_deep();
+        const std::string_view rest = line.substr(indent);
+        if (rest[0] == '#') continue;
+        if (indent == 0 && (rest.rfind("---", 0) == 0 || rest.rfind("...", 0) == 0)) {
+            if (rest.size() > 3) return at + "text after a document marker";
+        } else if (rest[0] == '-') {
+            // A sequence item ("- x"), or a negative number going on a flow
+            // list; runs of dashes are what the parser loops on.
+            if (indent == 0) return at + "a sequence item at the top level";
+            const char next = rest.size() > 1 ? rest[1] : ' ';
+            if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no item or number";
         }
     }
     return {};

@@ -4,7 +4,8 @@
 // without a limit, so a crafted file overflows the stack and kills the
 // process (opencv/opencv#29939), and its YAML parser loops for ever on a
 // document marker run into text followed by a bad sequence item (the board
-// fuzz target found `----Q.0` then `-Q--`). Neither can be caught. (Its XML
+// fuzz target found `----Q.0` then `-Q--`) and on indented runs of dashes
+// (the camera target). None of it can be caught. (Its XML
 // parser dereferences null on `<?xml version=`: the toolkit reads no XML.)
 #include <string>
 
@@ -14,11 +15,13 @@ namespace chromatag::io {
 // description or a camera file has 2) and then some.
 inline constexpr int kMaxFileStorageDepth = 32;
 
-// Empty when `text` is FileStorage YAML (the %YAML header) of a shape the
-// parser takes safely: brackets and braces (outside quoted strings) and
-// indentation nested at most kMaxFileStorageDepth deep, a document marker
-// only on a line of its own, and no sequence item at the top level (the
-// files read here are maps). Otherwise what is wrong, for a ReadError.
+// Empty when `text` is FileStorage YAML of a shape the parser takes safely:
+// the header line `%YAML:1.0`; no control character but tab; brackets and
+// braces (outside quoted strings) and indentation nested at most
+// kMaxFileStorageDepth deep; a document marker only on a line of its own; a
+// dash only starting a sequence item ("- ") or a number, and no sequence
+// item at the top level (the files read here are maps). Otherwise what is
+// wrong, for a ReadError.
 std::string filestorage_text_problem(const std::string& text);
 
 }  // namespace chromatag::io
