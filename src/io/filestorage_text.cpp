@@ -53,6 +53,14 @@ std::string yaml_problem(std::string_view text) {
         if (indent > static_cast<std::size_t>(3 * kMaxFileStorageDepth)) return at + too_deep();
         const std::string_view rest = line.substr(indent);
         if (rest[0] == '#') continue;
+        // FileStorage writes a string on one line: a quote left open is
+        // another text the parser loops on.
+        bool quoted = false;
+        for (std::size_t i = 0; i < rest.size(); ++i) {
+            if (quoted && rest[i] == '\\') ++i;
+            else if (rest[i] == '"') quoted = !quoted;
+        }
+        if (quoted) return at + "a quoted string not closed on its line";
         if (indent == 0 && (rest.rfind("---", 0) == 0 || rest.rfind("...", 0) == 0)) {
             if (rest.size() > 3) return at + "text after a document marker";
         } else if (rest[0] == '-') {

@@ -4,8 +4,8 @@
 // without a limit, so a crafted file overflows the stack and kills the
 // process (opencv/opencv#29939), and its YAML parser loops for ever on a
 // document marker run into text followed by a bad sequence item (the board
-// fuzz target found `----Q.0` then `-Q--`) and on indented runs of dashes
-// (the camera target). None of it can be caught. (Its XML
+// fuzz target found `----Q.0` then `-Q--`), on indented runs of dashes and
+// on a quote left open (the camera target). None of it can be caught. (Its XML
 // parser dereferences null on `<?xml version=`: the toolkit reads no XML.)
 #include <string>
 
@@ -18,7 +18,8 @@ inline constexpr int kMaxFileStorageDepth = 32;
 // Empty when `text` is FileStorage YAML of a shape the parser takes safely:
 // the header line `%YAML:1.0`; no control character but tab; brackets and
 // braces (outside quoted strings) and indentation nested at most
-// kMaxFileStorageDepth deep; a document marker only on a line of its own; a
+// kMaxFileStorageDepth deep; a quoted string closed on its line; a document
+// marker only on a line of its own; a
 // dash only starting a sequence item ("- ") or a number, and no sequence
 // item at the top level (the files read here are maps). Otherwise what is
 // wrong, for a ReadError.
