@@ -29,7 +29,7 @@ std::string bracket_problem(std::string_view text) {
     return {};
 }
 
-// YAML lines: the header, indentation, document markers, dashes.
+// YAML lines: the header, indentation, document markers, dashes, quotes.
 std::string yaml_problem(std::string_view text) {
     std::size_t line_no = 0;
     for (std::size_t start = 0; start < text.size();) {
@@ -53,23 +53,29 @@ std::string yaml_problem(std::string_view text) {
         if (indent > static_cast<std::size_t>(3 * kMaxFileStorageDepth)) return at + too_deep();
         const std::string_view rest = line.substr(indent);
         if (rest[0] == '#') continue;
-        // FileStorage writes a string on one line: a quote left open is
-        // another text the parser loops on.
-        bool quoted = false;
-        for (std::size_t i = 0; i < rest.size(); ++i) {
-            if (quoted && rest[i] == '\\') ++i;
-            else if (rest[i] == '"') quoted = !quoted;
-        }
-        if (quoted) return at + "a quoted string not closed on its line";
         if (indent == 0 && (rest.rfind("---", 0) == 0 || rest.rfind("...", 0) == 0)) {
             if (rest.size() > 3) return at + "text after a document marker";
-        } else if (rest[0] == '-') {
-            // A sequence item ("- x"), or a negative number going on a flow
-            // list; runs of dashes are what the parser loops on.
-            if (indent == 0) return at + "a sequence item at the top level";
-            const char next = rest.size() > 1 ? rest[1] : ' ';
-            if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no item or number";
+            continue;
         }
+        if (indent == 0 && rest[0] == '-') return at + "a sequence item at the top level";
+        // Outside strings, a dash that starts a token starts an item ("- ")
+        // or a number, and FileStorage writes a string on one line: the
+        // parser loops on dashes in most other places, and on a quote left
+        // open.
+        bool quoted = false;
+        for (std::size_t i = 0; i < rest.size(); ++i) {
+            const char c = rest[i];
+            if (quoted) {
+                if (c == '\\') ++i;
+                else if (c == '"') quoted = false;
+            } else if (c == '"') {
+                quoted = true;
+            } else if (c == '-' && (i == 0 || std::string_view(" [,:").find(rest[i - 1]) != std::string_view::npos)) {
+                const char next = i + 1 < rest.size() ? rest[i + 1] : ' ';
+                if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no item or number";
+            }
+        }
+        if (quoted) return at + "a quoted string not closed on its line";
     }
     return {};
 }
