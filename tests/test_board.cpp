@@ -277,7 +277,7 @@ TEST(Board, YamlTheParserCannotTakeIsAReadError) {
     const std::string hang((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::pair<std::string, std::string> bad[] = {
         {hang, "b.yml: not a FileStorage YAML board description (line 2: text after a document marker)"},
-        {"%YAML:1.0\n---\nformat: chromatag-board\n-Q--\n", "b.yml: not a FileStorage YAML board description (line 4: a sequence item at the top level)"},
+        {"%YAML:1.0\n---\nformat: chromatag-board\n-Q--\n", "b.yml: not a FileStorage YAML board description (line 4: a dash that starts no number)"},
         {"%YAML:1.0\n---\nids_a: " + std::string(100000, '[') + "\n", "b.yml: not a FileStorage YAML board description (nested more than 32 deep)"},
         {"%YAML:1.0\n---\na:\n" + std::string(200, ' ') + "b: 1\n", "b.yml: not a FileStorage YAML board description (line 4: nested more than 32 deep)"},
     };

@@ -289,9 +289,10 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
     const std::pair<std::string, std::string> bad[] = {
         {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
         {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 2: text after a document marker)"},
-        {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no item or number)"},
+        {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no number)"},
         {"%YAML:1.0framnts: 1\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 1: not the header %YAML:1.0)"},
-        {"%YAML:1.0\n---\na:\n   - -----S-0.\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no item or number)"},
+        {"%YAML:1.0\n---\na:\n   - -----S-0.\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a block sequence item (\"- \"), which these files have none of)"},
+        {"%YAML:1.0\n---\na: [ 1, -x ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a dash that starts no number)"},
         {"%YAML:1.0\n---\na: \x08\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a control character)"},
         {"%YAML:1.0\n---\na: \"b\\\" c\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a quoted string not closed on its line)"},
     };

@@ -57,11 +57,13 @@ std::string yaml_problem(std::string_view text) {
             if (rest.size() > 3) return at + "text after a document marker";
             continue;
         }
-        if (indent == 0 && rest[0] == '-') return at + "a sequence item at the top level";
-        // Outside strings, a dash that starts a token starts an item ("- ")
-        // or a number, and FileStorage writes a string on one line: the
-        // parser loops on dashes in most other places, and on a quote left
-        // open.
+        // The files read here are maps with flow lists ([ ... ]): a block
+        // sequence item ("- x") has no place in them, and most of the texts
+        // the parser loops on are made of such items.
+        if (rest[0] == '-' && (rest.size() == 1 || rest[1] == ' ')) return at + "a block sequence item (\"- \"), which these files have none of";
+        // Outside strings, a dash that starts a token starts a number, and
+        // FileStorage writes a string on one line: the parser loops on
+        // dashes in most other places, and on a quote left open.
         bool quoted = false;
         for (std::size_t i = 0; i < rest.size(); ++i) {
             const char c = rest[i];
@@ -72,7 +74,7 @@ std::string yaml_problem(std::string_view text) {
                 quoted = true;
             } else if (c == '-' && (i == 0 || std::string_view(" [,:").find(rest[i - 1]) != std::string_view::npos)) {
                 const char next = i + 1 < rest.size() ? rest[i + 1] : ' ';
-                if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no item or number";
+                if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no number";
             }
         }
         if (quoted) return at + "a quoted string not closed on its line";

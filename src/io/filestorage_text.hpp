@@ -19,10 +19,9 @@ inline constexpr int kMaxFileStorageDepth = 32;
 // the header line `%YAML:1.0`; no control character but tab; brackets and
 // braces (outside quoted strings) and indentation nested at most
 // kMaxFileStorageDepth deep; a quoted string closed on its line; a document
-// marker only on a line of its own; a
-// dash only starting a sequence item ("- ") or a number, and no sequence
-// item at the top level (the files read here are maps). Otherwise what is
-// wrong, for a ReadError.
+// marker only on a line of its own; no block sequence item ("- ", the files
+// read here are maps with flow lists) and a dash starting a token only in a
+// number. Otherwise what is wrong, for a ReadError.
 std::string filestorage_text_problem(const std::string& text);
 
 }  // namespace chromatag::io
