@@ -292,13 +292,16 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
         {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no number)"},
         {"%YAML:1.0framnts: 1\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 1: not the header %YAML:1.0)"},
         {"%YAML:1.0\n---\na:\n   - -----S-0.\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a block sequence item (\"- \"), which these files have none of)"},
+        {"%YAML:1.0\n---\na: 1\n...\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a second document or an end marker)"},
+        {"%YAML:1.0\n---\na: [ 1, -.x ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a dash that starts no number)"},
         {"%YAML:1.0\n---\na: [ 1, -x ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a dash that starts no number)"},
         {"%YAML:1.0\n---\na: \x08\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a control character)"},
         {"%YAML:1.0\n---\na: \"b\\\" c\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a quoted string not closed on its line)"},
     };
     // Indented runs of dashes, on which the parser loops for ever (the camera fuzz target).
     for (const char* name : {"regress-filestorage-hang-dashes.yml", "regress-filestorage-hang.yml", "regress-filestorage-hang-open-quote.yml",
-                             "regress-filestorage-hang-item-dashes.yml"}) {
+                             "regress-filestorage-hang-item-dashes.yml", "regress-filestorage-hang-block-items.yml",
+                             "regress-filestorage-hang-end-markers.yml"}) {
         std::ifstream hang(std::string("tests/fuzz/corpus/camera/") + name, std::ios::binary);
         ASSERT_TRUE(hang) << name;
         EXPECT_THROW(parse_camera(std::string((std::istreambuf_iterator<char>(hang)), std::istreambuf_iterator<char>()), "c.yml"),

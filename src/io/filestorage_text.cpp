@@ -53,8 +53,11 @@ std::string yaml_problem(std::string_view text) {
         if (indent > static_cast<std::size_t>(3 * kMaxFileStorageDepth)) return at + too_deep();
         const std::string_view rest = line.substr(indent);
         if (rest[0] == '#') continue;
+        // One document: its start marker on the line after the header, and
+        // no end marker (FileStorage writes none).
         if (indent == 0 && (rest.rfind("---", 0) == 0 || rest.rfind("...", 0) == 0)) {
             if (rest.size() > 3) return at + "text after a document marker";
+            if (rest[0] == '.' || line_no != 2) return at + "a second document or an end marker";
             continue;
         }
         // The files read here are maps with flow lists ([ ... ]): a block
@@ -73,8 +76,8 @@ std::string yaml_problem(std::string_view text) {
             } else if (c == '"') {
                 quoted = true;
             } else if (c == '-' && (i == 0 || std::string_view(" [,:").find(rest[i - 1]) != std::string_view::npos)) {
-                const char next = i + 1 < rest.size() ? rest[i + 1] : ' ';
-                if (next != ' ' && next != '.' && !(next >= '0' && next <= '9')) return at + "a dash that starts no number";
+                const auto digit = [&](std::size_t k) { return k < rest.size() && rest[k] >= '0' && rest[k] <= '9'; };
+                if (!digit(i + 1) && !(i + 1 < rest.size() && rest[i + 1] == '.' && digit(i + 2))) return at + "a dash that starts no number";
             }
         }
         if (quoted) return at + "a quoted string not closed on its line";
