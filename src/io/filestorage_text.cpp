@@ -9,29 +9,12 @@ namespace {
 
 std::string too_deep() { return "nested more than " + std::to_string(kMaxFileStorageDepth) + " deep"; }
 
-// Brackets and braces (YAML flow collections) outside double-quoted strings.
-std::string bracket_problem(std::string_view text) {
-    int depth = 0;
-    bool quoted = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        const char c = text[i];
-        if (quoted) {
-            if (c == '\\') ++i;
-            else if (c == '"') quoted = false;
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxFileStorageDepth) return too_deep();
-        } else if (c == ']' || c == '}') {
-            depth = std::max(0, depth - 1);
-        }
-    }
-    return {};
-}
-
-// YAML lines: the header, indentation, document markers, dashes, quotes.
+// YAML lines: the header, indentation, document markers, dashes, quotes,
+// and the nesting of flow collections ([ ] and { }), which runs on across
+// lines.
 std::string yaml_problem(std::string_view text) {
     std::size_t line_no = 0;
+    int depth = 0;
     for (std::size_t start = 0; start < text.size();) {
         std::size_t end = text.find('\n', start);
         if (end == std::string_view::npos) end = text.size();
@@ -66,7 +49,8 @@ std::string yaml_problem(std::string_view text) {
         if (rest[0] == '-' && (rest.size() == 1 || rest[1] == ' ')) return at + "a block sequence item (\"- \"), which these files have none of";
         // Outside strings, a dash that starts a token starts a number, and
         // FileStorage writes a string on one line: the parser loops on
-        // dashes in most other places, and on a quote left open.
+        // dashes in most other places, and on a quote left open. Its
+        // recursion is bounded by the depth.
         bool quoted = false;
         for (std::size_t i = 0; i < rest.size(); ++i) {
             const char c = rest[i];
@@ -75,6 +59,10 @@ std::string yaml_problem(std::string_view text) {
                 else if (c == '"') quoted = false;
             } else if (c == '"') {
                 quoted = true;
+            } else if (c == '[' || c == '{') {
+                if (++depth > kMaxFileStorageDepth) return too_deep();
+            } else if (c == ']' || c == '}') {
+                depth = std::max(0, depth - 1);
             } else if (c == '-' && (i == 0 || std::string_view(" [,:").find(rest[i - 1]) != std::string_view::npos)) {
                 const auto digit = [&](std::size_t k) { return k < rest.size() && rest[k] >= '0' && rest[k] <= '9'; };
                 if (!digit(i + 1) && !(i + 1 < rest.size() && rest[i + 1] == '.' && digit(i + 2))) return at + "a dash that starts no number";
@@ -89,7 +77,6 @@ std::string yaml_problem(std::string_view text) {
 
 std::string filestorage_text_problem(const std::string& text) {
     if (text.rfind("%YAML", 0) != 0) return "no %YAML header";
-    if (std::string p = bracket_problem(text); !p.empty()) return p;
     return yaml_problem(text);
 }
 
