@@ -98,6 +98,18 @@ struct DetectorOptions {
     // holds; the luma keeps it apart). Costs time only in such regions (a
     // few a natural scene; docs/benchmarks.md), so on by default.
     bool retry_undecoded = true;
+    // Chroma mode: a small region (at most 64 decimated pixels a side) where
+    // no tag was found is searched once more, for code B, on a channel made
+    // for it (its border dark, its ring and the white paper round it light),
+    // and code A is then read inside each code B found, within each group of
+    // cells code B's bit makes, on the inverted green. Under JPEG's 4:2:0
+    // and blur the one-cell ring between the border and the paper, which the
+    // opponent channel needs, is lost first; code B's channel does not need
+    // it, and within a group of code B code A's colours differ most in
+    // green, which keeps the luma's full resolution. Both codes are read, so
+    // these are complete pairs. Costs time only in such regions
+    // (docs/method.md).
+    bool search_code_b = true;
     // quad_decimate a whole number of 2 or more: in a region whose channel
     // (or grey image, in april mode) is noisy (sensor noise; not JPEG or blur), each pixel
     // libapriltag's decimation keeps is the mean of the block it stands for,
@@ -140,6 +152,8 @@ struct DetectStats {
     double searched = 0;        // share of the frame handed to libapriltag
     int retried = 0;            // regions searched again by retry_undecoded
     int averaged = 0;           // regions searched with block means (average_noisy)
+    int code_b_regions = 0;     // regions searched for code B (search_code_b)
+    int found_by_code_b = 0;    // tags found there
 };
 
 class Detector {

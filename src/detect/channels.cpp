@@ -64,18 +64,25 @@ inline std::uint8_t chroma_pixel(const Tables& t, const std::uint8_t* bgr, const
     return static_cast<std::uint8_t>(std::clamp(v + 128, 0, 255));
 }
 
-// A channel R and B raise and G lowers, in Q8 on 8-bit sRGB:
-// (wr R + wb B + bias - wg G) >> 8. Every sum must stay within 16 bits
-// unsigned, so OpenCV's saturating arithmetic never saturates.
+// A weighted sum of the 8-bit sRGB values in Q8, signed weights:
+// (bias + sum of w c) >> 8. The positive terms and the bias, and the
+// negative terms, are summed apart, each within 16 bits unsigned and the
+// second never above the first, so OpenCV's arithmetic never saturates.
 template <int kR, int kG, int kB, int kBias>
 void weighted_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
-    static_assert(255 * (kR + kB) + kBias < 65536 && 255 * kG <= kBias, "16-bit sums without saturation");
-    static_assert((255 * (kR + kB) + kBias) >> 8 <= 255, "levels within 0..255");
+    constexpr int kPos = (kR > 0 ? kR : 0) + (kG > 0 ? kG : 0) + (kB > 0 ? kB : 0);
+    constexpr int kNeg = (kR < 0 ? -kR : 0) + (kG < 0 ? -kG : 0) + (kB < 0 ? -kB : 0);
+    static_assert(255 * kPos + kBias < 65536 && 255 * kNeg <= kBias, "16-bit sums without saturation");
+    static_assert((255 * kPos + kBias) >> 8 <= 255, "levels within 0..255");
     int x = 0;
 #if CV_SIMD
-    const cv::v_uint16 wr = cv::vx_setall_u16(kR), wg = cv::vx_setall_u16(kG), wb = cv::vx_setall_u16(kB),
-                       bias = cv::vx_setall_u16(kBias);
     constexpr int lanes = cv::v_uint8::nlanes;
+    const cv::v_uint16 bias = cv::vx_setall_u16(kBias);
+    // One term: the channel times |w|, onto the positive or the negative sum.
+    const auto add = [](int w, const cv::v_uint16& c, cv::v_uint16& pos, cv::v_uint16& neg) {
+        if (w > 0) pos = pos + cv::v_mul_wrap(c, cv::vx_setall_u16(static_cast<std::uint16_t>(w)));
+        else if (w < 0) neg = neg + cv::v_mul_wrap(c, cv::vx_setall_u16(static_cast<std::uint16_t>(-w)));
+    };
     for (; x + lanes <= n; x += lanes) {
         cv::v_uint8 b, g, r;
         cv::v_load_deinterleave(src + 3 * x, b, g, r);
@@ -83,24 +90,33 @@ void weighted_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
         cv::v_expand(b, b0, b1);
         cv::v_expand(g, g0, g1);
         cv::v_expand(r, r0, r1);
-        const cv::v_uint16 lo = cv::v_shr<8>(cv::v_mul_wrap(r0, wr) + cv::v_mul_wrap(b0, wb) + bias - cv::v_mul_wrap(g0, wg));
-        const cv::v_uint16 hi = cv::v_shr<8>(cv::v_mul_wrap(r1, wr) + cv::v_mul_wrap(b1, wb) + bias - cv::v_mul_wrap(g1, wg));
-        cv::v_store(dst + x, cv::v_pack(lo, hi));
+        cv::v_uint16 pos0 = bias, pos1 = bias, neg0 = cv::vx_setzero_u16(), neg1 = cv::vx_setzero_u16();
+        add(kR, r0, pos0, neg0), add(kG, g0, pos0, neg0), add(kB, b0, pos0, neg0);
+        add(kR, r1, pos1, neg1), add(kG, g1, pos1, neg1), add(kB, b1, pos1, neg1);
+        cv::v_store(dst + x, cv::v_pack(cv::v_shr<8>(pos0 - neg0), cv::v_shr<8>(pos1 - neg1)));
     }
 #endif
     for (; x < n; ++x)
-        dst[x] = static_cast<std::uint8_t>((kR * src[3 * x + 2] + kB * src[3 * x] + kBias - kG * src[3 * x + 1]) >> 8);
+        dst[x] = static_cast<std::uint8_t>((kR * src[3 * x + 2] + kG * src[3 * x + 1] + kB * src[3 * x] + kBias) >> 8);
 }
 
 // The opponent channel: 0.60 R - G + 0.40 B, halved into 0..255, mid-grey
 // at 128. The weights sum to zero, so brightness alone never moves it.
 constexpr int kOppR = 77, kOppB = 51, kOppG = 128, kOppBias = 128 * 256 + 127;
 static_assert(kOppR + kOppB == kOppG, "brightness must cancel");
-constexpr auto opponent_row = weighted_row<kOppR, kOppG, kOppB, kOppBias>;
+constexpr auto opponent_row = weighted_row<kOppR, -kOppG, kOppB, kOppBias>;
 
 // The opponent channel less the luma (0.299 R + 0.587 G + 0.114 B), scaled
 // so that the RGB cube spans 0..255: 0.139 R - 0.730 G + 0.132 B + 186.
-constexpr auto lightness_row = weighted_row<35, 187, 34, 186 * 256 + 128>;
+constexpr auto lightness_row = weighted_row<35, -187, 34, 186 * 256 + 128>;
+
+// Code B's search channel: 0.84 Y + Cr - 0.55 Cb (JPEG's YCbCr), that is
+// 0.844 R + 0.257 G - 0.261 B, scaled so that the RGB cube spans 0..255.
+// The chroma part runs from the border's colour (a- b-) to the ring's
+// (a+ b+), as far as both palettes' colours lie; the luma part lifts
+// white paper to the ring's level, so the border's edge has light on its
+// whole outer side, not a one-cell ring.
+constexpr auto code_b_row = weighted_row<159, 48, -49, 12495 + 128>;
 
 // One output row per input row, on `threads` threads.
 template <typename Row>
@@ -123,6 +139,7 @@ void a_row(const std::uint8_t* src, std::uint8_t* dst, int n) {
 }  // namespace
 
 ChannelRow lightness_row_fn() { return lightness_row; }
+ChannelRow code_b_row_fn() { return code_b_row; }
 ChannelRow opponent_row_fn() { return opponent_row; }
 ChannelRow a_row_fn() { return a_row; }
 

@@ -22,6 +22,9 @@ ChannelRow opponent_row_fn();
 // The opponent channel less the luma: the second search of
 // ChromaChannel::opponent_and_lightness.
 ChannelRow lightness_row_fn();
+// Code B's search channel: its border dark, its ring and white paper light
+// (detector.cpp's search for code B).
+ChannelRow code_b_row_fn();
 ChannelRow a_row_fn();
 cv::Mat whole_channel(const cv::Mat& bgr, ChannelRow row, int threads = 1);
 // The channel inside `rect` only, into `out` (the frame's size): the

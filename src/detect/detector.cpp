@@ -51,6 +51,8 @@ struct Engine {
 // small region: measured, docs/benchmarks.md).
 struct Detector::Impl {
     std::vector<std::unique_ptr<detect::Engine>> engines;
+    // Code B's search (search_code_b), when code B's family is not code A's.
+    std::vector<std::unique_ptr<detect::Engine>> b_engines;
 };
 
 namespace {
@@ -93,9 +95,14 @@ Detector::Detector(const ChromaFamily& family, DetectorOptions options)
         if (!in(options_.tag_size_m, kMinTagSizeM, kMaxTagSizeM))
             throw std::invalid_argument("a pose needs the tag size, 0.1 mm to 100 m");
     }
-    impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, options_.threads));
-    if (options_.search_regions && options_.threads > 1)
-        for (int i = 0; i < options_.threads; ++i) impl_->engines.push_back(std::make_unique<detect::Engine>(family.a(), options_, 1));
+    const auto engines_for = [&](const Family& f, std::vector<std::unique_ptr<detect::Engine>>& engines) {
+        engines.push_back(std::make_unique<detect::Engine>(f, options_, options_.threads));
+        if (options_.search_regions && options_.threads > 1)
+            for (int i = 0; i < options_.threads; ++i) engines.push_back(std::make_unique<detect::Engine>(f, options_, 1));
+    };
+    engines_for(family.a(), impl_->engines);
+    if (options_.mode == DetectMode::chroma && options_.search_code_b && &family.b() != &family.a())
+        engines_for(family.b(), impl_->b_engines);
 }
 
 Detector::~Detector() = default;
@@ -359,6 +366,52 @@ std::optional<Detection> accept(apriltag_detection_t* det, const ChromaFamily& f
     return d;
 }
 
+// Code B's search (search_code_b): libapriltag's detection of code B
+// becomes a Detection once code A is read inside it, within each group of
+// cells code B's bit makes, on `green` (the inverted green), turned from
+// code B as the family says. The detection is moved onto code A's frame
+// (corners in libapriltag's order for code A), refitted on `channel`.
+std::optional<Detection> accept_code_b(apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
+                                       const detect::PixelChannel& green, const cv::Mat& channel, DetectStats& stats) {
+    const int turns = (4 - family.b_quarter_turns()) % 4;  // code A as code B's frame sees it
+    const CellGrid b_cells = family.b().render(static_cast<std::uint32_t>(det->id));
+    const cv::Matx33d Hb = homography(det);
+    const std::optional<detect::ChannelDecode> a = detect::decode_channel(family.a(), green, Hb, o.max_hamming, turns, &b_cells);
+    if (!a || a->rotation != turns) return std::nullopt;
+    // Code A's cell p lies where code B's frame has p turned `rotation` times.
+    const int w = family.total_width();
+    const cv::Point cells[4] = {{0, 0}, {w - 1, 0}, {w - 1, w - 1}, {0, w - 1}};
+    cv::Point2f from[4], to[4];
+    for (int k = 0; k < 4; ++k) {
+        const auto [tx, ty] = turn_cell(cells[k].x, cells[k].y, w, a->rotation);
+        const cv::Point2d f = detect::cell_centre(family.a(), cells[k].x, cells[k].y), t = detect::cell_centre(family.a(), tx, ty);
+        from[k] = cv::Point2f(static_cast<float>(f.x), static_cast<float>(f.y));
+        to[k] = cv::Point2f(static_cast<float>(t.x), static_cast<float>(t.y));
+    }
+    const cv::Matx33d Ha = Hb * cv::Matx33d(cv::getPerspectiveTransform(from, to));
+    Detection d;
+    d.family = family.name();
+    d.a = a->read;
+    d.b = CodeRead{det->id, det->hamming, det->decision_margin};
+    det->id = a->read.id;
+    det->hamming = a->read.hamming;
+    det->decision_margin = static_cast<float>(a->read.margin);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) MATD_EL(det->H, r, c) = Ha(r, c) / Ha(2, 2);
+    const cv::Point2d tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+    for (int k = 0; k < 4; ++k) {
+        const cv::Point2d p = detect::project(Ha, tag[k]);
+        d.corners[static_cast<std::size_t>(k)] = p;
+        det->p[k][0] = p.x, det->p[k][1] = p.y;
+    }
+    d.centre = detect::project(Ha, 0, 0);
+    det->c[0] = d.centre.x, det->c[1] = d.centre.y;
+    if (o.refine_corners) refine(det, channel, d);
+    if (o.camera) d.pose = pose_of(det, *o.camera, o.tag_size_m);
+    ++stats.found_by_code_b;
+    return d;
+}
+
 }  // namespace
 
 std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) {
@@ -455,6 +508,31 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         for (apriltag_detection_t* det : p.found.all)
             if (&p == &passes.front() || !seen(det))
                 if (auto d = accept(det, family_, options_, p.read_b ? &b_star : nullptr, *p.channel, local)) out.push_back(std::move(*d));
+    // Chroma mode: code B's search in the small regions where no tag was
+    // found (search_code_b), at the same decimation, then, where its quads
+    // formed and none decoded, without (retry_undecoded).
+    if (chroma && options_.search_code_b) {
+        std::vector<cv::Rect> bare;
+        for (const cv::Rect& r : regions)
+            if (std::max(r.width, r.height) <= kMaxUndecimatedSide * std::max(step, 1) &&
+                std::none_of(out.begin(), out.end(), [&](const Detection& d) { return r.contains(cv::Point(d.centre)); }))
+                bare.push_back(r);
+        if (!bare.empty()) {
+            const auto& engines = impl_->b_engines.empty() ? impl_->engines : impl_->b_engines;
+            cv::Mat code_b(bgr.size(), CV_8UC1, cv::Scalar(128));
+            for (const cv::Rect& r : bare) detect::fill_channel(bgr, r, detect::code_b_row_fn(), code_b);
+            std::vector<Found> found;
+            found.push_back(search(engines, code_b, bare, options_.upsample, average, ignored));
+            if (options_.retry_undecoded && step > 1 && !found[0].undecoded.empty())
+                found.push_back(search_undecimated(engines, code_b, found[0].undecoded, options_.upsample, ignored));
+            const detect::PixelChannel green{bgr.size(), [&](int x, int y) { return 255 - bgr.ptr<std::uint8_t>(y)[3 * x + 1]; }};
+            for (const Found& f : found)
+                for (apriltag_detection_t* det : f.all)
+                    if (!seen(det))
+                        if (auto d = accept_code_b(det, family_, options_, green, code_b, local)) out.push_back(std::move(*d));
+            local.code_b_regions = static_cast<int>(bare.size());
+        }
+    }
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) {
         return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x);
