@@ -238,11 +238,12 @@ TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette colour = choose_palette(Profile::srgb()), bw = black_and_white_palette(Profile::srgb());
     const int px = 24, margin = 2 * px;
-    DetectorOptions once, april_once, april;
+    DetectorOptions once, second, april_once, april;
+    once.search_code_b = second.search_code_b = false;  // the second look alone (code B's search: below)
     once.retry_undecoded = april_once.retry_undecoded = false;
     april_once.mode = april.mode = DetectMode::april;
-    // Chroma searched once, chroma (the defaults), april once, april.
-    Detector detectors[4] = {Detector(f, once), Detector(f), Detector(f, april_once), Detector(f, april)};
+    // Chroma searched once, chroma with the second look, april once, april.
+    Detector detectors[4] = {Detector(f, once), Detector(f, second), Detector(f, april_once), Detector(f, april)};
     int found[4] = {0, 0, 0, 0}, retried = 0;
     const int n = 20;
     for (int i = 0; i < n; ++i) {
@@ -274,6 +275,59 @@ TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
     EXPECT_GE(found[3], found[2] + 3);
 }
 
+// Smaller or more blurred, JPEG's 4:2:0 chroma loses the one-cell ring
+// round the border on the opponent channel and no quad forms at all. Code
+// B's search (search_code_b) finds the quad and code B on a channel whose
+// paper is as light as the ring, and reads code A inside: more tags, both
+// codes right, and the corners in code A's order, near where the opponent
+// channel puts them on the same tag captured clean.
+TEST(Detect, CodeBSearchedWhereNoTagWasFound) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette swop = choose_palette(Profile::load("swop"));
+    const int px = 24, margin = 2 * px;
+    DetectorOptions without;
+    without.search_code_b = false;
+    Detector plain(f, without), full(f);
+    int found_without = 0, found_with = 0, by_b = 0;
+    const int n = 20;
+    for (int i = 0; i < n; ++i) {
+        const std::uint32_t id = static_cast<std::uint32_t>(i * 29);
+        Capture c;
+        c.edge_px = 26;
+        cv::RNG rng(static_cast<std::uint64_t>(i) + 7);
+        c.roll_deg = rng.uniform(-180.0, 180.0);
+        c.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
+        const cv::Mat print = swatch_print(compose(f, {id, id + 3}), swop, px, margin);
+        const std::vector<Detection> clean = plain.detect(simulate_capture(print, corners, c, id).bgr);
+        ASSERT_EQ(clean.size(), 1u) << i;
+        c.blur_sigma_px = 1, c.jpeg_quality = 70;
+        const SimFrame frame = simulate_capture(print, corners, c, id);
+        for (const Detection& d : plain.detect(frame.bgr)) found_without += d.a.id == static_cast<int>(id);
+        DetectStats stats;
+        for (const Detection& d : full.detect(frame.bgr, &stats)) {
+            EXPECT_EQ(d.a.id, static_cast<int>(id)) << "a wrong code A, tag " << i;
+            if (d.b) {
+                EXPECT_EQ(d.b->id, static_cast<int>(id + 3)) << "a wrong code B, tag " << i;
+            }
+            found_with += d.a.id == static_cast<int>(id);
+            // Blur and JPEG move either search's corners by up to about 1.6 px
+            // here; code A's order turned wrong would move them by an edge.
+            for (std::size_t k = 0; k < 4; ++k)
+                EXPECT_LT(cv::norm(d.corners[k] - clean[0].corners[k]), 2.0) << "corner " << k << ", tag " << i;
+        }
+        if (stats.found_by_code_b > 0) {
+            EXPECT_GT(stats.code_b_regions, 0);
+        }
+        by_b += stats.found_by_code_b;
+    }
+    std::printf("SWOP tags at 26 px, blur 1, JPEG 70, of %d: %d without code B's search, %d with (%d found by it)\n", n,
+                found_without, found_with, by_b);
+    EXPECT_GE(found_with, found_without + 3);
+    EXPECT_EQ(found_with, found_without + by_b);
+}
+
 // Tungsten light the camera does not balance shrinks the SWOP palette's
 // contrast on the opponent channel, and sensor noise (which the channel's
 // weights add up) then breaks the one-cell ring round the border at about
@@ -284,7 +338,9 @@ TEST(Detect, NoisyCapturesSearchedOnBlockMeans) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette swop = choose_palette(Profile::load("swop"));
     const int px = 24, margin = 2 * px;
-    DetectorOptions point;
+    DetectorOptions base;  // the means alone: code B's search would find some tags either way
+    base.search_code_b = false;
+    DetectorOptions point = base;
     point.average_noisy = false;
     int averaged = 0, pointwise = 0;
     for (std::uint32_t id = 0; id < 10; ++id) {
@@ -302,11 +358,11 @@ TEST(Detect, NoisyCapturesSearchedOnBlockMeans) {
             return 0;
         };
         DetectStats stats;
-        EXPECT_EQ(found_by({}, simulate_capture(print, corners, c, id), stats), 1) << id;
+        EXPECT_EQ(found_by(base, simulate_capture(print, corners, c, id), stats), 1) << id;
         EXPECT_EQ(stats.averaged, 0) << id;  // clean: nothing to average
         c.noise = 0.03;
         const SimFrame noisy = simulate_capture(print, corners, c, id);
-        averaged += found_by({}, noisy, stats);
+        averaged += found_by(base, noisy, stats);
         EXPECT_GT(stats.averaged, 0) << id;
         pointwise += found_by(point, noisy, stats);
         EXPECT_EQ(stats.averaged, 0) << id;
