@@ -185,6 +185,7 @@ struct System {
     double searched = 0, worst = 0;
     std::string worst_photo;
     int retried = 0, retried_frames = 0;  // regions searched again, and the frames they were in
+    int code_b = 0, code_b_frames = 0;    // regions searched for code B, and the frames they were in
 };
 
 }  // namespace
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
     float chroma_decimate = 2.0f;  // libapriltag's default; the a* channel may take more
     std::vector<int> floors = {90, 120, 150, 180, 210};  // AprilTag's floors tried for its fastest
     std::vector<int> chroma_floors;                      // ChromaTag's, likewise (none unless asked)
-    bool lab = true, far = false, lightness = false, once = false;
+    bool lab = true, far = false, lightness = false, once = false, no_code_b = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--data" && i + 1 < argc) data = argv[++i];
@@ -217,6 +218,7 @@ int main(int argc, char** argv) {
         else if (a == "--far") far = true;
         else if (a == "--lightness") lightness = true;
         else if (a == "--no-retry") once = true;
+        else if (a == "--no-code-b") no_code_b = true;
         else if ((a == "--april-floors" || a == "--chroma-floors") && i + 1 < argc) {
             std::vector<int>& list_of = a == "--april-floors" ? floors : chroma_floors;
             list_of.clear();
@@ -227,7 +229,7 @@ int main(int argc, char** argv) {
             }
         } else {
             std::fprintf(stderr, "usage: chromatag-bench-detect [--data DIR] [--repeat N] [--tags N] [--chroma-decimate D] [--min-diff LEVELS] [--region-diff LEVELS]\n"
-                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness] [--no-retry]\n"
+                                 "                              [--april-floors F,...] [--chroma-floors F,...] [--no-lab] [--far] [--lightness] [--no-retry] [--no-code-b]\n"
                                  "                              [--plot FILE.png] [--threads N]\n");
             return 2;
         }
@@ -271,6 +273,11 @@ int main(int argc, char** argv) {
         DetectorOptions o = co;
         o.retry_undecoded = false;  // chromatag-detect --no-retry-undecoded
         systems.push_back(make("no retry", o, false));
+    }
+    if (no_code_b) {
+        DetectorOptions o = co;
+        o.search_code_b = false;  // chromatag-detect --no-search-code-b
+        systems.push_back(make("no code B", o, false));
     }
     if (lab) {
         co.channel = ChromaChannel::lab_a;  // the paper's channel, otherwise the same detector
@@ -340,7 +347,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> plotted;
     for (cv::Size size : {cv::Size(1280, 720), cv::Size(1920, 1080)}) {
         cv::RNG rng(2026);
-        for (System& s : systems) s.tally = {}, s.searched = 0, s.worst = 0, s.worst_photo.clear(), s.retried = s.retried_frames = 0;
+        for (System& s : systems) s.tally = {}, s.searched = 0, s.worst = 0, s.worst_photo.clear(), s.retried = s.retried_frames = 0, s.code_b = s.code_b_frames = 0;
         Tally ts, tsl, tg;
         std::vector<double> frame_ms(systems.size());
         std::vector<std::vector<double>> per_frame(systems.size());
@@ -375,6 +382,7 @@ int main(int argc, char** argv) {
                 score(s.tally, s.detector->detect(s.april ? grey : scene, &st), tags, s.april);
                 s.searched += st.searched;
                 s.retried += st.retried, s.retried_frames += st.retried > 0;
+                s.code_b += st.code_b_regions, s.code_b_frames += st.code_b_regions > 0;
             }
             cv::Mat scratch;
             std::vector<std::pair<Tally*, std::function<void()>>> jobs;
@@ -431,6 +439,10 @@ int main(int argc, char** argv) {
             if (s.retried > 0)
                 std::printf("%4dx%-5d %-10s %9d   regions searched again (quads, none decoded), in %d of %d frames\n", size.width,
                             size.height, s.name.c_str(), s.retried, s.retried_frames, s.tally.frames);
+        for (const System& s : systems)
+            if (s.code_b > 0)
+                std::printf("%4dx%-5d %-10s %9d   small regions with no tag searched for code B, in %d of %d frames\n", size.width,
+                            size.height, s.name.c_str(), s.code_b, s.code_b_frames, s.tally.frames);
         std::printf("%4dx%-5d %-10s %9.2f   the opponent channel alone\n", size.width, size.height, "opponent",
                     1000 * ts.seconds / std::max(1, ts.frames));
         if (lab)

@@ -237,12 +237,13 @@ int main(int argc, char** argv) {
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
         else if (a == "--no-retry") co.retry_undecoded = false;
+        else if (a == "--no-code-b") co.search_code_b = false;
         else if (a == "--no-average") co.average_noisy = false;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
         else if (a == "--captures" && i + 1 < argc) capture_filter = argv[++i];
         else if (a == "--only" && i + 1 < argc && (only = argv[++i], only == "presets" || only == "distance" || only == "jpeg" || only == "noise")) continue;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--plot-jpeg FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--no-average] [--profile P] [--only presets|distance|jpeg|noise] [--captures TEXT]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-robustness [--tags N] [--plot FILE.png] [--plot-hard FILE.png] [--plot-jpeg FILE.png] [--channel opponent|lab_a|opponent+lightness] [--min-diff LEVELS] [--region-diff LEVELS] [--pairs-only] [--no-retry] [--no-code-b] [--no-average] [--profile P] [--only presets|distance|jpeg|noise] [--captures TEXT]\n");
             return 2;
         }
     }
@@ -268,8 +269,8 @@ int main(int argc, char** argv) {
 
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
                 "each capture seeded alike for both, both with the means for noisy regions %s and the second look at\n"
-                "undecoded regions %s; rate = share of tags decoded with the right ids\n\n",
-                n, profile.c_str(), co.average_noisy ? "on" : "off", co.retry_undecoded ? "on" : "off");
+                "undecoded regions %s; ChromaTag with code B's search %s; rate = share of tags decoded with the right ids\n\n",
+                n, profile.c_str(), co.average_noisy ? "on" : "off", co.retry_undecoded ? "on" : "off", co.search_code_b ? "on" : "off");
     const auto section = [&](const char* name) { return only.empty() || only == name; };
     std::vector<std::string> hard_names;
     std::vector<std::array<double, 2>> hard_rates;

@@ -136,6 +136,9 @@ void add_options(CLI::App& app, Args& a) {
                  "Search again the regions where quads formed and none decoded: at full resolution, and on the\n"
                  "opponent channel less the luma (small or blurred tags, casts, overexposure; on by default;\n"
                  "--no-retry-undecoded searches each region once)");
+    app.add_flag("--search-code-b,!--no-search-code-b", a.options.search_code_b,
+                 "Search the small regions where no tag was found again for code B, on its own channel, and read\n"
+                 "code A inside (small, blurred, JPEG-compressed tags; on by default)");
     app.add_flag("--average-noisy,!--no-average-noisy", a.options.average_noisy,
                  "Decimate a noisy region on local means rather than single pixels (on by default)");
     app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
@@ -291,7 +294,8 @@ nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const 
     j["detections"] = nlohmann::ordered_json::array();
     for (const Detection& d : found) j["detections"].push_back(detection_json(d));
     j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b}, {"a_only", stats.a_only},
-                  {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched}};
+                  {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched},
+                  {"code_b_regions", stats.code_b_regions}, {"found_by_code_b", stats.found_by_code_b}};
     return j;
 }
 

@@ -99,6 +99,8 @@ DetectorOptions parse_options(const py::kwargs& kwargs) {
             o.pairs_only = flag(value, "pairs_only");
         } else if (k == "retry_undecoded") {
             o.retry_undecoded = flag(value, "retry_undecoded");
+        } else if (k == "search_code_b") {
+            o.search_code_b = flag(value, "search_code_b");
         } else if (k == "average_noisy") {
             o.average_noisy = flag(value, "average_noisy");
         } else if (k == "upsample") {
@@ -142,6 +144,7 @@ py::dict options_dict(const DetectorOptions& o) {
     d["max_hamming"] = o.max_hamming;
     d["pairs_only"] = o.pairs_only;
     d["retry_undecoded"] = o.retry_undecoded;
+    d["search_code_b"] = o.search_code_b;
     d["average_noisy"] = o.average_noisy;
     d["upsample"] = o.upsample;
     d["camera"] = o.camera ? py::object(py::make_tuple(o.camera->fx, o.camera->fy, o.camera->cx, o.camera->cy))
@@ -258,7 +261,7 @@ void bind_detect(py::module_& m) {
                            "Options, by DetectorOptions' names: mode, channel ('opponent', 'lab_a', 'opponent+lightness'),\n"
                            "min_white_black_diff, region_min_diff, threads, quad_decimate, quad_sigma, refine_edges,\n"
                            "refine_corners, search_regions, decode_sharpening, max_hamming, pairs_only, retry_undecoded,\n"
-                           "average_noisy, upsample, camera=(fx, fy, cx, cy) in pixels and tag_size_m (both: each detection's pose).\n"
+                           "search_code_b, average_noisy, upsample, camera=(fx, fy, cx, cy) in pixels and tag_size_m (both: each detection's pose).\n"
                            "An unknown option is a TypeError, a bad value a ValueError or TypeError naming it.\n"
                            "Calls on one Detector take turns; use one Detector per thread to detect side by side.")
         .def(py::init([](const std::string& family, const py::kwargs& kwargs) {
