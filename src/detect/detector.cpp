@@ -126,6 +126,13 @@ constexpr double kMinAveragedNoise = 2;
 // turned 45 degrees with its ring and a tile round it, and tags of 40 px
 // and more decode decimated (docs/benchmarks.md, the JPEG sweep).
 constexpr int kMaxUndecimatedSide = 64;
+// The narrowest region code B's search looks at, in decimated pixels a
+// side: five threshold tiles. The region test adds a tile each side of what
+// has contrast, so a narrower one holds at most three tiles of tag and
+// ring: a tag under 20 px at quad_decimate 2, under 1.25 decimated pixels a
+// cell, which no decimated search finds. Most of a scene's small regions
+// are narrower.
+constexpr int kMinCodeBSide = 20;
 
 // libapriltag allocates each matrix in one block (a flexible array), and
 // does not export matd_destroy.
@@ -515,21 +522,24 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         std::vector<cv::Rect> bare;
         for (const cv::Rect& r : regions)
             if (std::max(r.width, r.height) <= kMaxUndecimatedSide * std::max(step, 1) &&
+                std::min(r.width, r.height) >= kMinCodeBSide * std::max(step, 1) &&
                 std::none_of(out.begin(), out.end(), [&](const Detection& d) { return r.contains(cv::Point(d.centre)); }))
                 bare.push_back(r);
         if (!bare.empty()) {
             const auto& engines = impl_->b_engines.empty() ? impl_->engines : impl_->b_engines;
-            cv::Mat code_b(bgr.size(), CV_8UC1, cv::Scalar(128));
-            for (const cv::Rect& r : bare) detect::fill_channel(bgr, r, detect::code_b_row_fn(), code_b);
+            // Into the opponent channel's own buffer: every detection that
+            // read it has been accepted, and a frame-sized new one costs more
+            // than the search of a few small regions.
+            for (const cv::Rect& r : bare) detect::fill_channel(bgr, r, detect::code_b_row_fn(), channel);
             std::vector<Found> found;
-            found.push_back(search(engines, code_b, bare, options_.upsample, average, ignored));
+            found.push_back(search(engines, channel, bare, options_.upsample, average, ignored));
             if (options_.retry_undecoded && step > 1 && !found[0].undecoded.empty())
-                found.push_back(search_undecimated(engines, code_b, found[0].undecoded, options_.upsample, ignored));
+                found.push_back(search_undecimated(engines, channel, found[0].undecoded, options_.upsample, ignored));
             const detect::PixelChannel green{bgr.size(), [&](int x, int y) { return 255 - bgr.ptr<std::uint8_t>(y)[3 * x + 1]; }};
             for (const Found& f : found)
                 for (apriltag_detection_t* det : f.all)
                     if (!seen(det))
-                        if (auto d = accept_code_b(det, family_, options_, green, code_b, local)) out.push_back(std::move(*d));
+                        if (auto d = accept_code_b(det, family_, options_, green, channel, local)) out.push_back(std::move(*d));
             local.code_b_regions = static_cast<int>(bare.size());
         }
     }
