@@ -300,6 +300,13 @@ dets = json.load(sys.stdin)[0]["detections"]
 pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in dets)
 sys.exit(0 if pairs == [(12, 12), (40, 40)] else 1)
 ' <"$TMP/stdout" 2>/dev/null
+run "$DET" --no-search-code-b --json "$SHEET"
+check "detect --no-search-code-b reports 12:12 and 40:40 once each, none of them by code B's search" python3 -c '
+import json, sys
+report = json.load(sys.stdin)[0]
+pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in report["detections"])
+sys.exit(0 if pairs == [(12, 12), (40, 40)] and report["stats"]["found_by_code_b"] == 0 else 1)
+' <"$TMP/stdout" 2>/dev/null
 run "$DET" --far --decimate 2 "$SHEET"
 check "detect --far --decimate 2 exits 2" rc_is 2
 check "detect --far --decimate 2 says why" stderr_has "--far"

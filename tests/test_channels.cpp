@@ -86,3 +86,45 @@ TEST(Channels, OpponentSeparatesThePalettes) {
         EXPECT_LE(leak * 4, gap) << name;
     }
 }
+
+// Code B's search channel: its formula at every pixel (vector body and
+// scalar tail), and on each palette's colours its border (00) dark and its
+// ring (11) and white paper light, the paper no darker than the ring:
+// there is no thin light ring between two darks for the quad to need.
+TEST(Channels, CodeBChannelPutsPaperWithTheRing) {
+    cv::Mat big(8, 80, CV_8UC3);
+    cv::RNG rng(12);
+    rng.fill(big, cv::RNG::UNIFORM, 0, 256);
+    big.at<cv::Vec3b>(0, 0) = {255, 0, 0};  // pure blue: the channel's floor
+    big.at<cv::Vec3b>(0, 1) = {0, 255, 255};  // yellow: its top
+    const cv::Mat bgr = big(cv::Rect(0, 0, 67, 8));
+    cv::Mat out(bgr.size(), CV_8UC1, cv::Scalar(0));
+    detect::fill_channel(bgr, cv::Rect(0, 0, bgr.cols, bgr.rows), detect::code_b_row_fn(), out);
+    int mismatches = 0;
+    for (int y = 0; y < bgr.rows; ++y)
+        for (int x = 0; x < bgr.cols; ++x) {
+            const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+            const double exact = (159.0 * p[2] + 48.0 * p[1] - 49.0 * p[0] + 12623) / 256;
+            mismatches += std::abs(out.at<std::uint8_t>(y, x) - exact) > 1.0;
+        }
+    EXPECT_EQ(mismatches, 0);
+    EXPECT_EQ(out.at<std::uint8_t>(0, 0), 0);
+    EXPECT_EQ(out.at<std::uint8_t>(0, 1), 255);
+    for (const char* name : {"srgb", "swop"}) {
+        const Palette p = choose_palette(Profile::load(name));
+        cv::Mat px(1, 5, CV_8UC3, cv::Scalar(255, 255, 255));  // the last: white paper
+        for (int i = 0; i < 4; ++i) {
+            const auto& c = p.swatches[static_cast<std::size_t>(i)].srgb;
+            px.at<cv::Vec3b>(0, i) = cv::Vec3b(static_cast<uchar>(std::lround(c[2] * 255)), static_cast<uchar>(std::lround(c[1] * 255)),
+                                               static_cast<uchar>(std::lround(c[0] * 255)));
+        }
+        cv::Mat q(1, 5, CV_8UC1);
+        detect::fill_channel(px, cv::Rect(0, 0, 5, 1), detect::code_b_row_fn(), q);
+        const auto v = [&](int i) { return static_cast<int>(q.at<std::uint8_t>(0, i)); };
+        const int border = v(0), ring = v(kBitA | kBitB), paper = v(4);
+        EXPECT_GE(ring - border, 150) << name;
+        EXPECT_GE(paper, ring - 2) << name;
+        // Code B's bit on this channel: b-bit 1 colours light, b-bit 0 dark.
+        EXPECT_GT(std::min(v(kBitB), ring), std::max(border, v(kBitA))) << name;
+    }
+}

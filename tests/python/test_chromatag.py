@@ -201,15 +201,16 @@ def test_not_an_array_raises_type_error():
 def test_every_option_by_its_name():
     given = dict(mode="april", channel="lab_a", min_white_black_diff=10, region_min_diff=20, threads=2,
                  quad_decimate=1.5, quad_sigma=0.5, refine_edges=False, refine_corners=False, search_regions=False,
-                 decode_sharpening=0.5, max_hamming=1, pairs_only=True, retry_undecoded=False, average_noisy=False, upsample=2,
-                 camera=(900.0, 910.0, 640.0, 360.0), tag_size_m=0.05)
+                 decode_sharpening=0.5, max_hamming=1, pairs_only=True, retry_undecoded=False, search_code_b=False,
+                 average_noisy=False, upsample=2, camera=(900.0, 910.0, 640.0, 360.0), tag_size_m=0.05)
     detector = chromatag.Detector("tag16h5", **given)
     assert detector.family == "tag16h5"
     assert detector.options == given
     defaults = chromatag.Detector().options
     assert defaults["mode"] == "chroma" and defaults["channel"] == "opponent"
     assert defaults["min_white_black_diff"] is None and defaults["camera"] is None
-    assert defaults["retry_undecoded"] and defaults["average_noisy"] and defaults["threads"] == 1 and defaults["quad_decimate"] == 2.0
+    assert defaults["retry_undecoded"] and defaults["search_code_b"] and defaults["average_noisy"]
+    assert defaults["threads"] == 1 and defaults["quad_decimate"] == 2.0
     assert chromatag.Detector(channel="opponent+lightness").options["channel"] == "opponent+lightness"
 
 
