@@ -269,15 +269,19 @@ TEST(BoardDescription, TellsDescriptionsFromOtherInputs) {
 // Found by fuzzing: OpenCV's YAML parser threw std::length_error (not a
 // cv::Exception) on this text, which escaped the reader.
 // Text on which OpenCV 4.6's YAML parser loops for ever (found by the board
-// fuzz target), and nesting on which it overflows the stack: both refused
-// before it sees them.
+// and camera fuzz targets: a dash run into a word, a bare word after a
+// scalar, an indented second header), and nesting on which it overflows
+// the stack: all refused before it sees them.
 TEST(Board, YamlTheParserCannotTakeIsAReadError) {
     std::ifstream in("tests/fuzz/corpus/board/regress-filestorage-hang.yml", std::ios::binary);
     ASSERT_TRUE(in);
     const std::string hang((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::pair<std::string, std::string> bad[] = {
         {hang, "b.yml: not a FileStorage YAML board description (line 2: text after a document marker)"},
-        {"%YAML:1.0\n---\nformat: chromatag-board\n-Q--\n", "b.yml: not a FileStorage YAML board description (line 4: a dash that starts no number)"},
+        {"%YAML:1.0\n---\nformat: chromatag-board\nx: -Q--\n", "b.yml: not a FileStorage YAML board description (line 4: a dash that starts no number)"},
+        {"%YAML:1.0\n---\nformat: chromatag-board\n-Q--\n", "b.yml: not a FileStorage YAML board description (line 4: not a \"key: value\" line)"},
+        {"%YAML:1.0\n L:0\nr---\n,", "b.yml: not a FileStorage YAML board description (line 2: not a \"key: value\" line)"},
+        {"%YAML:1.0\n---\nformat: chromatag-board\n  %YAML:1.0\n", "b.yml: not a FileStorage YAML board description (line 4: not a \"key: value\" line)"},
         {"%YAML:1.0\n---\nids_a: " + std::string(100000, '[') + "\n", "b.yml: not a FileStorage YAML board description (nested more than 32 deep)"},
         {"%YAML:1.0\n---\na:\n" + std::string(200, ' ') + "b: 1\n", "b.yml: not a FileStorage YAML board description (line 4: nested more than 32 deep)"},
     };

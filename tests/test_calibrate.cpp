@@ -289,7 +289,9 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
     const std::pair<std::string, std::string> bad[] = {
         {"%YAML:1.0\n---\nimage_width: " + deep + "\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
         {"%YAML:1.0\n----Q.0\n-Q--\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 2: text after a document marker)"},
-        {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no number)"},
+        {"%YAML:1.0\n---\na:\n  b: ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a dash that starts no number)"},
+        {"%YAML:1.0\n---\na:\n  ----x\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: not a \"key: value\" line)"},
+        {"%YAML:1.0\n---\na:1\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: not a \"key: value\" line)"},
         {"%YAML:1.0framnts: 1\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 1: not the header %YAML:1.0)"},
         {"%YAML:1.0\n---\na:\n   - -----S-0.\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a block sequence item (\"- \"), which these files have none of)"},
         {"%YAML:1.0\n---\na: 1\n...\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 4: a second document or an end marker)"},
@@ -301,7 +303,8 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
     // Indented runs of dashes, on which the parser loops for ever (the camera fuzz target).
     for (const char* name : {"regress-filestorage-hang-dashes.yml", "regress-filestorage-hang.yml", "regress-filestorage-hang-open-quote.yml",
                              "regress-filestorage-hang-item-dashes.yml", "regress-filestorage-hang-block-items.yml",
-                             "regress-filestorage-hang-end-markers.yml"}) {
+                             "regress-filestorage-hang-end-markers.yml", "regress-filestorage-hang-bare-word.yml",
+                             "regress-filestorage-hang-second-header.yml"}) {
         std::ifstream hang(std::string("tests/fuzz/corpus/camera/") + name, std::ios::binary);
         ASSERT_TRUE(hang) << name;
         EXPECT_THROW(parse_camera(std::string((std::istreambuf_iterator<char>(hang)), std::istreambuf_iterator<char>()), "c.yml"),

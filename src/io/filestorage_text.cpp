@@ -9,6 +9,16 @@ namespace {
 
 std::string too_deep() { return "nested more than " + std::to_string(kMaxFileStorageDepth) + " deep"; }
 
+// A FileStorage key (a letter or '_', then letters, digits, '_' or '-'),
+// its colon, and then the end of the line or a space.
+bool key_line(std::string_view rest) {
+    const auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+    if (rest.empty() || !letter(rest[0])) return false;
+    std::size_t i = 1;
+    while (i < rest.size() && (letter(rest[i]) || (rest[i] >= '0' && rest[i] <= '9') || rest[i] == '-')) ++i;
+    return i < rest.size() && rest[i] == ':' && (i + 1 == rest.size() || rest[i + 1] == ' ');
+}
+
 // YAML lines: the header, indentation, document markers, dashes, quotes,
 // and the nesting of flow collections ([ ] and { }), which runs on across
 // lines.
@@ -47,6 +57,12 @@ std::string yaml_problem(std::string_view text) {
         // sequence item ("- x") has no place in them, and most of the texts
         // the parser loops on are made of such items.
         if (rest[0] == '-' && (rest.size() == 1 || rest[1] == ' ')) return at + "a block sequence item (\"- \"), which these files have none of";
+        // Outside a flow list, every line is a key and its colon, then a
+        // space and the value or nothing (the value on the lines below):
+        // FileStorage writes nothing else there, and the parser loops on
+        // some texts that break this (a bare word after a scalar such as
+        // "L:0", or a second "%YAML:1.0" indented).
+        if (depth == 0 && !key_line(rest)) return at + "not a \"key: value\" line";
         // Outside strings, a dash that starts a token starts a number, and
         // FileStorage writes a string on one line: the parser loops on
         // dashes in most other places, and on a quote left open. Its
