@@ -4,8 +4,9 @@
 // without a limit, so a crafted file overflows the stack and kills the
 // process (opencv/opencv#29939), and its YAML parser loops for ever on a
 // document marker run into text followed by a bad sequence item (the board
-// fuzz target found `----Q.0` then `-Q--`), on indented runs of dashes and
-// on a quote left open (the camera target). None of it can be caught. (Its XML
+// fuzz target found `----Q.0` then `-Q--`), on indented runs of dashes, on
+// a quote left open, on a bare word after a scalar and on an indented second
+// header (the camera target). None of it can be caught. (Its XML
 // parser dereferences null on `<?xml version=`: the toolkit reads no XML.)
 #include <string>
 
@@ -20,7 +21,8 @@ inline constexpr int kMaxFileStorageDepth = 32;
 // braces (outside quoted strings) and indentation nested at most
 // kMaxFileStorageDepth deep; a quoted string closed on its line; a document
 // marker only on a line of its own; no block sequence item ("- ", the files
-// read here are maps with flow lists) and a dash starting a token only in a
+// read here are maps with flow lists); outside a flow list, every line a key,
+// its colon and a space or the end; and a dash starting a token only in a
 // number. Otherwise what is wrong, for a ReadError.
 std::string filestorage_text_problem(const std::string& text);
 
