@@ -16,8 +16,9 @@
 #
 # Builds build-asan (clang, ASan + UBSan, the fuzz targets) if need be.
 # Prints a line a target: executions, libFuzzer's coverage (cov: edges,
-# ft: features), corpus size, crashes; exits 1 if any target crashed (or
-# leaked, ran out of memory or timed out), the inputs in DIR/crashes/TARGET/.
+# ft: features), corpus size, this run's crashes; exits 1 if any target
+# crashed (or leaked, ran out of memory or timed out) in this run, the
+# inputs in DIR/crashes/TARGET/ (where earlier runs' findings stay).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,7 +28,7 @@ jobs=1
 merge=0
 work=${CHROMATAG_FUZZ_WORK:-/tmp/chromatag-fuzz}
 targets=()
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --jobs) [ $# -ge 2 ] || usage; jobs=$2; shift 2 ;;
@@ -63,6 +64,7 @@ export UBSAN_OPTIONS="print_stacktrace=1"
 run_one() {
   local t=$1 dict=() status=0
   mkdir -p "$work/corpus/$t" "$work/crashes/$t" "$work/logs"
+  touch "$work/logs/$t.start"  # the findings of earlier runs stay, and are not counted again
   [ -f "tests/fuzz/dict/$t.dict" ] && dict=(-dict="$repo/tests/fuzz/dict/$t.dict")
   "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$work/crashes/$t/" "${dict[@]}" "$work/corpus/$t" "$repo/tests/fuzz/corpus/$t" \
@@ -78,7 +80,7 @@ report_one() {
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   corpus=$(find "$work/corpus/$t" -type f | wc -l)
-  crashes=$(find "$work/crashes/$t" -type f | wc -l)
+  crashes=$(find "$work/crashes/$t" -type f -newer "$work/logs/$t.start" | wc -l)
   printf '%-9s %10s %7s %7s %7s %8s  %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "$corpus" "$crashes" \
     "$([ "$status" -eq 0 ] || echo "exit $status, see $log")"
   [ "$status" -eq 0 ] && [ "$crashes" -eq 0 ]
