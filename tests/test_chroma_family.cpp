@@ -2,10 +2,13 @@
 // against libapriltag.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "chromatag/detect.hpp"
 #include "chromatag/palette.hpp"
+#include "chromatag/simulate.hpp"
+#include "chromatag/tag.hpp"
 #include "tag_image.hpp"
 #include "temp_dir.hpp"
 
@@ -105,4 +108,52 @@ TEST(ChromaFamily, TwoFamiliesWithOneLayoutAndAQuarterTurn) {
     Detector wrong(half);
     EXPECT_TRUE(wrong.detect(img, &stats).empty());
     EXPECT_EQ(stats.rejected_rotation, 1);
+}
+
+// Code B's search on a family whose code B is another family, turned a
+// quarter: code A is read at the family's turn from code B, and the
+// detection comes out in code A's frame (its corners where the opponent
+// channel puts them on the same tag captured clean).
+TEST(ChromaFamily, CodeBSearchFollowsTheFamilysTurn) {
+    TempDir dir;
+    const ChromaFamily f = ChromaFamily::load(write_def(dir, "mixed", "tag36h11", "tag36h10", 90, 1));
+    const Palette swop = choose_palette(Profile::load("swop"));
+    const int px = 24, margin = 48;
+    DetectorOptions without;
+    without.search_code_b = false;
+    Detector plain(f, without), full(f);
+    int by_b = 0;
+    for (int i = 0; i < 20; ++i) {
+        const std::uint32_t a = static_cast<std::uint32_t>(i * 29), b = static_cast<std::uint32_t>(i * 101 + 7);
+        // As a white-balanced camera sees the print: the swatches' sRGB (draw_grid draws device values).
+        const CellGrid g = compose(f, {a, b});
+        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
+        for (int y = 0; y < g.width; ++y)
+            for (int x = 0; x < g.width; ++x) {
+                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
+                print(cv::Rect(margin + x * px, margin + y * px, px, px))
+                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
+            }
+        const double lo = margin + f.border_offset() * px, hi = lo + f.width_at_border() * px;
+        const std::array<cv::Point2d, 4> corners{cv::Point2d(lo, lo), {hi, lo}, {hi, hi}, {lo, hi}};
+        Capture c;
+        c.edge_px = 26;
+        cv::RNG rng(static_cast<std::uint64_t>(i) + 7);
+        c.roll_deg = rng.uniform(-180.0, 180.0);
+        c.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        const std::vector<Detection> clean = plain.detect(simulate_capture(print, corners, c, a).bgr);
+        ASSERT_EQ(clean.size(), 1u) << i;
+        c.blur_sigma_px = 1, c.jpeg_quality = 70;
+        DetectStats stats;
+        for (const Detection& d : full.detect(simulate_capture(print, corners, c, a).bgr, &stats)) {
+            EXPECT_EQ(d.a.id, static_cast<int>(a)) << i;
+            if (d.b) {
+                EXPECT_EQ(d.b->id, static_cast<int>(b)) << i;
+            }
+            for (std::size_t k = 0; k < 4; ++k) EXPECT_LT(cv::norm(d.corners[k] - clean[0].corners[k]), 2.0) << "corner " << k << ", tag " << i;
+        }
+        by_b += stats.found_by_code_b;
+    }
+    std::printf("tag36h11 with tag36h10 a quarter turn on b*, 26 px, blur 1, JPEG 70: %d of 20 found by code B's search\n", by_b);
+    EXPECT_GE(by_b, 3);
 }
