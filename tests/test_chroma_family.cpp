@@ -125,15 +125,7 @@ TEST(ChromaFamily, CodeBSearchFollowsTheFamilysTurn) {
     int by_b = 0;
     for (int i = 0; i < 20; ++i) {
         const std::uint32_t a = static_cast<std::uint32_t>(i * 29), b = static_cast<std::uint32_t>(i * 101 + 7);
-        // As a white-balanced camera sees the print: the swatches' sRGB (draw_grid draws device values).
-        const CellGrid g = compose(f, {a, b});
-        cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
-        for (int y = 0; y < g.width; ++y)
-            for (int x = 0; x < g.width; ++x) {
-                const auto& rgb = swop.swatches[g.at(x, y)].srgb;
-                print(cv::Rect(margin + x * px, margin + y * px, px, px))
-                    .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
-            }
+        const cv::Mat print = swatch_print(compose(f, {a, b}), swop, px, margin);
         const double lo = margin + f.border_offset() * px, hi = lo + f.width_at_border() * px;
         const std::array<cv::Point2d, 4> corners{cv::Point2d(lo, lo), {hi, lo}, {hi, hi}, {lo, hi}};
         Capture c;

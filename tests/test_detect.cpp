@@ -165,23 +165,6 @@ TEST(Detect, RefusesKnobsOutOfRange) {
     EXPECT_NO_THROW(Detector(f, DetectorOptions{}));
 }
 
-namespace {
-
-// A tag as a white-balanced camera sees its print: each cell the swatch's
-// sRGB (not its device values), `px` pixels a cell, `margin` of paper round it.
-cv::Mat swatch_print(const CellGrid& g, const Palette& palette, int px, int margin) {
-    cv::Mat print(g.width * px + 2 * margin, g.width * px + 2 * margin, CV_8UC3, cv::Scalar(255, 255, 255));
-    for (int y = 0; y < g.width; ++y)
-        for (int x = 0; x < g.width; ++x) {
-            const auto& rgb = palette.swatches[g.at(x, y)].srgb;
-            print(cv::Rect(margin + x * px, margin + y * px, px, px))
-                .setTo(cv::Scalar(std::round(rgb[2] * 255), std::round(rgb[1] * 255), std::round(rgb[0] * 255)));
-        }
-    return print;
-}
-
-}  // namespace
-
 // Overexposed, the SWOP palette's light inks clip and the opponent
 // channel's gap between (a 1, b 1) and (a 0, b 1) closes; code A is still
 // on L*, which the second search of opponent_and_lightness reads, and so
