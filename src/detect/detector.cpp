@@ -4,6 +4,7 @@
 #include <apriltag/apriltag_pose.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <cmath>
 #include <stdexcept>
@@ -159,26 +160,35 @@ cv::Matx33d homography(const apriltag_detection_t* det) {
     return H;
 }
 
-// Moves the detection onto the refitted corners: ours, libapriltag's for
-// the pose it estimates from them, and the homography between.
-void refine(apriltag_detection_t* det, const cv::Mat& channel, Detection& d) {
-    const int cells = det->family->width_at_border;
-    const auto corners = detect::refine_corners(channel, homography(det), cells);
-    if (!corners) return;
-    const cv::Point2f tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
-    cv::Point2f img[4];
-    for (int k = 0; k < 4; ++k) img[k] = cv::Point2f(static_cast<float>((*corners)[static_cast<std::size_t>(k)].x),
-                                                     static_cast<float>((*corners)[static_cast<std::size_t>(k)].y));
-    const cv::Matx33d H(cv::getPerspectiveTransform(tag, img, cv::DECOMP_SVD));
+// The tag's corners in libapriltag's tag coordinates, in its order.
+constexpr double kTagCorners[4][2] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+
+// Moves a detection, ours and libapriltag's (whose pose reads it), onto the
+// homography H and the corners it puts at kTagCorners.
+void place(apriltag_detection_t* det, const cv::Matx33d& H, const std::array<cv::Point2d, 4>& corners, Detection& d) {
     for (int k = 0; k < 4; ++k) {
-        d.corners[static_cast<std::size_t>(k)] = (*corners)[static_cast<std::size_t>(k)];
-        det->p[k][0] = d.corners[static_cast<std::size_t>(k)].x;
-        det->p[k][1] = d.corners[static_cast<std::size_t>(k)].y;
+        d.corners[static_cast<std::size_t>(k)] = corners[static_cast<std::size_t>(k)];
+        det->p[k][0] = corners[static_cast<std::size_t>(k)].x;
+        det->p[k][1] = corners[static_cast<std::size_t>(k)].y;
     }
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) MATD_EL(det->H, r, c) = H(r, c) / H(2, 2);
     d.centre = detect::project(H, 0, 0);
     det->c[0] = d.centre.x, det->c[1] = d.centre.y;
+}
+
+// Moves the detection onto the refitted corners and the homography between.
+void refine(apriltag_detection_t* det, const cv::Mat& channel, Detection& d) {
+    const int cells = det->family->width_at_border;
+    const auto corners = detect::refine_corners(channel, homography(det), cells);
+    if (!corners) return;
+    cv::Point2f tag[4], img[4];
+    for (int k = 0; k < 4; ++k) {
+        tag[k] = cv::Point2f(static_cast<float>(kTagCorners[k][0]), static_cast<float>(kTagCorners[k][1]));
+        img[k] = cv::Point2f(static_cast<float>((*corners)[static_cast<std::size_t>(k)].x),
+                             static_cast<float>((*corners)[static_cast<std::size_t>(k)].y));
+    }
+    place(det, cv::Matx33d(cv::getPerspectiveTransform(tag, img, cv::DECOMP_SVD)), *corners, d);
 }
 
 // Moves a detection made in a region whose corner is `at` into the frame.
@@ -403,16 +413,9 @@ std::optional<Detection> accept_code_b(apriltag_detection_t* det, const ChromaFa
     det->id = a->read.id;
     det->hamming = a->read.hamming;
     det->decision_margin = static_cast<float>(a->read.margin);
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) MATD_EL(det->H, r, c) = Ha(r, c) / Ha(2, 2);
-    const cv::Point2d tag[4] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
-    for (int k = 0; k < 4; ++k) {
-        const cv::Point2d p = detect::project(Ha, tag[k]);
-        d.corners[static_cast<std::size_t>(k)] = p;
-        det->p[k][0] = p.x, det->p[k][1] = p.y;
-    }
-    d.centre = detect::project(Ha, 0, 0);
-    det->c[0] = d.centre.x, det->c[1] = d.centre.y;
+    std::array<cv::Point2d, 4> corners;
+    for (int k = 0; k < 4; ++k) corners[static_cast<std::size_t>(k)] = detect::project(Ha, kTagCorners[k][0], kTagCorners[k][1]);
+    place(det, Ha, corners, d);
     if (o.refine_corners) refine(det, channel, d);
     if (o.camera) d.pose = pose_of(det, *o.camera, o.tag_size_m);
     ++stats.found_by_code_b;
@@ -521,8 +524,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     if (chroma && options_.search_code_b) {
         std::vector<cv::Rect> bare;
         for (const cv::Rect& r : regions)
-            if (std::max(r.width, r.height) <= kMaxUndecimatedSide * std::max(step, 1) &&
-                std::min(r.width, r.height) >= kMinCodeBSide * std::max(step, 1) &&
+            if (std::max(r.width, r.height) <= kMaxUndecimatedSide * step && std::min(r.width, r.height) >= kMinCodeBSide * step &&
                 std::none_of(out.begin(), out.end(), [&](const Detection& d) { return r.contains(cv::Point(d.centre)); }))
                 bare.push_back(r);
         if (!bare.empty()) {
