@@ -74,6 +74,7 @@ add_library(chromatag
   src/tags/chroma_family.cpp
   src/tags/spec.cpp
   src/tags/compose.cpp
+  src/tags/mode.cpp
   src/colour/camera.cpp
   src/colour/palette.cpp
   src/layout/units.cpp
@@ -96,6 +97,10 @@ add_library(chromatag
   src/detect/decode.cpp
   src/detect/refine.cpp
   src/detect/regions.cpp
+  src/detect/options.cpp
+  src/detect/search.cpp
+  src/detect/passes.cpp
+  src/detect/accept.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
   src/detect/board_pose.cpp

@@ -271,7 +271,7 @@ int main(int argc, char** argv) {
     }
     if (once) {
         DetectorOptions o = co;
-        o.retry_undecoded = false;  // chromatag-detect --no-retry-undecoded
+        find_detector_option("retry_undecoded")->set(o, false);  // chromatag-detect --no-retry-undecoded
         systems.push_back(make("no retry", o, false));
     }
     if (no_code_b) {
@@ -309,21 +309,23 @@ int main(int argc, char** argv) {
         // The same pass for AprilTag, tuned alike as well: the search regions
         // and its floor scaled like ChromaTag's.
         DetectorOptions afo;
-        afo.mode = DetectMode::april;
+        afo.mode = TagMode::april;
         afo.min_white_black_diff = alike_floor;
         afo.quad_decimate = 1, afo.upsample = 2;
         systems.push_back(make("April far", afo, true));
     }
     DetectorOptions ao;
-    ao.mode = DetectMode::april;
+    ao.mode = TagMode::april;
     ao.search_regions = false;
-    ao.average_noisy = ao.retry_undecoded = false;  // libapriltag as it comes
+    ao.average_noisy = false;  // libapriltag as it comes
+    find_detector_option("retry_undecoded")->set(ao, false);
     systems.push_back(make("April def", ao, true));  // libapriltag's defaults, the same threads
     const std::size_t first_tuned = systems.size();
     ao.search_regions = true;
     // Tuned alike: the means for noisy regions and the second look at
     // undecoded regions too.
-    ao.average_noisy = co.average_noisy, ao.retry_undecoded = co.retry_undecoded;
+    ao.average_noisy = co.average_noisy;
+    find_detector_option("retry_undecoded")->set(ao, find_detector_option("retry_undecoded")->get(co));
     ao.min_white_black_diff = alike_floor;
     systems.push_back(make("April =" + std::to_string(alike_floor), ao, true));
     for (int f : floors) {

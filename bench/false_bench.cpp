@@ -106,10 +106,10 @@ int main(int argc, char** argv) {
     const ChromaFamily& family = ChromaFamily::get("tag36h11");
     DetectorOptions co;  // the defaults: chroma mode, code-A-only tags reported
     if (lightness) co.channel = ChromaChannel::opponent_and_lightness;  // --channel opponent+lightness
-    co.retry_undecoded = !once;                                          // --no-retry-undecoded
+    find_detector_option("retry_undecoded")->set(co, !once);  // --no-retry-undecoded
     co.max_hamming = 2;
     DetectorOptions ao;
-    ao.mode = DetectMode::april;
+    ao.mode = TagMode::april;
     ao.max_hamming = 2;
     Detector chroma(family, co), april(family, ao);
 

@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
         else if (a == "--min-diff" && i + 1 < argc) co.min_white_black_diff = std::atoi(argv[++i]);
         else if (a == "--region-diff" && i + 1 < argc) co.region_min_diff = std::atoi(argv[++i]);
         else if (a == "--pairs-only") co.pairs_only = true;
-        else if (a == "--no-retry") co.retry_undecoded = false;
+        else if (a == "--no-retry") find_detector_option("retry_undecoded")->set(co, false);
         else if (a == "--no-code-b") co.search_code_b = false;
         else if (a == "--no-average") co.average_noisy = false;
         else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
@@ -255,11 +255,12 @@ int main(int argc, char** argv) {
     const Palette colour = choose_palette(Profile::load(profile)), bw = black_and_white_palette(Profile::srgb());
     Detector chroma(family, co);
     DetectorOptions ao;
-    ao.mode = DetectMode::april;
+    ao.mode = TagMode::april;
     ao.search_regions = false;  // libapriltag on the whole frame,
     // given the means and the second look as ChromaTag is (--no-average,
     // --no-retry: neither system)
-    ao.average_noisy = co.average_noisy, ao.retry_undecoded = co.retry_undecoded;
+    ao.average_noisy = co.average_noisy;
+    find_detector_option("retry_undecoded")->set(ao, find_detector_option("retry_undecoded")->get(co));
     Detector april(family, ao);
     System systems[2] = {{"ChromaTag", false, &chroma, {}}, {"AprilTag", true, &april, {}}};
     for (const TagSpec& s : specs) {
@@ -270,7 +271,7 @@ int main(int argc, char** argv) {
     std::printf("chromatag-bench-robustness: %d tags of tag36h11 (the %s palette; the AprilTag twin black and white),\n"
                 "each capture seeded alike for both, both with the means for noisy regions %s and the second look at\n"
                 "undecoded regions %s; ChromaTag with code B's search %s; rate = share of tags decoded with the right ids\n\n",
-                n, profile.c_str(), co.average_noisy ? "on" : "off", co.retry_undecoded ? "on" : "off", co.search_code_b ? "on" : "off");
+                n, profile.c_str(), co.average_noisy ? "on" : "off", option_text(find_detector_option("retry_undecoded")->get(co)).c_str(), co.search_code_b ? "on" : "off");
     const auto section = [&](const char* name) { return only.empty() || only == name; };
     std::vector<std::string> hard_names;
     std::vector<std::array<double, 2>> hard_rates;
@@ -297,7 +298,8 @@ int main(int argc, char** argv) {
         // And libapriltag as it comes (neither the means nor the second look):
         // the distance target is set against it.
         DetectorOptions adef = ao;
-        adef.average_noisy = adef.retry_undecoded = false;
+        adef.average_noisy = false;
+        find_detector_option("retry_undecoded")->set(adef, false);
         Detector april_def(family, adef);
         System far_systems[3] = {{"ChromaTag --far", false, &chroma_far, systems[0].prints},
                                  {"AprilTag, same pass", true, &april_far, systems[1].prints},

@@ -168,7 +168,7 @@ TEST(Detect, RefusesKnobsOutOfRange) {
 // Overexposed, the SWOP palette's light inks clip and the opponent
 // channel's gap between (a 1, b 1) and (a 0, b 1) closes; code A is still
 // on L*, which the second search of opponent_and_lightness reads, and so
-// does retry_undecoded where the opponent channel formed the quad but
+// do steps 2 and 3 (retry_lightness, retry_full_resolution) where the opponent channel formed the quad but
 // could not decode it.
 TEST(Detect, LightnessSearchFindsOverexposedTags) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
@@ -178,7 +178,7 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
     c.edge_px = 120;
     c.exposure_ev = 2;
     DetectorOptions once, both, retry;  // retry: the default
-    once.retry_undecoded = false;
+    once.retry_lightness = once.retry_full_resolution = once.code_b_full_resolution = false;
     both.channel = ChromaChannel::opponent_and_lightness;
     int opponent = 0, lightness = 0, retried = 0, retried_regions = 0;
     for (std::uint32_t id = 0; id < 6; ++id) {
@@ -214,7 +214,7 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
 // Small tags through blur and JPEG: at 24 px a tag (3 px a cell) the
 // decimated image holds 1.5 px a cell, quads form and do not decode, and
 // under 4:2:0 the chroma channel has half the frame's resolution. The
-// second look (retry_undecoded) searches such regions again without
+// second look (retry_lightness, retry_full_resolution) searches such regions again without
 // decimation, on both channels; in april mode on grey, as the benchmarks
 // give the AprilTag baseline.
 TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
@@ -223,8 +223,8 @@ TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
     const int px = 24, margin = 2 * px;
     DetectorOptions once, second, april_once, april;
     once.search_code_b = second.search_code_b = false;  // the second look alone (code B's search: below)
-    once.retry_undecoded = april_once.retry_undecoded = false;
-    april_once.mode = april.mode = DetectMode::april;
+    once.retry_lightness = once.retry_full_resolution = april_once.retry_full_resolution = false;
+    april_once.mode = april.mode = TagMode::april;
     // Chroma searched once, chroma with the second look, april once, april.
     Detector detectors[4] = {Detector(f, once), Detector(f, second), Detector(f, april_once), Detector(f, april)};
     int found[4] = {0, 0, 0, 0}, retried = 0;
@@ -388,7 +388,7 @@ TEST(Detect, AprilModeReadsBlackAndWhiteTags) {
     for (int y = 0; y < 10; ++y)
         for (int x = 0; x < 10; ++x) grey(cv::Rect(32 + x * 16, 32 + y * 16, 16, 16)).setTo(code.at(x, y) ? 255 : 0);
     DetectorOptions o;
-    o.mode = DetectMode::april;
+    o.mode = TagMode::april;
     Detector april(f, o);
     const auto found = april.detect(grey);
     ASSERT_EQ(found.size(), 1u);
@@ -413,7 +413,7 @@ TEST(Detect, AprilModeFindsTagsWithLargeCells) {
         for (int y = 0; y < 10; ++y)
             for (int x = 0; x < 10; ++x) grey(cv::Rect(margin + x * px, margin + y * px, px, px)).setTo(code.at(x, y) ? 255 : 0);
         DetectorOptions regions, whole;
-        regions.mode = whole.mode = DetectMode::april;
+        regions.mode = whole.mode = TagMode::april;
         whole.search_regions = false;
         const auto by_regions = Detector(f, regions).detect(grey), by_whole = Detector(f, whole).detect(grey);
         ASSERT_EQ(by_whole.size(), 1u) << px;

@@ -41,7 +41,7 @@ Measured measure(bool april, bool refine = true, double blur_px = 0) {
     const cv::Mat print = draw_grid(compose(f, {12, 40}), p, kPx, kMargin);
     const double x0 = kMargin + f.border_offset() * kPx;
     DetectorOptions o;
-    o.mode = april ? DetectMode::april : DetectMode::chroma;
+    o.mode = april ? TagMode::april : TagMode::chroma;
     o.camera = CameraIntrinsics{kK(0, 0), kK(1, 1), kK(0, 2), kK(1, 2)};
     o.tag_size_m = kSize;
     o.refine_corners = refine;

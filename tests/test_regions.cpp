@@ -136,7 +136,7 @@ TEST(Regions, AprilModeMatchesTheWholeFrameSearch) {
     cv::Mat grey;
     cv::cvtColor(scene, grey, cv::COLOR_BGR2GRAY);
     DetectorOptions by_region, by_frame;
-    by_region.mode = by_frame.mode = DetectMode::april;
+    by_region.mode = by_frame.mode = TagMode::april;
     by_region.min_white_black_diff = by_frame.min_white_black_diff = 60;
     by_frame.search_regions = false;
     DetectStats sr, sf;

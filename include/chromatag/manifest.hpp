@@ -26,19 +26,6 @@ struct Sheet;
 inline constexpr const char* kManifestKey = "chromatag-manifest";
 inline constexpr const char* kPdfManifestKey = "/ChromaTagManifest";
 
-// What a sheet's tags are.
-enum class TagMode {
-    chroma,  // ChromaTags: code A on a*, code B on b*
-    april,   // black-and-white AprilTags of code A, to compare with
-};
-
-// "chroma" or "april": the word in the manifest and on the command line.
-const char* to_string(TagMode mode);
-// The mode a word names; nullopt for any other word.
-std::optional<TagMode> parse_tag_mode(std::string_view word);
-// Every mode's word, in declaration order.
-std::vector<std::string> tag_mode_names();
-
 // An input that could not be read: missing, truncated, corrupt, not a
 // generator output. The message starts with the file.
 class ReadError : public std::runtime_error {

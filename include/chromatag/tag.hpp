@@ -2,6 +2,7 @@
 // A ChromaTag: code A on the a* axis, code B (turned as its family says:
 // 180 degrees in every shipped family) on b*.
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -10,6 +11,19 @@
 #include "chromatag/chroma_family.hpp"
 
 namespace chromatag {
+
+// What kind of tag: a sheet's, a manifest's, and what a detector looks for.
+enum class TagMode {
+    chroma,  // ChromaTags: code A on a*, code B on b*
+    april,   // black-and-white AprilTags of code A, to compare with
+};
+
+// "chroma" or "april": the word in the manifest and on the command line.
+const char* to_string(TagMode mode);
+// The mode a word names; nullopt for any other word.
+std::optional<TagMode> parse_tag_mode(std::string_view word);
+// Every mode's word, in declaration order.
+std::vector<std::string> tag_mode_names();
 
 struct TagSpec {
     std::uint32_t a = 0;  // code drawn on a*

@@ -65,16 +65,58 @@ void print_detection(const Detection& d, bool chroma) {
     }
 }
 
+// The value a flag of the detector's options table was given, by type.
+struct OptionSlot {
+    long long whole = 0;
+    double number = 0;
+    std::string word;
+    bool on = false, off = false;  // flags: --x, --no-x
+    CLI::Option* given = nullptr;  // whole, number, word
+};
+
 // What the command line asks for.
 struct Args {
     std::vector<std::string> images;
-    std::string family_name = "tag36h11", mode = to_string(TagMode::chroma), channel = "opponent", size_text;
+    std::string family_name = "tag36h11", size_text;
     std::string board_path, camera_path;
     double fx = 0, fy = 0, cx = 0, cy = 0;
-    int min_diff = -1, region_diff = -1;
-    bool json = false, pairs_only = false, far = false, whole_frame = false, libapriltag_corners = false;
+    bool json = false, far = false, whole_frame = false, libapriltag_corners = false;
+    std::vector<OptionSlot> slots = std::vector<OptionSlot>(detector_options().size());  // one a row of the table
     DetectorOptions options;
 };
+
+// The detector's options table as flags: --x for a value; a flag on by
+// default as --no-x (and --x, not shown), one off by default as --x.
+void add_detector_options(CLI::App& app, Args& a) {
+    const auto options = detector_options();
+    for (std::size_t i = 0; i < options.size(); ++i) {
+        const DetectorOption& o = options[i];
+        OptionSlot& slot = a.slots[i];
+        const std::string flag = "--" + std::string(o.flag), help = std::string(o.help);
+        switch (o.type) {
+        case OptionType::whole:
+            slot.given = app.add_option(flag, slot.whole, help + " (default: " + std::string(o.default_text) + ")")
+                             ->check(CLI::Range(static_cast<long long>(o.min), static_cast<long long>(o.max)));
+            break;
+        case OptionType::number:
+            slot.given = app.add_option(flag, slot.number, help + " (default: " + std::string(o.default_text) + ")")
+                             ->check(CLI::Range(o.min, o.max));
+            break;
+        case OptionType::word:
+            slot.given = app.add_option(flag, slot.word, help + " (default: " + std::string(o.default_text) + ")")
+                             ->check(CLI::IsMember(std::vector<std::string>(o.words.begin(), o.words.end())));
+            break;
+        case OptionType::flag: {
+            const bool default_on = o.get(DetectorOptions{}) == OptionValue(true);
+            const std::string no = "--no-" + std::string(o.flag);
+            CLI::Option* on = app.add_flag(flag, slot.on, help + (default_on ? "" : " (off by default)"));
+            CLI::Option* off = app.add_flag(no, slot.off, help + " (on by default; " + no + " turns it off)");
+            (default_on ? on : off)->group("");  // the one that changes something is shown
+            break;
+        }
+        }
+    }
+}
 
 void add_options(CLI::App& app, Args& a) {
     app.footer("Examples:\n"
@@ -85,12 +127,19 @@ void add_options(CLI::App& app, Args& a) {
                "  chromatag-detect capture.avi frames/                   per frame, and the frame rate achieved\n"
                "  chromatag-detect --far distant.jpg                     small tags: regions searched at twice their size\n"
                "  chromatag-detect --pairs-only webcam.jpg               only tags whose code B was read too\n"
+               "  chromatag-detect --no-retry-undecoded frame.png        no second search of undecoded regions\n"
                "  chromatag-detect --board board.json --camera camera.yml frames/   the board's pose in each frame\n"
                "  chromatag-detect --board board.json --fx 920 --fy 920 --cx 640 --cy 360 photo.png\n"
                "\nPrints per tag the id pair (A:B), per channel the hamming distance and decision\n"
                "margin, and the four corners in pixels (libapriltag's order). A tag whose code B\n"
                "could not be read (too small under JPEG's 4:2:0 chroma, say) prints as A:? and\n"
                "has \"b\": null in --json, unless --pairs-only.\n"
+               "The search runs in passes (docs/method.md): the regions with contrast; then, each\n"
+               "with its flag, the undecoded ones on the opponent channel less the luma\n"
+               "(--no-retry-lightness), the small undecoded ones at full resolution\n"
+               "(--no-retry-full-resolution), in april mode the undecoded ones grown\n"
+               "(--no-retry-grown), the small regions with no tag for code B (--no-search-code-b),\n"
+               "and those of them undecoded at full resolution (--no-code-b-full-resolution).\n"
                "With --board, each frame also reports which tags are the board's and, given the\n"
                "camera (--camera, or --fx --fy --cx --cy), the board's pose from all of them and\n"
                "its RMS reprojection error (docs/calibration.md).\n"
@@ -109,41 +158,10 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--cx", a.cx, "Principal point x, pixels");
     app.add_option("--cy", a.cy, "Principal point y, pixels");
     app.add_option("--family", a.family_name, "AprilTag family")->capture_default_str();
-    app.add_option("--mode", a.mode, "chroma: ChromaTags; april: black-and-white AprilTags")
-        ->check(CLI::IsMember(tag_mode_names()))
-        ->capture_default_str();
-    app.add_option("--threads", a.options.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
-    app.add_option("--decimate", a.options.quad_decimate, "libapriltag quad_decimate")
-        ->check(CLI::Range(1.0, 8.0))
-        ->capture_default_str();
-    app.add_option("--max-hamming", a.options.max_hamming, "Bits corrected per channel")
-        ->check(CLI::Range(0, 3))
-        ->capture_default_str();
-    app.add_option("--channel", a.channel,
-                   "opponent: 0.60 R - G + 0.40 B, fast; lab_a: CIELab a*, as the seed paper; opponent+lightness: the\n"
-                   "regions searched again on the opponent channel less the luma (JPEG, overexposure; about twice the time)")
-        ->check(CLI::IsMember({"opponent", "lab_a", "opponent+lightness"}))
-        ->capture_default_str();
-    app.add_option("--min-diff", a.min_diff,
-                   "libapriltag min_white_black_diff (default: " + std::to_string(kChromaMinWhiteBlackDiff) +
-                       " in chroma mode, 5 in april mode)")
-        ->check(CLI::Range(0, 255));
-    app.add_option("--region-diff", a.region_diff,
-                   "Contrast a part of the frame needs to be searched at all (default: the --min-diff floor)")
-        ->check(CLI::Range(0, 255));
-    app.add_flag("--pairs-only", a.pairs_only, "Report only tags whose code B was read too");
-    app.add_flag("--retry-undecoded,!--no-retry-undecoded", a.options.retry_undecoded,
-                 "Search again the regions where quads formed and none decoded: at full resolution, and on the\n"
-                 "opponent channel less the luma (small or blurred tags, casts, overexposure; on by default;\n"
-                 "--no-retry-undecoded searches each region once)");
-    app.add_flag("--search-code-b,!--no-search-code-b", a.options.search_code_b,
-                 "Search the small regions where no tag was found again for code B, on its own channel, and read\n"
-                 "code A inside (small, blurred, JPEG-compressed tags; on by default)");
-    app.add_flag("--average-noisy,!--no-average-noisy", a.options.average_noisy,
-                 "Decimate a noisy region on local means rather than single pixels (on by default)");
-    app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
-    app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast");
-    app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones");
+    add_detector_options(app, a);
+    app.add_flag("--far", a.far, "Find smaller tags: --decimate 1 --upsample 2 (about four times the time)");
+    app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast (--no-search-regions)");
+    app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones (--no-refine-corners)");
     app.add_flag("--json", a.json, "JSON on stdout");
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
 }
@@ -152,21 +170,44 @@ void add_options(CLI::App& app, Args& a) {
 // names what is wrong with them.
 void configure(const CLI::App& app, Args& a) {
     DetectorOptions& o = a.options;
-    o.mode = *parse_tag_mode(a.mode) == TagMode::april ? DetectMode::april : DetectMode::chroma;  // --mode admits only the modes' words
-    o.channel = a.channel == "lab_a"                ? ChromaChannel::lab_a
-                : a.channel == "opponent+lightness" ? ChromaChannel::opponent_and_lightness
-                                                    : ChromaChannel::opponent;
-    if (a.min_diff >= 0) o.min_white_black_diff = a.min_diff;
-    if (a.region_diff >= 0) o.region_min_diff = a.region_diff;
-    o.pairs_only = a.pairs_only;
+    const auto options = detector_options();
+    // Shorthands first, so that a step's own flag beside one wins.
+    for (const bool shorthands : {true, false})
+        for (std::size_t i = 0; i < options.size(); ++i) {
+            const DetectorOption& option = options[i];
+            const OptionSlot& slot = a.slots[i];
+            if (option.shorthand != shorthands) continue;
+            OptionValue v;
+            switch (option.type) {
+            case OptionType::whole: if (slot.given->count()) v = slot.whole; break;
+            case OptionType::number: if (slot.given->count()) v = slot.number; break;
+            case OptionType::word: if (slot.given->count()) v = slot.word; break;
+            case OptionType::flag:
+                if (slot.on && slot.off)
+                    throw std::invalid_argument("give --" + std::string(option.flag) + " or --no-" + std::string(option.flag) + ", not both");
+                if (slot.on || slot.off) v = slot.on;
+                break;
+            }
+            if (std::holds_alternative<std::monostate>(v)) continue;
+            if (const std::string why = check_option(option, v); !why.empty())
+                throw std::invalid_argument("--" + std::string(option.flag) + " " + why + " (got " + option_text(v) + ")");
+            option.set(o, v);
+        }
+    // The shorthands and a flag of the same option they set.
+    if (a.whole_frame && (app.count("--search-regions") || app.count("--no-search-regions")))
+        throw std::invalid_argument("--whole-frame is --no-search-regions: give one of them");
+    if (a.libapriltag_corners && (app.count("--refine-corners") || app.count("--no-refine-corners")))
+        throw std::invalid_argument("--libapriltag-corners is --no-refine-corners: give one of them");
     if (a.far) {
+        if (app.count("--upsample") && o.upsample != 2)
+            throw std::invalid_argument("--far searches regions at twice their size; leave out --upsample or give --upsample 2");
         if (app.count("--decimate") && o.quad_decimate != 1.0f)
             throw std::invalid_argument("--far searches at quad_decimate 1; leave out --decimate or give --decimate 1");
         o.quad_decimate = 1.0f;
         o.upsample = 2;
     }
-    o.search_regions = !a.whole_frame;
-    o.refine_corners = !a.libapriltag_corners;
+    if (a.whole_frame) o.search_regions = false;
+    if (a.libapriltag_corners) o.refine_corners = false;
     const bool any_intrinsic = a.fx != 0 || a.fy != 0 || a.cx != 0 || a.cy != 0;
     if (any_intrinsic && !a.camera_path.empty())
         throw std::invalid_argument("give the camera as --camera or as --fx --fy --cx --cy, not both");
@@ -294,8 +335,14 @@ nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const 
     j["detections"] = nlohmann::ordered_json::array();
     for (const Detection& d : found) j["detections"].push_back(detection_json(d));
     j["stats"] = {{"quads_a", stats.quads_a}, {"rejected_b", stats.rejected_b}, {"a_only", stats.a_only},
-                  {"rejected_rotation", stats.rejected_rotation}, {"searched", stats.searched},
-                  {"code_b_regions", stats.code_b_regions}, {"found_by_code_b", stats.found_by_code_b}};
+                  {"rejected_rotation", stats.rejected_rotation}, {"regions", stats.regions}, {"searched", stats.searched},
+                  {"averaged", stats.averaged}, {"retried", stats.retried}, {"code_b_regions", stats.code_b_regions},
+                  {"found_by_code_b", stats.found_by_code_b}};
+    nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+    for (const PassStats& p : stats.passes)
+        passes.push_back({{"pass", p.pass}, {"channel", p.channel}, {"regions", p.regions}, {"searched", p.searched},
+                          {"averaged", p.averaged}, {"undecoded", p.undecoded}, {"found", p.found}});
+    j["stats"]["passes"] = passes;
     return j;
 }
 
@@ -305,7 +352,7 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
                   int& exit_code) {
     std::unique_ptr<FrameSource> source;
     try {
-        source = FrameSource::open(path, a.options.mode == DetectMode::april);
+        source = FrameSource::open(path, a.options.mode == TagMode::april);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
         exit_code = cli::kInput;
@@ -343,7 +390,7 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
             if (on_board) frames.back()["board"] = board_json(*setup.board, *on_board);
         } else {
             std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
-            for (const Detection& d : found) print_detection(d, a.options.mode == DetectMode::chroma);
+            for (const Detection& d : found) print_detection(d, a.options.mode == TagMode::chroma);
             if (on_board) print_board(*setup.board, *on_board);
         }
     }

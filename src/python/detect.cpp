@@ -24,88 +24,58 @@ namespace {
 struct PyDetector {
     std::unique_ptr<Detector> detector;
     std::mutex mutex;
+    DetectStats stats;  // of the last call
 };
 
-const char* channel_name(ChromaChannel c) {
-    switch (c) {
-    case ChromaChannel::lab_a: return "lab_a";
-    case ChromaChannel::opponent_and_lightness: return "opponent+lightness";
-    case ChromaChannel::opponent: break;
+std::string type_of(py::handle value) { return py::str(py::type::of(value).attr("__name__")).cast<std::string>(); }
+
+// A keyword's value as the table's row takes it: TypeError for the wrong
+// type, ValueError naming the keyword for a value out of its range.
+OptionValue option_value(const DetectorOption& option, py::handle value) {
+    const std::string name(option.name);
+    if (value.is_none()) {
+        if (option.may_be_unset) return {};
+        throw py::type_error(name + " may not be None");
     }
-    return "opponent";
+    OptionValue v;
+    switch (option.type) {
+    case OptionType::flag:
+        if (!py::isinstance<py::bool_>(value)) throw py::type_error(name + " must be True or False, not " + type_of(value));
+        v = value.cast<bool>();
+        break;
+    case OptionType::whole:
+        v = whole_number(value, name.c_str(), static_cast<long long>(option.min), static_cast<long long>(option.max));
+        break;
+    case OptionType::number:
+        v = finite_number(value, name.c_str());
+        break;
+    case OptionType::word:
+        if (!py::isinstance<py::str>(value)) throw py::type_error(name + " must be a str, not " + type_of(value));
+        v = value.cast<std::string>();
+        break;
+    }
+    if (const std::string why = check_option(option, v); !why.empty())
+        throw py::value_error(name + " " + why + " (got " + py::repr(value).cast<std::string>() + ")");
+    return v;
 }
 
-bool flag(py::handle value, const char* what) {
-    if (!py::isinstance<py::bool_>(value))
-        throw py::type_error(std::string(what) + " must be True or False, not " +
-                             py::str(py::type::of(value).attr("__name__")).cast<std::string>());
-    return value.cast<bool>();
+py::object option_object(const OptionValue& v) {
+    if (const bool* b = std::get_if<bool>(&v)) return py::bool_(*b);
+    if (const long long* w = std::get_if<long long>(&v)) return py::int_(*w);
+    if (const double* n = std::get_if<double>(&v)) return py::float_(*n);
+    if (const std::string* s = std::get_if<std::string>(&v)) return py::str(*s);
+    return py::none();
 }
 
-std::string word(py::handle value, const char* what) {
-    if (!py::isinstance<py::str>(value))
-        throw py::type_error(std::string(what) + " must be a str, not " +
-                             py::str(py::type::of(value).attr("__name__")).cast<std::string>());
-    return value.cast<std::string>();
-}
-
-int small_int(py::handle value, const char* what, long long lo, long long hi) {
-    return static_cast<int>(whole_number(value, what, lo, hi));
-}
-
-// The ranges chromatag-detect's options admit (src/cli/detect.cpp), named
-// as DetectorOptions names them; the others the library itself checks.
+// The keywords are the table's names (detector_options()), with camera and
+// tag_size_m for a pose. Shorthands first, so that a step's own keyword
+// beside one wins, whatever the order the keywords came in.
 DetectorOptions parse_options(const py::kwargs& kwargs) {
     DetectorOptions o;
     bool tag_size_given = false;
     for (const auto& [key, value] : kwargs) {
         const std::string k = py::str(key);
-        if (k == "mode") {
-            const std::string w = word(value, "mode");
-            const auto mode = parse_tag_mode(w);
-            if (!mode) throw py::value_error("mode must be 'chroma' or 'april' (got '" + w + "')");
-            o.mode = *mode == TagMode::april ? DetectMode::april : DetectMode::chroma;
-        } else if (k == "channel") {
-            const std::string w = word(value, "channel");
-            if (w == "opponent") o.channel = ChromaChannel::opponent;
-            else if (w == "lab_a") o.channel = ChromaChannel::lab_a;
-            else if (w == "opponent+lightness") o.channel = ChromaChannel::opponent_and_lightness;
-            else throw py::value_error("channel must be 'opponent', 'lab_a' or 'opponent+lightness' (got '" + w + "')");
-        } else if (k == "min_white_black_diff") {
-            if (value.is_none()) o.min_white_black_diff.reset();
-            else o.min_white_black_diff = small_int(value, "min_white_black_diff", 0, 255);
-        } else if (k == "region_min_diff") {
-            if (value.is_none()) o.region_min_diff.reset();
-            else o.region_min_diff = small_int(value, "region_min_diff", 0, 255);
-        } else if (k == "threads") {
-            o.threads = small_int(value, "threads", 1, 64);
-        } else if (k == "quad_decimate") {
-            const double v = finite_number(value, "quad_decimate");
-            if (!(v >= 1 && v <= 8)) throw py::value_error("quad_decimate must be from 1 to 8 (got " + py::repr(value).cast<std::string>() + ")");
-            o.quad_decimate = static_cast<float>(v);
-        } else if (k == "quad_sigma") {
-            o.quad_sigma = static_cast<float>(finite_number(value, "quad_sigma"));
-        } else if (k == "refine_edges") {
-            o.refine_edges = flag(value, "refine_edges");
-        } else if (k == "refine_corners") {
-            o.refine_corners = flag(value, "refine_corners");
-        } else if (k == "search_regions") {
-            o.search_regions = flag(value, "search_regions");
-        } else if (k == "decode_sharpening") {
-            o.decode_sharpening = finite_number(value, "decode_sharpening");
-        } else if (k == "max_hamming") {
-            o.max_hamming = small_int(value, "max_hamming", 0, 3);
-        } else if (k == "pairs_only") {
-            o.pairs_only = flag(value, "pairs_only");
-        } else if (k == "retry_undecoded") {
-            o.retry_undecoded = flag(value, "retry_undecoded");
-        } else if (k == "search_code_b") {
-            o.search_code_b = flag(value, "search_code_b");
-        } else if (k == "average_noisy") {
-            o.average_noisy = flag(value, "average_noisy");
-        } else if (k == "upsample") {
-            o.upsample = small_int(value, "upsample", 1, 2);
-        } else if (k == "camera") {
+        if (k == "camera") {
             if (value.is_none()) {
                 o.camera.reset();
                 continue;
@@ -118,10 +88,15 @@ DetectorOptions parse_options(const py::kwargs& kwargs) {
         } else if (k == "tag_size_m") {
             o.tag_size_m = finite_number(value, "tag_size_m");
             tag_size_given = o.tag_size_m != 0;
-        } else {
+        } else if (!find_detector_option(k)) {
             throw py::type_error("Detector() got an unknown option '" + k + "'");
         }
     }
+    for (const bool shorthands : {true, false})
+        for (const DetectorOption& option : detector_options()) {
+            if (option.shorthand != shorthands || !kwargs.contains(py::str(std::string(option.name)))) continue;
+            option.set(o, option_value(option, kwargs[py::str(std::string(option.name))]));
+        }
     // As chromatag-detect: a size without a camera gives no pose, which is
     // not what was meant.
     if (tag_size_given && !o.camera) throw py::value_error("tag_size_m gives a pose only with camera=(fx, fy, cx, cy)");
@@ -130,27 +105,19 @@ DetectorOptions parse_options(const py::kwargs& kwargs) {
 
 py::dict options_dict(const DetectorOptions& o) {
     py::dict d;
-    d["mode"] = o.mode == DetectMode::april ? "april" : "chroma";
-    d["channel"] = channel_name(o.channel);
-    d["min_white_black_diff"] = o.min_white_black_diff ? py::object(py::int_(*o.min_white_black_diff)) : py::object(py::none());
-    d["region_min_diff"] = o.region_min_diff ? py::object(py::int_(*o.region_min_diff)) : py::object(py::none());
-    d["threads"] = o.threads;
-    d["quad_decimate"] = o.quad_decimate;
-    d["quad_sigma"] = o.quad_sigma;
-    d["refine_edges"] = o.refine_edges;
-    d["refine_corners"] = o.refine_corners;
-    d["search_regions"] = o.search_regions;
-    d["decode_sharpening"] = o.decode_sharpening;
-    d["max_hamming"] = o.max_hamming;
-    d["pairs_only"] = o.pairs_only;
-    d["retry_undecoded"] = o.retry_undecoded;
-    d["search_code_b"] = o.search_code_b;
-    d["average_noisy"] = o.average_noisy;
-    d["upsample"] = o.upsample;
+    for (const DetectorOption& option : detector_options()) d[py::str(std::string(option.name))] = option_object(option.get(o));
     d["camera"] = o.camera ? py::object(py::make_tuple(o.camera->fx, o.camera->fy, o.camera->cx, o.camera->cy))
                            : py::object(py::none());
     d["tag_size_m"] = o.tag_size_m;
     return d;
+}
+
+// The keywords Detector() takes, for its docstring: every row of the table.
+std::string option_help() {
+    std::string s;
+    for (const DetectorOption& option : detector_options())
+        s += "  " + std::string(option.name) + " (default " + std::string(option.default_text) + "): " + std::string(option.help) + "\n";
+    return s;
 }
 
 // "uint8 array of shape (480, 640, 3)", for messages.
@@ -245,6 +212,8 @@ void bind_detect(py::module_& m) {
             },
             "the four corners in pixels, libapriltag's order, numpy float64 (4, 2)")
         .def_property_readonly("centre", [](const Detection& d) { return py::make_tuple(d.centre.x, d.centre.y); }, "(x, y) in pixels")
+        .def_property_readonly("homography", [](const Detection& d) { return matrix(d.homography.val, 3, 3); },
+                               "tag coordinates (-1..1 across the border, libapriltag's) to pixels, numpy float64 (3, 3)")
         .def_property_readonly("pose", [](const Detection& d) { return d.pose; },
                                "Pose, when the detector has a camera and a tag size; else None")
         .def("__repr__", [](const Detection& d) {
@@ -255,15 +224,44 @@ void bind_detect(py::module_& m) {
             return s + ")";
         });
 
-    py::class_<PyDetector>(m, "Detector",
-                           "Detector(family='tag36h11', **options)\n\n"
-                           "Finds ChromaTags (mode 'chroma') or plain AprilTags (mode 'april') in frames.\n"
-                           "Options, by DetectorOptions' names: mode, channel ('opponent', 'lab_a', 'opponent+lightness'),\n"
-                           "min_white_black_diff, region_min_diff, threads, quad_decimate, quad_sigma, refine_edges,\n"
-                           "refine_corners, search_regions, decode_sharpening, max_hamming, pairs_only, retry_undecoded,\n"
-                           "search_code_b, average_noisy, upsample, camera=(fx, fy, cx, cy) in pixels and tag_size_m (both: each detection's pose).\n"
-                           "An unknown option is a TypeError, a bad value a ValueError or TypeError naming it.\n"
-                           "Calls on one Detector take turns; use one Detector per thread to detect side by side.")
+    static const std::string detector_doc =
+        "Detector(family='tag36h11', **options)\n\n"
+        "Finds ChromaTags (mode 'chroma') or plain AprilTags (mode 'april') in frames.\n"
+        "Options, by DetectorOptions' names:\n" +
+        option_help() +
+        "  camera=(fx, fy, cx, cy) in pixels and tag_size_m (both: each detection's pose).\n"
+        "An unknown option is a TypeError, a bad value a ValueError or TypeError naming it.\n"
+        "Calls on one Detector take turns; use one Detector per thread to detect side by side.";
+    py::class_<DetectStats>(m, "DetectStats", "What the detector saw besides its detections (Detector.last_stats).")
+        .def_readonly("quads_a", &DetectStats::quads_a)
+        .def_readonly("rejected_b", &DetectStats::rejected_b)
+        .def_readonly("a_only", &DetectStats::a_only)
+        .def_readonly("rejected_rotation", &DetectStats::rejected_rotation)
+        .def_readonly("regions", &DetectStats::regions, "regions the first step searched")
+        .def_readonly("searched", &DetectStats::searched, "their share of the frame")
+        .def_readonly("averaged", &DetectStats::averaged, "of them, searched on block means")
+        .def_readonly("retried", &DetectStats::retried, "of them, undecoded ones that lightness, full_resolution or grown searched again")
+        .def_readonly("code_b_regions", &DetectStats::code_b_regions)
+        .def_readonly("found_by_code_b", &DetectStats::found_by_code_b)
+        .def_property_readonly(
+            "passes",
+            [](const DetectStats& s) {
+                py::list out;
+                for (const PassStats& p : s.passes) {
+                    py::dict d;
+                    d["pass"] = p.pass, d["channel"] = p.channel, d["regions"] = p.regions, d["searched"] = p.searched;
+                    d["averaged"] = p.averaged, d["undecoded"] = p.undecoded, d["found"] = p.found;
+                    out.append(d);
+                }
+                return out;
+            },
+            "every pass run, in order: dicts of pass, channel, regions, searched, averaged, undecoded, found")
+        .def("__repr__", [](const DetectStats& s) {
+            return "DetectStats(regions=" + std::to_string(s.regions) + ", searched=" + number(s.searched, "%.3f") +
+                   ", retried=" + std::to_string(s.retried) + ", passes=" + std::to_string(s.passes.size()) + ")";
+        });
+
+    py::class_<PyDetector>(m, "Detector", detector_doc.c_str())
         .def(py::init([](const std::string& family, const py::kwargs& kwargs) {
                  const DetectorOptions options = parse_options(kwargs);
                  auto d = std::make_unique<PyDetector>();
@@ -274,16 +272,23 @@ void bind_detect(py::module_& m) {
         .def_property_readonly("family", [](const PyDetector& d) { return d.detector->family().name(); })
         .def_property_readonly("options", [](const PyDetector& d) { return options_dict(d.detector->options()); },
                                "every option's value, defaults included, as a dict")
+        .def_property_readonly(
+            "last_stats",
+            [](PyDetector& d) {
+                const std::lock_guard lock(d.mutex);
+                return d.stats;
+            },
+            "DetectStats of the last detect() call")
         .def(
             "detect",
             [](PyDetector& self, py::handle frame) {
                 py::array keep;  // holds the pixels while the GIL is released
-                const cv::Mat mat = frame_mat(frame, self.detector->options().mode == DetectMode::chroma, keep);
+                const cv::Mat mat = frame_mat(frame, self.detector->options().mode == TagMode::chroma, keep);
                 std::vector<Detection> found;
                 {
                     py::gil_scoped_release release;
                     const std::lock_guard lock(self.mutex);
-                    found = self.detector->detect(mat);
+                    found = self.detector->detect(mat, &self.stats);
                 }
                 return found;
             },
@@ -296,7 +301,7 @@ void bind_detect(py::module_& m) {
         .def("__repr__", [](const PyDetector& d) {
             const DetectorOptions& o = d.detector->options();
             return "Detector(family='" + d.detector->family().name() + "', mode='" +
-                   (o.mode == DetectMode::april ? "april" : "chroma") + "', channel='" + channel_name(o.channel) + "')";
+                   to_string(o.mode) + "', channel='" + to_string(o.channel) + "')";
         });
 }
 

@@ -38,7 +38,7 @@ using text::format;
 Detector& thread_detector(const ChromaFamily& family, const DetectorOptions& options) {
     // Families live as long as the program (ChromaFamily::get), so their
     // addresses are keys.
-    thread_local std::map<std::tuple<const ChromaFamily*, DetectMode, int>, std::unique_ptr<Detector>> detectors;
+    thread_local std::map<std::tuple<const ChromaFamily*, TagMode, int>, std::unique_ptr<Detector>> detectors;
     auto& d = detectors[{&family, options.mode, options.max_hamming}];
     if (!d) d = std::make_unique<Detector>(family, options);
     return *d;
@@ -138,7 +138,7 @@ void check_profile(const OutputFile& file, std::vector<std::string>& problems) {
 std::vector<verify::PageOutcome> check_pages(const OutputFile& file, const ChromaFamily& family, const VerifyOptions& o) {
     std::vector<verify::PageOutcome> pages(file.pages());
     DetectorOptions dopt;
-    dopt.mode = file.manifest().mode == TagMode::april ? DetectMode::april : DetectMode::chroma;
+    dopt.mode = file.manifest().mode;
     // A file should need no bit corrected: one bit more than allowed is
     // enough to say how many it needed. A simulated capture may need two.
     // libapriltag's table grows with the bits corrected: for tagCircle49h12

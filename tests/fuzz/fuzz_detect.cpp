@@ -38,7 +38,7 @@ Detector& detector_for(std::uint8_t mode_bits, std::uint8_t family_bits) {
     auto& d = made[key];
     if (!d) {
         DetectorOptions o;
-        o.mode = mode_bits & 0x04 ? DetectMode::april : DetectMode::chroma;
+        o.mode = mode_bits & 0x04 ? TagMode::april : TagMode::chroma;
         static constexpr ChromaChannel kChannels[] = {ChromaChannel::opponent, ChromaChannel::lab_a,
                                                       ChromaChannel::opponent_and_lightness, ChromaChannel::opponent};
         o.channel = kChannels[(mode_bits >> 3) & 3];

@@ -1,0 +1,146 @@
+#include "detect/accept.hpp"
+
+#include <apriltag/apriltag_pose.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+#include <opencv2/imgproc.hpp>
+
+#include "detect/refine.hpp"
+#include "detect/search.hpp"
+
+namespace chromatag::detect {
+namespace {
+
+// b* levels (Lab units) by which a tag reported on code A alone must show
+// its quiet zone above its border: a ChromaTag's rings, not a pattern of
+// the scene that happens to decode on the a* channel.
+constexpr double kMinRingContrast = 4;
+
+// The tag's corners in libapriltag's tag coordinates, in its order.
+constexpr double kTagCorners[4][2] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+
+// Moves a detection onto the homography H and the corners it puts at kTagCorners.
+void place(const cv::Matx33d& H, const std::array<cv::Point2d, 4>& corners, Detection& d) {
+    d.corners = corners;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) d.homography(r, c) = H(r, c) / H(2, 2);
+    d.centre = project(H, 0, 0);
+}
+
+// Moves the detection onto the refitted corners and the homography between.
+void refine(const cv::Mat& channel, int cells, Detection& d) {
+    const auto corners = refine_corners(channel, d.homography, cells);
+    if (!corners) return;
+    cv::Point2f tag[4], img[4];
+    for (int k = 0; k < 4; ++k) {
+        tag[k] = cv::Point2f(static_cast<float>(kTagCorners[k][0]), static_cast<float>(kTagCorners[k][1]));
+        img[k] = cv::Point2f(static_cast<float>((*corners)[static_cast<std::size_t>(k)].x),
+                             static_cast<float>((*corners)[static_cast<std::size_t>(k)].y));
+    }
+    place(cv::Matx33d(cv::getPerspectiveTransform(tag, img, cv::DECOMP_SVD)), *corners, d);
+}
+
+void finish(Detection& d, const DetectorOptions& o) {
+    if (o.camera) d.pose = tag_pose(d, *o.camera, o.tag_size_m);
+}
+
+}  // namespace
+
+std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
+                                       const AcceptChannels& channels, DetectStats& stats) {
+    ++stats.quads_a;
+    Detection d;
+    d.family = family.name();
+    d.a = {det->id, det->hamming, det->decision_margin};
+    for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
+    d.centre = {det->c[0], det->c[1]};
+    d.homography = homography(det);
+    if (channels.b_star) {
+        // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
+        const CellGrid a_cells = family.a().render(static_cast<std::uint32_t>(det->id));
+        double b_contrast = 0;
+        const std::optional<ChannelDecode> b = decode_channel(family.b(), *channels.b_star, d.homography, o.max_hamming,
+                                                              family.b_quarter_turns(), &a_cells, &b_contrast);
+        if (b && b->rotation != family.b_quarter_turns()) {
+            ++stats.rejected_rotation;
+            return std::nullopt;
+        }
+        if (b) {
+            d.b = b->read;
+        } else if (o.pairs_only || !(b_contrast >= kMinRingContrast)) {
+            ++stats.rejected_b;
+            return std::nullopt;
+        } else {
+            ++stats.a_only;
+        }
+        if (o.refine_corners) refine(channels.refit, det->family->width_at_border, d);
+    }
+    finish(d, o);
+    return d;
+}
+
+std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
+                                       const PixelChannel& green, const cv::Mat& refit, DetectStats& stats) {
+    const int turns = (4 - family.b_quarter_turns()) % 4;  // code A as code B's frame sees it
+    const CellGrid b_cells = family.b().render(static_cast<std::uint32_t>(det->id));
+    const cv::Matx33d Hb = homography(det);
+    const std::optional<ChannelDecode> a = decode_channel(family.a(), green, Hb, o.max_hamming, turns, &b_cells);
+    if (!a || a->rotation != turns) return std::nullopt;
+    // Code A's cell p lies where code B's frame has p turned `rotation` times.
+    const int w = family.total_width();
+    const cv::Point cells[4] = {{0, 0}, {w - 1, 0}, {w - 1, w - 1}, {0, w - 1}};
+    cv::Point2f from[4], to[4];
+    for (int k = 0; k < 4; ++k) {
+        const auto [tx, ty] = turn_cell(cells[k].x, cells[k].y, w, a->rotation);
+        const cv::Point2d f = cell_centre(family.a(), cells[k].x, cells[k].y), t = cell_centre(family.a(), tx, ty);
+        from[k] = cv::Point2f(static_cast<float>(f.x), static_cast<float>(f.y));
+        to[k] = cv::Point2f(static_cast<float>(t.x), static_cast<float>(t.y));
+    }
+    const cv::Matx33d Ha = Hb * cv::Matx33d(cv::getPerspectiveTransform(from, to));
+    Detection d;
+    d.family = family.name();
+    d.a = a->read;
+    d.b = CodeRead{det->id, det->hamming, det->decision_margin};
+    std::array<cv::Point2d, 4> corners;
+    for (int k = 0; k < 4; ++k) corners[static_cast<std::size_t>(k)] = project(Ha, kTagCorners[k][0], kTagCorners[k][1]);
+    place(Ha, corners, d);
+    if (o.refine_corners) refine(refit, det->family->width_at_border, d);
+    finish(d, o);
+    ++stats.found_by_code_b;
+    return d;
+}
+
+Pose tag_pose(const Detection& d, const CameraIntrinsics& k, double size_m) {
+    // libapriltag's pose reads a detection's corners and homography only.
+    // Its matrices are one block each (a flexible array), freed with free:
+    // it does not export matd_create or matd_destroy.
+    const auto matrix = [](int rows, int cols) {
+        auto* m = static_cast<matd_t*>(std::malloc(sizeof(matd_t) + sizeof(double) * static_cast<std::size_t>(rows * cols)));
+        if (!m) throw std::bad_alloc();
+        m->nrows = static_cast<unsigned>(rows), m->ncols = static_cast<unsigned>(cols);
+        return std::unique_ptr<matd_t, decltype(&std::free)>(m, &std::free);
+    };
+    const auto H = matrix(3, 3);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) MATD_EL(H.get(), r, c) = d.homography(r, c);
+    apriltag_detection_t det{};
+    det.H = H.get();
+    for (int i = 0; i < 4; ++i) det.p[i][0] = d.corners[static_cast<std::size_t>(i)].x, det.p[i][1] = d.corners[static_cast<std::size_t>(i)].y;
+    det.c[0] = d.centre.x, det.c[1] = d.centre.y;
+    apriltag_detection_info_t info{&det, size_m, k.fx, k.fy, k.cx, k.cy};
+    apriltag_pose_t pose{};
+    Pose out;
+    out.error = estimate_tag_pose(&info, &pose);
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) out.R(r, c) = MATD_EL(pose.R, r, c);
+        out.t[r] = MATD_EL(pose.t, r, 0);
+    }
+    std::free(pose.R);
+    std::free(pose.t);
+    return out;
+}
+
+}  // namespace chromatag::detect
