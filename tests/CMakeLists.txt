@@ -53,6 +53,13 @@ if(CHROMATAG_SANITIZE)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake)
 endif()
 
+# Every include of src/ and include/chromatag/ against the map in
+# docs/architecture.md ("Which folder may include which"), and the check
+# failing on made-up trees that break a rule.
+add_test(NAME include_map COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/include_map.py ${PROJECT_SOURCE_DIR})
+add_test(NAME include_map_self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/include_map.py --self-test)
+set_tests_properties(include_map include_map_self_test PROPERTIES LABELS unit)
+
 # A board and the views of it a known camera has (board_views.hpp), for the
 # command-line tests of board pose and calibration.
 add_executable(chromatag-test-views board_views_tool.cpp)
