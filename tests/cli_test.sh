@@ -307,6 +307,31 @@ report = json.load(sys.stdin)[0]
 pairs = sorted((d["a"]["id"], (d.get("b") or {}).get("id")) for d in report["detections"])
 sys.exit(0 if pairs == [(12, 12), (40, 40)] and report["stats"]["found_by_code_b"] == 0 else 1)
 ' <"$TMP/stdout" 2>/dev/null
+run "$DET" --json "$SHEET"
+check "detect --json reports each pass run, the primary first, its tags counted" python3 -c '
+import json, sys
+report = json.load(sys.stdin)[0]
+stats, dets = report["stats"], report["detections"]
+passes = stats["passes"]
+ok = passes and passes[0]["pass"] == "primary" and passes[0]["regions"] == stats["regions"] > 0
+ok = ok and sum(p["found"] for p in passes) == len(dets) == 2
+ok = ok and all(set(p) == {"pass", "channel", "regions", "searched", "averaged", "undecoded", "found"} for p in passes)
+ok = ok and {"regions", "searched", "averaged", "retried"} <= set(stats)
+sys.exit(0 if ok else 1)
+' <"$TMP/stdout" 2>/dev/null
+run "$DET" --help
+for flag in --no-retry-lightness --no-retry-full-resolution --no-retry-grown --no-search-code-b --no-code-b-full-resolution \
+            --no-retry-undecoded --quad-sigma --decode-sharpening --upsample --no-refine-edges --no-average-noisy --pairs-only; do
+  check "detect --help lists $flag" stdout_has "[[:space:]]$flag([[:space:]]|$)"
+done
+check "detect --help says a switch on by default is on" stdout_has "--no-retry-lightness .*on by default"
+run "$DET" --retry-lightness --no-retry-lightness "$SHEET"
+check "detect --retry-lightness --no-retry-lightness exits 2" rc_is 2
+check "detect --retry-lightness --no-retry-lightness says not both" stderr_has "give --retry-lightness or --no-retry-lightness, not both"
+run "$DET" --whole-frame --search-regions "$SHEET"
+check "detect --whole-frame --search-regions exits 2" rc_is 2
+run "$DET" --decimate nan "$SHEET"
+check "detect --decimate nan names the flag and the value" stderr_has "--decimate must be a number from 1 to 8 \(got nan\)"
 run "$DET" --far --decimate 2 "$SHEET"
 check "detect --far --decimate 2 exits 2" rc_is 2
 check "detect --far --decimate 2 says why" stderr_has "--far"

@@ -1,12 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <set>
+#include <string_view>
 
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/detect.hpp"
 #include "chromatag/simulate.hpp"
 #include "colour/surface.hpp"
+#include "detect/passes.hpp"
 #include "tag_image.hpp"
 
 using namespace chromatag;
@@ -151,18 +155,181 @@ TEST(Detect, UpsampledSearchFindsTinyTags) {
 TEST(Detect, RefusesKnobsOutOfRange) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const float nanf = std::numeric_limits<float>::quiet_NaN();
+    const auto message = [&](const DetectorOptions& o) {
+        try {
+            Detector d(f, o);
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
     for (float d : {nanf, 0.5f, 9.0f, std::numeric_limits<float>::infinity()}) {
         DetectorOptions o;
         o.quad_decimate = d;
-        EXPECT_THROW(Detector(f, o), std::invalid_argument) << d;
+        EXPECT_EQ(message(o).rfind("detector option quad_decimate must be a number from 1 to 8 (got ", 0), 0u) << message(o);
     }
     DetectorOptions sigma;
     sigma.quad_sigma = nanf;
-    EXPECT_THROW(Detector(f, sigma), std::invalid_argument);
+    EXPECT_EQ(message(sigma), "detector option quad_sigma must be a number from 0 to 10 (got nan)");
     DetectorOptions sharp;
     sharp.decode_sharpening = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_THROW(Detector(f, sharp), std::invalid_argument);
-    EXPECT_NO_THROW(Detector(f, DetectorOptions{}));
+    EXPECT_EQ(message(sharp), "detector option decode_sharpening must be a number from 0 to 10 (got nan)");
+    DetectorOptions hamming;
+    hamming.max_hamming = 4;
+    EXPECT_EQ(message(hamming), "detector option max_hamming must be a whole number from 0 to 3 (got 4)");
+    DetectorOptions threads;
+    threads.threads = 0;
+    EXPECT_EQ(message(threads), "detector option threads must be a whole number from 1 to 64 (got 0)");
+    DetectorOptions floor;
+    floor.min_white_black_diff = 256;
+    EXPECT_EQ(message(floor), "detector option min_white_black_diff must be a whole number from 0 to 255 (got 256)");
+    DetectorOptions upsample;
+    upsample.upsample = 3;
+    EXPECT_EQ(message(upsample), "detector option upsample must be a whole number from 1 to 2 (got 3)");
+    EXPECT_EQ(message(DetectorOptions{}), "no error");
+}
+
+// The options table is the one description of the knobs: each row reads and
+// writes its own field, says the default DetectorOptions has, and its flag
+// and name are its own.
+TEST(DetectorOptionsTable, EveryRowReadsAndWritesItsOwnField) {
+    const DetectorOptions defaults;
+    std::set<std::string_view> names, flags;
+    for (const DetectorOption& row : detector_options()) {
+        EXPECT_TRUE(names.insert(row.name).second) << row.name;
+        EXPECT_TRUE(flags.insert(row.flag).second) << row.flag;
+        EXPECT_EQ(find_detector_option(row.name), &row);
+        EXPECT_FALSE(row.help.empty()) << row.name;
+        const OptionValue value = row.get(defaults);
+        EXPECT_EQ(check_option(row, value), "") << row.name;
+        // The default text is the default value where there is one.
+        if (!std::holds_alternative<std::monostate>(value)) {
+            const std::string text = option_text(value);
+            EXPECT_EQ(row.type == OptionType::word ? "'" + std::string(row.default_text) + "'" : std::string(row.default_text), text)
+                << row.name;
+        } else {
+            EXPECT_TRUE(row.may_be_unset) << row.name;
+        }
+        // A value other than the default, written and read back, changes
+        // that row alone (shorthands: their own fields).
+        OptionValue other;
+        switch (row.type) {
+        case OptionType::flag: other = !std::get<bool>(value); break;
+        case OptionType::whole: other = static_cast<long long>(row.max); break;
+        case OptionType::number: other = row.max; break;
+        case OptionType::word: other = std::string(row.words[row.words.size() - 1]); break;
+        }
+        ASSERT_EQ(check_option(row, other), "") << row.name;
+        DetectorOptions o;
+        row.set(o, other);
+        EXPECT_EQ(row.get(o), other) << row.name;
+        for (const DetectorOption& r : detector_options()) {
+            if (&r == &row || r.shorthand || row.shorthand) continue;
+            EXPECT_EQ(r.get(o), r.get(defaults)) << row.name << " changed " << r.name;
+        }
+    }
+    EXPECT_EQ(find_detector_option("no_such_option"), nullptr);
+    // The shorthand sets the passes that search undecoded regions again, and
+    // only those.
+    DetectorOptions o;
+    find_detector_option("retry_undecoded")->set(o, false);
+    EXPECT_FALSE(o.retry_lightness || o.retry_full_resolution || o.retry_grown || o.code_b_full_resolution);
+    EXPECT_TRUE(o.search_code_b && o.average_noisy && o.refine_corners);
+}
+
+TEST(DetectorOptionsTable, ChecksTypesRangesAndWords) {
+    const DetectorOption& hamming = *find_detector_option("max_hamming");
+    EXPECT_EQ(check_option(hamming, OptionValue(3LL)), "");
+    EXPECT_EQ(check_option(hamming, OptionValue(-1LL)), "must be a whole number from 0 to 3");
+    EXPECT_EQ(check_option(hamming, OptionValue(2.0)), "must be a whole number from 0 to 3");
+    EXPECT_EQ(check_option(hamming, OptionValue()), "must be set");
+    const DetectorOption& decimate = *find_detector_option("quad_decimate");
+    EXPECT_EQ(check_option(decimate, OptionValue(8.0)), "");
+    EXPECT_EQ(check_option(decimate, OptionValue(std::nan(""))), "must be a number from 1 to 8");
+    const DetectorOption& floor = *find_detector_option("min_white_black_diff");
+    EXPECT_EQ(check_option(floor, OptionValue()), "");  // unset: the mode's floor
+    const DetectorOption& channel = *find_detector_option("channel");
+    EXPECT_EQ(check_option(channel, OptionValue(std::string("lab_a"))), "");
+    EXPECT_EQ(check_option(channel, OptionValue(std::string("b_star"))), "must be one of opponent, lab_a, opponent+lightness");
+    EXPECT_EQ(check_option(*find_detector_option("pairs_only"), OptionValue(1LL)), "must be on or off");
+    for (const std::string& w : chroma_channel_names()) EXPECT_EQ(to_string(*parse_chroma_channel(w)), w);
+    EXPECT_FALSE(parse_chroma_channel("opponent "));
+    EXPECT_EQ(to_string(ChromaChannel::opponent_and_lightness), std::string("opponent+lightness"));
+}
+
+// Which passes run, on which regions, from what the primary pass left
+// undecoded: each switch turns its own pass off and nothing else.
+TEST(DetectPasses, EachSwitchPlansItsOwnPass) {
+    using detect::Channel;
+    using detect::PassKind;
+    const cv::Rect whole(0, 0, 1280, 720), small(100, 100, 96, 96), large(300, 100, 400, 300), wide(800, 400, 129, 40);
+    const std::vector<cv::Rect> regions{small, large, wide}, undecoded{small, large};
+    const auto kinds = [](const std::vector<detect::Pass>& passes) {
+        std::vector<std::pair<PassKind, Channel>> k;
+        for (const detect::Pass& p : passes) k.emplace_back(p.kind, p.channel);
+        return k;
+    };
+    int retried = -1;
+    DetectorOptions chroma;
+    auto passes = detect::plan_retries(chroma, regions, undecoded, whole, 2, retried);
+    ASSERT_EQ(kinds(passes), (std::vector<std::pair<PassKind, Channel>>{{PassKind::lightness, Channel::lightness},
+                                                                        {PassKind::full_resolution, Channel::search},
+                                                                        {PassKind::full_resolution, Channel::lightness}}));
+    EXPECT_EQ(passes[0].regions, undecoded);
+    EXPECT_FALSE(passes[0].full_resolution);
+    // At most 64 decimated pixels a side, at full resolution.
+    EXPECT_EQ(passes[1].regions, std::vector<cv::Rect>{small});
+    EXPECT_TRUE(passes[1].full_resolution && passes[2].full_resolution);
+    EXPECT_EQ(retried, 2);
+
+    DetectorOptions no_lightness = chroma;
+    no_lightness.retry_lightness = false;
+    passes = detect::plan_retries(no_lightness, regions, undecoded, whole, 2, retried);
+    ASSERT_EQ(kinds(passes), (std::vector<std::pair<PassKind, Channel>>{{PassKind::full_resolution, Channel::search}}));
+    EXPECT_EQ(retried, 1);  // the large region is searched again by nothing
+
+    DetectorOptions no_full = chroma;
+    no_full.retry_full_resolution = false;
+    passes = detect::plan_retries(no_full, regions, undecoded, whole, 2, retried);
+    ASSERT_EQ(kinds(passes), (std::vector<std::pair<PassKind, Channel>>{{PassKind::lightness, Channel::lightness}}));
+    // Not decimated to begin with: no full-resolution pass either.
+    EXPECT_EQ(kinds(detect::plan_retries(chroma, regions, undecoded, whole, 1, retried)).size(), 1u);
+
+    // Every region on the lightness channel, with or without undecoded ones.
+    DetectorOptions both = chroma;
+    both.channel = ChromaChannel::opponent_and_lightness;
+    both.retry_lightness = false;  // the channel's own search, not a retry
+    passes = detect::plan_retries(both, regions, {}, whole, 2, retried);
+    ASSERT_EQ(kinds(passes), (std::vector<std::pair<PassKind, Channel>>{{PassKind::lightness, Channel::lightness}}));
+    EXPECT_EQ(passes[0].regions, regions);
+    EXPECT_EQ(retried, 0);
+
+    DetectorOptions april;
+    april.mode = TagMode::april;
+    passes = detect::plan_retries(april, regions, undecoded, whole, 2, retried);
+    ASSERT_EQ(kinds(passes), (std::vector<std::pair<PassKind, Channel>>{{PassKind::full_resolution, Channel::search},
+                                                                        {PassKind::grown, Channel::search}}));
+    ASSERT_EQ(passes[1].regions.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_TRUE((passes[1].regions[i] & undecoded[i]) == undecoded[i] && passes[1].regions[i] != undecoded[i]);
+    april.retry_grown = false;
+    EXPECT_EQ(kinds(detect::plan_retries(april, regions, undecoded, whole, 2, retried)).size(), 1u);
+    find_detector_option("retry_undecoded")->set(april, false);
+    EXPECT_TRUE(detect::plan_retries(april, regions, undecoded, whole, 2, retried).empty());
+    EXPECT_EQ(retried, 0);
+    find_detector_option("retry_undecoded")->set(chroma, false);
+    EXPECT_TRUE(detect::plan_retries(chroma, regions, undecoded, whole, 2, retried).empty());
+
+    // Code B's regions: 20 to 64 decimated pixels a side, holding no tag.
+    Detection in_small;
+    in_small.centre = {140, 140};
+    const cv::Rect narrow(900, 100, 38, 38), fit(900, 300, 40, 128);
+    EXPECT_EQ(detect::plan_code_b({small, large, narrow, fit}, {}, 2), (std::vector<cv::Rect>{small, fit}));
+    EXPECT_EQ(detect::plan_code_b({small, large, narrow, fit}, {in_small}, 2), std::vector<cv::Rect>{fit});
+    EXPECT_EQ(detect::plan_code_b_full_resolution(DetectorOptions{}, {fit}, 2).regions, std::vector<cv::Rect>{fit});
+    DetectorOptions no_b_full;
+    no_b_full.code_b_full_resolution = false;
+    EXPECT_TRUE(detect::plan_code_b_full_resolution(no_b_full, {fit}, 2).regions.empty());
+    EXPECT_TRUE(detect::plan_code_b_full_resolution(DetectorOptions{}, {fit}, 1).regions.empty());
 }
 
 // Overexposed, the SWOP palette's light inks clip and the opponent
@@ -194,10 +361,27 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
             return 0;
         };
         const int by_opponent = found_by(once);
+        if (by_opponent) {
+            EXPECT_EQ(stats.passes.size(), 1u) << id;  // the primary pass alone
+        }
         opponent += by_opponent;
         lightness += found_by(both);
         retried += found_by(retry);
         retried_regions += stats.retried;
+        // Every pass that ran is reported, the primary first, and the tags
+        // are counted where they came from.
+        ASSERT_FALSE(stats.passes.empty());
+        EXPECT_STREQ(stats.passes[0].pass, "primary");
+        EXPECT_EQ(stats.passes[0].regions, stats.regions);
+        int from_passes = 0;
+        for (const PassStats& p : stats.passes) from_passes += p.found;
+        EXPECT_EQ(from_passes, 1) << id;
+        if (!by_opponent) {
+            EXPECT_GT(stats.passes[0].undecoded, 0) << id;
+            EXPECT_TRUE(std::any_of(stats.passes.begin(), stats.passes.end(), [](const PassStats& p) {
+                return std::string_view(p.pass) == "lightness" && p.found == 1;
+            })) << id;
+        }
         // Searched again only where the opponent channel decoded nothing.
         if (by_opponent) {
             EXPECT_EQ(stats.retried, 0) << id;

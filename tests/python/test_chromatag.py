@@ -201,11 +201,19 @@ def test_not_an_array_raises_type_error():
 def test_every_option_by_its_name():
     given = dict(mode="april", channel="lab_a", min_white_black_diff=10, region_min_diff=20, threads=2,
                  quad_decimate=1.5, quad_sigma=0.5, refine_edges=False, refine_corners=False, search_regions=False,
-                 decode_sharpening=0.5, max_hamming=1, pairs_only=True, retry_undecoded=False, search_code_b=False,
-                 average_noisy=False, upsample=2, camera=(900.0, 910.0, 640.0, 360.0), tag_size_m=0.05)
+                 decode_sharpening=0.5, max_hamming=1, pairs_only=True, retry_lightness=False,
+                 retry_full_resolution=False, retry_grown=False, search_code_b=False, code_b_full_resolution=False,
+                 retry_undecoded=False, average_noisy=False, upsample=2, camera=(900.0, 910.0, 640.0, 360.0),
+                 tag_size_m=0.05)
     detector = chromatag.Detector("tag16h5", **given)
     assert detector.family == "tag16h5"
     assert detector.options == given
+    # The shorthand sets the four passes over undecoded regions; a pass's own
+    # keyword beside it wins, whatever the order.
+    some = chromatag.Detector(retry_lightness=True, retry_undecoded=False).options
+    assert some["retry_lightness"] and not some["retry_undecoded"]
+    assert not (some["retry_full_resolution"] or some["retry_grown"] or some["code_b_full_resolution"])
+    assert some["search_code_b"]
     defaults = chromatag.Detector().options
     assert defaults["mode"] == "chroma" and defaults["channel"] == "opponent"
     assert defaults["min_white_black_diff"] is None and defaults["camera"] is None
@@ -241,6 +249,26 @@ BAD_OPTIONS = [
 
 
 @pytest.mark.parametrize("options,error,name", BAD_OPTIONS, ids=[str(o[0]) for o in BAD_OPTIONS])
+def test_last_stats_report_every_pass(sample, sample_report):
+    detector = chromatag.Detector()
+    found = detector.detect(sample)
+    stats = detector.last_stats
+    expected = sample_report["stats"]
+    assert [(p["pass"], p["regions"], p["found"]) for p in stats.passes] == \
+        [(p["pass"], p["regions"], p["found"]) for p in expected["passes"]]
+    assert stats.passes[0]["pass"] == "primary"
+    assert sum(p["found"] for p in stats.passes) == len(found)
+    assert (stats.regions, stats.retried, stats.averaged) == (expected["regions"], expected["retried"], expected["averaged"])
+    assert stats.searched == pytest.approx(expected["searched"])
+    for d in found:
+        H = d.homography
+        assert H.shape == (3, 3)
+        # The corners are where the homography puts the tag's corners.
+        for (x, y), (u, v) in zip([(-1, 1), (1, 1), (1, -1), (-1, -1)], d.corners):
+            p = H @ np.array([x, y, 1.0])
+            assert p[0] / p[2] == pytest.approx(u, abs=1e-6) and p[1] / p[2] == pytest.approx(v, abs=1e-6)
+
+
 def test_bad_option_raises_naming_it(options, error, name):
     with pytest.raises(error, match=name.replace("(", r"\(")):
         chromatag.Detector(**options)
