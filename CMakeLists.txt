@@ -98,7 +98,7 @@ add_library(chromatag
   src/detect/regions.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
-  src/detect/board_pose.cpp
+  src/calibrate/board_pose.cpp
   src/calibrate/calibrate.cpp
   src/calibrate/camera_file.cpp
   src/simulate/colour.cpp
