@@ -74,7 +74,8 @@ add_library(chromatag
   src/tags/chroma_family.cpp
   src/tags/spec.cpp
   src/tags/compose.cpp
-  src/colour/camera.cpp
+  src/colour/profile.cpp
+  src/colour/camera_view.cpp
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
