@@ -70,6 +70,7 @@ configure_file(include/chromatag/version.hpp.in
 add_library(chromatag
   src/io/data_dir.cpp
   src/io/filestorage_text.cpp
+  src/io/read_text.cpp
   src/tags/family.cpp
   src/tags/chroma_family.cpp
   src/tags/spec.cpp

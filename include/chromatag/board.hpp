@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "chromatag/chroma_family.hpp"
+#include "chromatag/io.hpp"
 #include "chromatag/tag.hpp"
 
 namespace chromatag {
@@ -86,7 +87,7 @@ std::string board_yaml(const Board& board);
 // "%YAML" header), and checks every field before anything uses it: the
 // format and version, the grid, the size, each tag's codes and corners
 // (four finite points whose edges are the tag size, within a micrometre),
-// code A not repeated. Throws ReadError (manifest.hpp) prefixed `where`
+// code A not repeated. Throws ReadError (io.hpp) prefixed `where`
 // and naming the field.
 Board parse_board(const std::string& text, const std::string& where);
 // The file read and parsed; ReadError naming it when it is missing or unreadable.

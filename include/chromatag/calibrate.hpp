@@ -136,7 +136,7 @@ std::string camera_yaml(const Calibration& calibration, const Board& board, cons
 // distortion_coefficients, image_width and image_height are needed, the
 // other fields are checked when present (counts whole and positive, errors
 // finite and not negative, per-view errors nr_of_frames of them). Throws
-// ReadError (manifest.hpp) prefixed `where` and naming the field.
+// ReadError (io.hpp) prefixed `where` and naming the field.
 CameraModel parse_camera(const std::string& text, const std::string& where);
 CameraModel read_camera(const std::filesystem::path& path);
 

@@ -1,7 +1,9 @@
 #pragma once
-// Files appear whole or not at all: each is written to a temporary name in
-// its folder and renamed into place only when every file of the set is ready.
-// A run cancelled by a signal leaves neither files nor temporaries behind.
+// Inputs are read whole, and what cannot be read is a ReadError naming the
+// file. Files appear whole or not at all: each is written to a temporary
+// name in its folder and renamed into place only when every file of the set
+// is ready. A run cancelled by a signal leaves neither files nor
+// temporaries behind.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -14,6 +16,18 @@
 #include <vector>
 
 namespace chromatag {
+
+// An input that could not be read: missing, truncated, corrupt, not a
+// generator output. The message starts with the file.
+class ReadError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// The whole text of an input file (`what` names it in messages: "board
+// description"). Throws ReadError "<path>: no such file", "<path>: is a
+// folder, not a <what>" or "<path>: cannot read the <what>".
+std::string read_input_text(const std::filesystem::path& path, const std::string& what);
 
 // A file that cannot be written. The reason says which remedy applies, for
 // a caller that knows the options behind it (a command line names its flags).

@@ -7,14 +7,13 @@
 // out sheet, and the sheet's mode is declared here.
 #include <array>
 #include <cstddef>
-#include <filesystem>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "chromatag/colour.hpp"
+#include "chromatag/io.hpp"
 #include "chromatag/tag.hpp"
 
 namespace chromatag {
@@ -38,18 +37,6 @@ const char* to_string(TagMode mode);
 std::optional<TagMode> parse_tag_mode(std::string_view word);
 // Every mode's word, in declaration order.
 std::vector<std::string> tag_mode_names();
-
-// An input that could not be read: missing, truncated, corrupt, not a
-// generator output. The message starts with the file.
-class ReadError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-// The whole text of an input file (`what` names it in messages: "board
-// description"). Throws ReadError "<path>: no such file", "<path>: is a
-// folder, not a <what>" or "<path>: cannot read the <what>".
-std::string read_input_text(const std::filesystem::path& path, const std::string& what);
 
 // The run a file belongs to. Every file of one chromatag-gen run carries
 // the same set, so a verifier can tell a missing page or tag from one that

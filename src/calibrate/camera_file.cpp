@@ -5,7 +5,7 @@
 #include <opencv2/core/persistence.hpp>
 
 #include "chromatag/calibrate.hpp"
-#include "chromatag/manifest.hpp"
+#include "chromatag/io.hpp"
 #include "io/filestorage_text.hpp"
 
 namespace chromatag {

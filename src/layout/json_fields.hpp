@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "chromatag/manifest.hpp"
+#include "chromatag/io.hpp"
 #include "common/text.hpp"
 
 namespace chromatag::layout {

@@ -4,9 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -166,17 +164,6 @@ Manifest read(const Fields& f, const json& j) {
 }
 
 }  // namespace
-
-std::string read_input_text(const std::filesystem::path& path, const std::string& what) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw ReadError(path.string() + ": no such file");
-    if (std::filesystem::is_directory(path, ec)) throw ReadError(path.string() + ": is a folder, not a " + what);
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    if (in) text << in.rdbuf();
-    if (!in || in.bad()) throw ReadError(path.string() + ": cannot read the " + what);
-    return text.str();
-}
 
 Manifest parse_manifest(const std::string& text, const std::string& where) {
     json j;
