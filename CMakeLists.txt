@@ -70,12 +70,14 @@ configure_file(include/chromatag/version.hpp.in
 add_library(chromatag
   src/io/data_dir.cpp
   src/io/filestorage_text.cpp
+  src/io/read_text.cpp
   src/tags/family.cpp
   src/tags/chroma_family.cpp
   src/tags/spec.cpp
   src/tags/compose.cpp
   src/tags/mode.cpp
-  src/colour/camera.cpp
+  src/colour/profile.cpp
+  src/colour/camera_view.cpp
   src/colour/palette.cpp
   src/layout/units.cpp
   src/layout/sheet.cpp
@@ -103,7 +105,7 @@ add_library(chromatag
   src/detect/accept.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
-  src/detect/board_pose.cpp
+  src/calibrate/board_pose.cpp
   src/calibrate/calibrate.cpp
   src/calibrate/camera_file.cpp
   src/simulate/colour.cpp
