@@ -66,8 +66,12 @@ endif()
 configure_file(include/chromatag/version.hpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/version.hpp @ONLY)
 
-# The toolkit: one library, one folder per stage.
-add_library(chromatag
+# The toolkit: one library, one folder per stage. Its objects are compiled
+# once, with every symbol hidden but the public API's (CHROMATAG_EXPORT,
+# chromatag/export.hpp), into the installed library and into an internal
+# static one for the tests, benchmarks and fuzz targets, which also call
+# what src/ keeps to itself.
+set(CHROMATAG_SOURCES
   src/io/data_dir.cpp
   src/io/filestorage_text.cpp
   src/io/read_text.cpp
@@ -133,19 +137,19 @@ add_library(chromatag
   src/io/temp_folder.cpp
   src/io/workers.cpp
 )
-add_library(ChromaTag::chromatag ALIAS chromatag)
-# While the major version is 0 a minor release may change the ABI: the
-# SONAME carries both (libchromatag.so.0.2).
-set_target_properties(chromatag PROPERTIES
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  POSITION_INDEPENDENT_CODE ON)
-target_include_directories(chromatag
-  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+add_library(chromatag-objects OBJECT ${CHROMATAG_SOURCES})
+set_target_properties(chromatag-objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  C_VISIBILITY_PRESET hidden
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+include(GenerateExportHeader)
+generate_export_header(chromatag-objects BASE_NAME CHROMATAG
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/export.hpp)
+target_include_directories(chromatag-objects
+  PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(chromatag PRIVATE ${CHROMATAG_WARNINGS})
+target_compile_options(chromatag-objects PRIVATE ${CHROMATAG_WARNINGS})
 # Data (src/io/data_dir.cpp): the source tree's for a build-tree run, else
 # the install's, found from the library's or the program's own folder.
 file(RELATIVE_PATH CHROMATAG_LIB_TO_DATA "/p/${CMAKE_INSTALL_LIBDIR}" "/p/${CMAKE_INSTALL_DATADIR}/chromatag")
@@ -154,11 +158,35 @@ set_property(SOURCE src/io/data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   CHROMATAG_SOURCE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   CHROMATAG_LIB_TO_DATA="${CHROMATAG_LIB_TO_DATA}"
   CHROMATAG_BIN_TO_DATA="${CHROMATAG_BIN_TO_DATA}")
-target_link_libraries(chromatag
-  PUBLIC  ${OpenCV_LIBS}
-  PRIVATE apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
-          PkgConfig::QPDF PkgConfig::RSVG PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+set(CHROMATAG_PRIVATE_DEPS apriltag::apriltag PkgConfig::LCMS2 PkgConfig::CAIRO PkgConfig::PNG
+    PkgConfig::QPDF PkgConfig::RSVG PkgConfig::ZLIB nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(chromatag-objects PUBLIC ${OpenCV_LIBS} PRIVATE ${CHROMATAG_PRIVATE_DEPS})
+target_include_directories(chromatag-objects SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_library(chromatag $<TARGET_OBJECTS:chromatag-objects>)
+add_library(ChromaTag::chromatag ALIAS chromatag)
+# While the major version is 0 a minor release may change the ABI: the
+# SONAME carries both (libchromatag.so.0.2).
+set_target_properties(chromatag PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(chromatag
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(chromatag PUBLIC ${OpenCV_LIBS} PRIVATE ${CHROMATAG_PRIVATE_DEPS})
 target_include_directories(chromatag SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
+if(NOT BUILD_SHARED_LIBS)
+  target_compile_definitions(chromatag PUBLIC CHROMATAG_STATIC_DEFINE)
+endif()
+
+# The same objects with src/'s headers and every dependency in reach: not
+# installed, and not an API.
+add_library(chromatag-internal STATIC $<TARGET_OBJECTS:chromatag-objects>)
+target_include_directories(chromatag-internal PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(chromatag-internal PUBLIC ${OpenCV_LIBS} ${CHROMATAG_PRIVATE_DEPS})
+target_include_directories(chromatag-internal SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Command-line programs: thin layers over the library.
 foreach(tool gen detect verify calibrate)
@@ -180,7 +208,8 @@ install(TARGETS chromatag EXPORT ChromaTagTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/chromatag DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/chromatag)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/version.hpp ${CMAKE_CURRENT_BINARY_DIR}/generated/chromatag/export.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/chromatag)
 install(DIRECTORY families/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chromatag/families FILES_MATCHING PATTERN "*.json")
 install(DIRECTORY profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chromatag/profiles FILES_MATCHING PATTERN "*.json" PATTERN "*.md")
 

@@ -26,23 +26,23 @@ add_dependencies(chromatag-bench-gen chromatag-gen)
 
 # chromatag-bench-detect: the detector against libapriltag on real scenes.
 add_executable(chromatag-bench-detect detect_bench.cpp)
-target_link_libraries(chromatag-bench-detect PRIVATE chromatag)
+target_link_libraries(chromatag-bench-detect PRIVATE chromatag-internal)
 target_include_directories(chromatag-bench-detect PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-bench-detect PRIVATE ${CHROMATAG_WARNINGS})
 
 # chromatag-bench-robustness: both systems through the same simulated captures.
 add_executable(chromatag-bench-robustness robustness_bench.cpp)
-target_link_libraries(chromatag-bench-robustness PRIVATE chromatag)
+target_link_libraries(chromatag-bench-robustness PRIVATE chromatag-internal)
 target_compile_options(chromatag-bench-robustness PRIVATE ${CHROMATAG_WARNINGS})
 
 # chromatag-bench-false: both systems on the photographs without tags.
 add_executable(chromatag-bench-false false_bench.cpp)
-target_link_libraries(chromatag-bench-false PRIVATE chromatag)
+target_link_libraries(chromatag-bench-false PRIVATE chromatag-internal)
 target_compile_options(chromatag-bench-false PRIVATE ${CHROMATAG_WARNINGS})
 
 # chromatag-bench-calibrate: a camera calibrated from a ChromaTag board and
 # from a ChArUco board of the same size, through the same simulated views.
 add_executable(chromatag-bench-calibrate calib_bench.cpp)
-target_link_libraries(chromatag-bench-calibrate PRIVATE chromatag nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_link_libraries(chromatag-bench-calibrate PRIVATE chromatag-internal ${OpenCV_LIBS})
 target_include_directories(chromatag-bench-calibrate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(chromatag-bench-calibrate PRIVATE ${CHROMATAG_WARNINGS})

@@ -29,7 +29,7 @@ add_executable(chromatag-tests
 )
 target_include_directories(chromatag-tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(chromatag-tests PRIVATE ${CHROMATAG_WARNINGS})
-target_link_libraries(chromatag-tests PRIVATE chromatag GTest::gtest GTest::gtest_main apriltag::apriltag PkgConfig::PNG PkgConfig::QPDF PkgConfig::LCMS2 PkgConfig::ZLIB nlohmann_json::nlohmann_json)
+target_link_libraries(chromatag-tests PRIVATE chromatag-internal GTest::gtest GTest::gtest_main)
 include(GoogleTest)
 # Under the sanitizers: leaks of the Debian libraries themselves are not ours
 # (lsan.supp says which), allocations record whole stacks (through the
@@ -91,4 +91,11 @@ set_tests_properties(consumer PROPERTIES LABELS install TIMEOUT 600)
 
 if(CHROMATAG_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# The shared library exports its public API and nothing of src/'s.
+if(BUILD_SHARED_LIBS)
+  add_test(NAME exports COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.py $<TARGET_FILE:chromatag>
+           ${PROJECT_SOURCE_DIR}/include)
+  set_tests_properties(exports PROPERTIES LABELS unit)
 endif()

@@ -121,6 +121,7 @@ class Map:
         self.owner = {}  # public header (board.hpp) -> stage
         self.shared = {}  # shared public header -> set of folders, or None for every folder
         self.shared_line = {}
+        self.generated = set()  # shared headers the build makes
         self.rules = {}  # folder -> Rule
         self.moves = {}  # src/... path -> folder it is moving to
         self.move_line = {}
@@ -192,6 +193,9 @@ def read_map(root):
                     raise MapError(f"{DOC}:{line}: {header} shared with `{folder}`, which is no folder of the stage table")
             m.shared[header] = set(who)
         m.shared_line[header] = line
+        # A third cell "generated": the build makes it (no file in the tree).
+        if len(cells) > 2 and cells[2].strip().startswith("generated"):
+            m.generated.add(header)
 
     rules_table = find_table(tables, RULES_TABLE, where)
     for line, cells in rules_table[2]:
@@ -318,7 +322,7 @@ def check(root):
 
     for header in sorted(set(m.owner) | set(m.shared)):
         exists = any(os.path.isfile(os.path.join(root, "include", "chromatag", header + ext)) for ext in ("", ".in"))
-        if exists:
+        if exists or header in m.generated:
             continue
         if header in m.owner:
             r.errors.append(f"{DOC}: the stage table names {header} as {m.owner[header]}'s, and there is no include/chromatag/{header}")
@@ -404,7 +408,8 @@ def check(root):
                 if header not in m.owner and header not in m.shared:
                     r.errors.append(f"{at}: #include \"{name}\": {header} is in no row of the stage table nor shared ({DOC})")
                     continue
-                if not os.path.isfile(os.path.join(root, target)) and not os.path.isfile(os.path.join(root, target + ".in")):
+                if (not os.path.isfile(os.path.join(root, target)) and not os.path.isfile(os.path.join(root, target + ".in"))
+                        and header not in m.generated):
                     r.errors.append(f"{at}: #include \"{name}\": there is no {target}")
                     continue
                 stage = m.owner.get(header)

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "chromatag/chroma_family.hpp"
-#include "chromatag/data.hpp"
+#include "io/data_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace chromatag;

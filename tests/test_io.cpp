@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "io/process.hpp"
 #include "io/temp_folder.hpp"
 #include "temp_dir.hpp"

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/verify.hpp"

@@ -17,6 +17,7 @@
 #include "chromatag/chroma_family.hpp"
 #include "chromatag/io.hpp"
 #include "chromatag/tag.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -26,7 +27,7 @@ struct BoardGrid {
     int tags() const { return cols * rows; }
 };
 // Throws std::invalid_argument naming the text; each count 1..100.
-BoardGrid parse_board_grid(std::string_view text);
+CHROMATAG_EXPORT BoardGrid parse_board_grid(std::string_view text);
 
 inline constexpr int kMaxBoardSide = 100;
 // The description format's name and the newest version this release reads.
@@ -47,7 +48,7 @@ struct BoardTag {
 // tag's size square, x to the right along a row, y down the page, z = 0 on
 // the board (so z points into it: right-handed, as a camera facing the
 // board has its own z).
-struct Board {
+struct CHROMATAG_EXPORT Board {
     std::string family;
     BoardGrid grid;
     double tag_size_m = 0;  // the size square's edge
@@ -68,20 +69,20 @@ struct Board {
 // The least spacing a family's boards may have: neighbours' quiet zones
 // must not overlap (2 quiet-zone cells over the size square: 0.25 for
 // tag36h11).
-double min_board_spacing(const ChromaFamily& family);
+CHROMATAG_EXPORT double min_board_spacing(const ChromaFamily& family);
 
 // A board of `specs`, grid.tags() of them, row by row. Throws
 // std::invalid_argument naming what is wrong: a count that is not the
 // grid's, a spacing below min_board_spacing or above 10, a size that is not
 // positive, a code listed twice on code A.
-Board make_board(const ChromaFamily& family, BoardGrid grid, double tag_size_m, double spacing,
+CHROMATAG_EXPORT Board make_board(const ChromaFamily& family, BoardGrid grid, double tag_size_m, double spacing,
                  const std::vector<TagSpec>& specs);
 
 // The description as JSON (keys in a fixed order, one tag a line) and as
 // OpenCV FileStorage YAML (cv::FileStorage reads it; the corners as a
 // tags*4 x 3 matrix). Same board, same bytes.
-std::string board_json(const Board& board);
-std::string board_yaml(const Board& board);
+CHROMATAG_EXPORT std::string board_json(const Board& board);
+CHROMATAG_EXPORT std::string board_yaml(const Board& board);
 
 // Parses a description, JSON or FileStorage YAML (told apart by the
 // "%YAML" header), and checks every field before anything uses it: the
@@ -89,10 +90,10 @@ std::string board_yaml(const Board& board);
 // (four finite points whose edges are the tag size, within a micrometre),
 // code A not repeated. Throws ReadError (io.hpp) prefixed `where`
 // and naming the field.
-Board parse_board(const std::string& text, const std::string& where);
+CHROMATAG_EXPORT Board parse_board(const std::string& text, const std::string& where);
 // The file read and parsed; ReadError naming it when it is missing or unreadable.
-Board read_board(const std::filesystem::path& path);
+CHROMATAG_EXPORT Board read_board(const std::filesystem::path& path);
 // That the board is of `family` and its codes exist there; ReadError otherwise.
-void check_board_family(const Board& board, const ChromaFamily& family, const std::string& where);
+CHROMATAG_EXPORT void check_board_family(const Board& board, const ChromaFamily& family, const std::string& where);
 
 }  // namespace chromatag

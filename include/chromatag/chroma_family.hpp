@@ -8,10 +8,11 @@
 #include <vector>
 
 #include "chromatag/family.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
-class ChromaFamily {
+class CHROMATAG_EXPORT ChromaFamily {
 public:
     // families/NAME.json from the folder in $CHROMATAG_FAMILIES, else the
     // project's own. Throws std::invalid_argument naming the known families,

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "chromatag/export.hpp"
+
 namespace chromatag {
 
 // CIELab relative to D65: what OpenCV's BGR2Lab computes from an sRGB frame.
@@ -21,13 +23,13 @@ enum class DeviceSpace { rgb, cmyk, grey };
 // A profile that cannot be used: missing, unreadable, not ICC, corrupt, or
 // not an RGB/CMYK/grey output or display profile. The message starts with
 // the file or preset and says which.
-class ProfileError : public std::invalid_argument {
+class CHROMATAG_EXPORT ProfileError : public std::invalid_argument {
 public:
     using std::invalid_argument::invalid_argument;
 };
 
 // An ICC profile of an output or display device (wraps a Little CMS profile).
-class Profile {
+class CHROMATAG_EXPORT Profile {
 public:
     // Little CMS's built-in sRGB.
     static Profile srgb();
@@ -67,13 +69,13 @@ private:
 
 // Little CMS's MD5 profile ID of serialised ICC bytes (what Profile::md5()
 // gives for the same profile). Throws std::runtime_error if they are not ICC.
-std::string icc_md5(std::span<const std::uint8_t> bytes);
+CHROMATAG_EXPORT std::string icc_md5(std::span<const std::uint8_t> bytes);
 
 // Device values (0..1 a channel, profile.channels() each) to the Lab an sRGB
 // camera records: device -> sRGB (relative colorimetric, clipped to what the
 // camera can represent) -> XYZ -> Lab(D65). CMYK values are ink amounts
 // (0 = paper), grey and RGB values 0 = black.
-class CameraView {
+class CHROMATAG_EXPORT CameraView {
 public:
     explicit CameraView(const Profile& device);
     // Lab(D65) the camera sees for each colour (device values, channels() each).

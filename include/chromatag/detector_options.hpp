@@ -12,6 +12,7 @@
 
 #include "chromatag/camera.hpp"
 #include "chromatag/tag.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -29,9 +30,9 @@ enum class ChromaChannel {
     opponent_and_lightness,  // the opponent channel, then every region again on it less the luma
 };
 // "opponent", "lab_a", "opponent+lightness".
-const char* to_string(ChromaChannel channel);
-std::optional<ChromaChannel> parse_chroma_channel(std::string_view word);
-std::vector<std::string> chroma_channel_names();
+CHROMATAG_EXPORT const char* to_string(ChromaChannel channel);
+CHROMATAG_EXPORT std::optional<ChromaChannel> parse_chroma_channel(std::string_view word);
+CHROMATAG_EXPORT std::vector<std::string> chroma_channel_names();
 
 // The knobs, named as libapriltag names its own. The search runs in passes,
 // each with its own switch but the first; docs/method.md has the table of
@@ -73,7 +74,7 @@ enum class OptionType {
 
 // One row of the table. camera and tag_size_m are not in it: a pose's
 // inputs, checked together by the Detector.
-struct DetectorOption {
+struct CHROMATAG_EXPORT DetectorOption {
     std::string_view name;  // DetectorOptions' field, and the Python keyword
     std::string_view flag;  // chromatag-detect's long flag, without "--"
     OptionType type;
@@ -90,13 +91,13 @@ struct DetectorOption {
 };
 
 // Every option, in DetectorOptions' order, shorthands last.
-std::span<const DetectorOption> detector_options();
+CHROMATAG_EXPORT std::span<const DetectorOption> detector_options();
 // The row named `name`, or nullptr.
-const DetectorOption* find_detector_option(std::string_view name);
+CHROMATAG_EXPORT const DetectorOption* find_detector_option(std::string_view name);
 // Why `value` is not one `option` takes ("must be a whole number from 0 to
 // 3"), or empty when it is. The caller names the option its own way.
-std::string check_option(const DetectorOption& option, const OptionValue& value);
+CHROMATAG_EXPORT std::string check_option(const DetectorOption& option, const OptionValue& value);
 // What an option is set to, as a user would write it ("2", "on", "unset").
-std::string option_text(const OptionValue& value);
+CHROMATAG_EXPORT std::string option_text(const OptionValue& value);
 
 }  // namespace chromatag

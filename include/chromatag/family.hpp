@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "chromatag/export.hpp"
+
 struct apriltag_family;
 
 namespace chromatag {
@@ -19,7 +21,7 @@ struct CellGrid {
     std::uint8_t& at(int x, int y) { return cells[static_cast<std::size_t>(y * width + x)]; }
 };
 
-class Family {
+class CHROMATAG_EXPORT Family {
 public:
     // Every family libapriltag ships; throws std::invalid_argument naming the
     // known families when `name` is not one of them.

@@ -7,9 +7,11 @@
 
 #include <opencv2/core.hpp>
 
+#include "chromatag/export.hpp"
+
 namespace chromatag {
 
-class FrameSource {
+class CHROMATAG_EXPORT FrameSource {
 public:
     // Throws std::runtime_error naming the path when it is none of these.
     static std::unique_ptr<FrameSource> open(const std::filesystem::path& path, bool grey = false);

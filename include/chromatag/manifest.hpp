@@ -15,6 +15,7 @@
 #include "chromatag/colour.hpp"
 #include "chromatag/io.hpp"
 #include "chromatag/tag.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -72,14 +73,14 @@ struct Manifest {
 
 
 // The manifest of `count` pages of `sheet` from `first`, and of every page.
-Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count);
-Manifest manifest_of(const Sheet& sheet);
+CHROMATAG_EXPORT Manifest manifest_of(const Sheet& sheet, std::size_t first, std::size_t count);
+CHROMATAG_EXPORT Manifest manifest_of(const Sheet& sheet);
 
 // As the writers embed it: one line of UTF-8 JSON, keys in a fixed order.
-std::string to_json(const Manifest& manifest);
+CHROMATAG_EXPORT std::string to_json(const Manifest& manifest);
 // to_json(manifest_of(...)): what a file of those pages carries.
-std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
-std::string manifest_json(const Sheet& sheet);
+CHROMATAG_EXPORT std::string manifest_json(const Sheet& sheet, std::size_t first, std::size_t count);
+CHROMATAG_EXPORT std::string manifest_json(const Sheet& sheet);
 
 // The newest layout of the JSON this release writes and reads.
 inline constexpr int kManifestVersion = 2;
@@ -92,10 +93,10 @@ inline constexpr double kMaxManifestMm = 100000;
 // fit the profile's space, each tag lies on its page, the pages are the
 // set's). Throws ReadError prefixed `where` and naming the field. Fields
 // no check relies on are taken when present and of their type.
-Manifest parse_manifest(const std::string& json, const std::string& where);
+CHROMATAG_EXPORT Manifest parse_manifest(const std::string& json, const std::string& where);
 
 // What only the family can tell: every tag's codes exist in it, and the
 // set's id list parses in it; returns that list. Throws ReadError.
-std::vector<TagSpec> check_manifest_family(const Manifest& manifest, const ChromaFamily& family, const std::string& where);
+CHROMATAG_EXPORT std::vector<TagSpec> check_manifest_family(const Manifest& manifest, const ChromaFamily& family, const std::string& where);
 
 }  // namespace chromatag

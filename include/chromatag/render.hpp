@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chromatag/sheet.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -17,10 +18,10 @@ const char* to_string(Format format);  // "pdf", "svg", "png"
 
 // Vector PDF of `count` pages from `first`, in the device's own values
 // (DeviceCMYK for a CMYK profile), with the profile as OutputIntent.
-std::vector<std::uint8_t> render_pdf(const Sheet& sheet, std::size_t first, std::size_t count);
-std::vector<std::uint8_t> render_pdf(const Sheet& sheet);
+CHROMATAG_EXPORT std::vector<std::uint8_t> render_pdf(const Sheet& sheet, std::size_t first, std::size_t count);
+CHROMATAG_EXPORT std::vector<std::uint8_t> render_pdf(const Sheet& sheet);
 // Vector SVG in millimetres, sRGB (the on-screen proof of the colours).
-std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page);
+CHROMATAG_EXPORT std::vector<std::uint8_t> render_svg(const Sheet& sheet, std::size_t page);
 
 struct PngReport {
     double worst_size_change = 0;  // relative change of a tag's size from snapping cells to pixels
@@ -29,11 +30,11 @@ struct PngReport {
 // Cells snapped to whole device pixels at `dpi`; records pHYs, iCCP, manifest.
 // A board's page is written at the resolution nearest `dpi` at which its
 // cells are whole pixels instead, so that its tags keep their size.
-std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report = nullptr);
+CHROMATAG_EXPORT std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, double dpi, PngReport* report = nullptr);
 
 // PNG chart of the a*b* plane: the printable region as the camera sees it,
 // the four swatches, the thresholds their contrasts are measured across.
-std::vector<std::uint8_t> render_palette_chart(const Palette& palette, const std::vector<GamutSample>& samples);
+CHROMATAG_EXPORT std::vector<std::uint8_t> render_palette_chart(const Palette& palette, const std::vector<GamutSample>& samples);
 
 struct OutputOptions {
     std::filesystem::path dir = "chromatag-out";
@@ -57,7 +58,7 @@ struct WriteHooks {
 // format per tag, named by family and ids. Each worker renders and stages
 // one file at a time (options.threads side by side), so memory grows with
 // the threads, not the pages. Returns the paths written.
-std::vector<std::filesystem::path> write_sheet(const Sheet& sheet, const OutputOptions& options,
+CHROMATAG_EXPORT std::vector<std::filesystem::path> write_sheet(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks = {});
 
 }  // namespace chromatag

@@ -11,6 +11,7 @@
 #include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -21,7 +22,7 @@ struct Paper {
 
 // A3, A4, A5, Letter, Legal (any case), or WxH with a unit, e.g. "100x150mm".
 // Throws std::invalid_argument naming the text.
-Paper paper_by_name(std::string_view name);
+CHROMATAG_EXPORT Paper paper_by_name(std::string_view name);
 
 struct SheetOptions {
     Paper paper = {"A4", 210, 297};
@@ -63,12 +64,12 @@ struct Sheet {
 };
 
 // Name of a per-tag file: family and ids, e.g. "tag36h11-12" or "tag36h11-12_40".
-std::string tag_file_stem(const std::string& family, const TagSpec& spec);
+CHROMATAG_EXPORT std::string tag_file_stem(const std::string& family, const TagSpec& spec);
 
 // A sheet that cannot be laid out or drawn as asked. The message says what
 // is wrong; the reason says which remedy applies, for a caller that knows
 // the options behind it (a command line names its flags).
-class LayoutError : public std::invalid_argument {
+class CHROMATAG_EXPORT LayoutError : public std::invalid_argument {
 public:
     enum class Reason {
         other,
@@ -87,7 +88,7 @@ private:
 
 // AprilTag mode draws code A alone, so each tag must carry one code (a == b).
 // Throws LayoutError (two_codes_in_april) naming the first that does not.
-void check_codes_for_mode(const std::vector<TagSpec>& specs, TagMode mode);
+CHROMATAG_EXPORT void check_codes_for_mode(const std::vector<TagSpec>& specs, TagMode mode);
 
 // A sheet as a user asks for one, in words and lengths with units (what
 // chromatag-gen's options and the Python module's generate() take);
@@ -119,29 +120,29 @@ struct SheetColours {
     Profile profile;
     Palette palette;
 };
-SheetColours request_colours(const SheetRequest& request);
+CHROMATAG_EXPORT SheetColours request_colours(const SheetRequest& request);
 
 // The family, the colours, the ids, then the layout, in that order; throws
 // what each step throws (std::invalid_argument for an unknown family,
 // ProfileError, PaletteError, SpecError, LayoutError).
-Sheet make_sheet(const SheetRequest& request);
+CHROMATAG_EXPORT Sheet make_sheet(const SheetRequest& request);
 
 // Packs the tags in a grid, row by row, as many pages as they need, with
 // gaps at least one quiet zone wide. Throws LayoutError when a tag cannot
 // fit, or when check_codes_for_mode refuses the specs.
-Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
+CHROMATAG_EXPORT Sheet layout_sheet(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options);
 
 // One board on one page, centred in the usable area above the footer: the
 // tags at the board's pitch, without labels or cut marks (the footer says
 // what the board is). Throws LayoutError (does_not_fit) saying by how much
 // a board that does not fit overflows, and what make_board throws.
-Sheet layout_board(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
+CHROMATAG_EXPORT Sheet layout_board(const ChromaFamily& family, const std::vector<TagSpec>& specs, const Palette& palette,
                    const SheetOptions& options, BoardGrid grid, double spacing);
 
 // The board a board sheet carries, in metres in the board's frame (as its
 // description states it). Throws std::invalid_argument for a sheet that is
 // not a board's.
-Board board_of(const Sheet& sheet);
+CHROMATAG_EXPORT Board board_of(const Sheet& sheet);
 
 }  // namespace chromatag

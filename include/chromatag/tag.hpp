@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "chromatag/chroma_family.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -19,11 +20,11 @@ enum class TagMode {
 };
 
 // "chroma" or "april": the word in the manifest and on the command line.
-const char* to_string(TagMode mode);
+CHROMATAG_EXPORT const char* to_string(TagMode mode);
 // The mode a word names; nullopt for any other word.
-std::optional<TagMode> parse_tag_mode(std::string_view word);
+CHROMATAG_EXPORT std::optional<TagMode> parse_tag_mode(std::string_view word);
 // Every mode's word, in declaration order.
-std::vector<std::string> tag_mode_names();
+CHROMATAG_EXPORT std::vector<std::string> tag_mode_names();
 
 struct TagSpec {
     std::uint32_t a = 0;  // code drawn on a*
@@ -37,7 +38,7 @@ std::string to_string(const TagSpec& spec);  // "12" when a == b, else "12:40"
 // A malformed or out-of-range item of an id list, or a tag listed twice.
 // The reason says which remedy applies, for a caller that knows the options
 // behind it (a command line names its flags).
-class SpecError : public std::invalid_argument {
+class CHROMATAG_EXPORT SpecError : public std::invalid_argument {
 public:
     enum class Reason {
         other,
@@ -59,15 +60,15 @@ enum class Copies { refuse, allow };
 // the item and the valid range. A tag listed twice (12,12; all,all; 0-5,3)
 // is refused, naming it and the items it came from, unless copies are
 // allowed: then the tags are kept as listed, in order.
-std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family, Copies copies = Copies::refuse);
+CHROMATAG_EXPORT std::vector<TagSpec> parse_tag_specs(std::string_view text, const ChromaFamily& family, Copies copies = Copies::refuse);
 
 // Throws SpecError (duplicate) naming the first tag of `specs` that is
 // listed a second time.
-void check_unique(const std::vector<TagSpec>& specs);
+CHROMATAG_EXPORT void check_unique(const std::vector<TagSpec>& specs);
 
 // `specs` as an id list in its shortest usual form ("0-586", "5:9,12"):
 // parse_tag_specs gives the same list back.
-std::string compact_id_list(const std::vector<TagSpec>& specs);
+CHROMATAG_EXPORT std::string compact_id_list(const std::vector<TagSpec>& specs);
 
 // Bits of one cell of a composed tag.
 enum CellBits : std::uint8_t { kBitA = 1, kBitB = 2 };
@@ -75,6 +76,6 @@ enum CellBits : std::uint8_t { kBitA = 1, kBitB = 2 };
 // The tag as a total_width grid of cells, each carrying (a-bit, b-bit):
 // a-bit from code A as libapriltag draws it, b-bit from code B turned as the
 // family says (180 degrees). The family's quiet zone is part of the grid.
-CellGrid compose(const ChromaFamily& family, TagSpec spec);
+CHROMATAG_EXPORT CellGrid compose(const ChromaFamily& family, TagSpec spec);
 
 }  // namespace chromatag

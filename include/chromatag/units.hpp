@@ -4,9 +4,11 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "chromatag/export.hpp"
+
 namespace chromatag {
 
-class UnitError : public std::invalid_argument {
+class CHROMATAG_EXPORT UnitError : public std::invalid_argument {
 public:
     using std::invalid_argument::invalid_argument;
 };
@@ -16,7 +18,7 @@ public:
 // UnitError naming the text when it is unparsable, or not positive (negative,
 // when `allow_zero`).
 // Lengths above 100 m are refused too (a typo, or an overflow waiting).
-double parse_length_mm(std::string_view text, bool allow_zero = false);
+CHROMATAG_EXPORT double parse_length_mm(std::string_view text, bool allow_zero = false);
 
 inline constexpr double kMmPerInch = 25.4;
 inline constexpr double kPtPerMm = 72.0 / kMmPerInch;

@@ -15,11 +15,12 @@
 #include "chromatag/detect.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/tag.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
 enum class FileKind { pdf, svg, png };
-const char* to_string(FileKind kind);
+CHROMATAG_EXPORT const char* to_string(FileKind kind);
 
 // The resolutions files are rendered at for checking: below, a cell is too
 // few pixels to measure; above, a page's raster outgrows memory.
@@ -41,7 +42,7 @@ inline constexpr double kMinCellPixels = 6, kMaxCheckPixels = 2e8, kMaxCheckSide
 // profile and resampled to `dpi`. PDF and SVG pages are rendered finer when
 // `dpi` would give a cell fewer than kMinCellPixels (so every cell can be
 // told apart), and no page larger than kMaxCheckPixels is rendered.
-class OutputFile {
+class CHROMATAG_EXPORT OutputFile {
 public:
     // Throws ReadError naming the file and the problem.
     static std::unique_ptr<OutputFile> open(const std::filesystem::path& path, double dpi);
@@ -85,7 +86,7 @@ struct CheckResult {
 // Ids only: every expected tag found as many times as it is listed, with its id pair (b* as
 // the family turns it, which the detector enforces), nothing else found,
 // and no cell misread (hamming at most `max_hamming` on both channels).
-CheckResult check_detections(const std::vector<TagSpec>& expected, const std::vector<Detection>& found,
+CHROMATAG_EXPORT CheckResult check_detections(const std::vector<TagSpec>& expected, const std::vector<Detection>& found,
                              int max_hamming = 0);
 
 struct VerifyOptions {
@@ -120,7 +121,7 @@ struct TagResult {
     bool ok() const { return problems.empty(); }
 };
 
-struct FileResult {
+struct CHROMATAG_EXPORT FileResult {
     std::filesystem::path path;
     FileKind kind = FileKind::png;
     std::string read_error;              // set when the file could not be read
@@ -137,7 +138,7 @@ struct FileResult {
 // Opens, renders, detects and checks one file. Never throws for a bad file:
 // a read failure is reported in the result. An annotated page that cannot
 // be written is an error of the run: OutputError (io.hpp) naming it.
-FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
+CHROMATAG_EXPORT FileResult verify_file(const std::filesystem::path& path, const VerifyOptions& options);
 
 // Told of each file's result in the order the files were given, as soon as
 // it and those before it are done; calls never overlap, and come from
@@ -148,7 +149,7 @@ using FileReport = std::function<void(std::size_t index, const FileResult& resul
 // side, one a thread, or a lone file's pages on them all. The results come
 // in the order the files were given. The annotation folder, if asked for,
 // is made (or refused with OutputError) before any file is opened.
-std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
+CHROMATAG_EXPORT std::vector<FileResult> verify_files(const std::vector<std::filesystem::path>& paths, const VerifyOptions& options,
                                      const FileReport& report = {});
 
 // A whole run checked: its files against the manifest chromatag-gen
@@ -164,12 +165,12 @@ struct SetResult {
 // The manifest of a run (--manifest), checked as parse_manifest checks a
 // file's, and that it is a run's: it names its formats, holds every page
 // of its set, and its pages hold the set's tags. Throws ReadError.
-Manifest read_run_manifest(const std::filesystem::path& path);
+CHROMATAG_EXPORT Manifest read_run_manifest(const std::filesystem::path& path);
 
 // Whether `files` are the whole run: every page of the run in every format
 // it wrote, each exactly once, with the run's tags; no file of another run
 // or of a format it did not write. A file's own checks are in its result.
-SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
+CHROMATAG_EXPORT SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
 
 // A board description (board.hpp) checked against the board files it
 // describes: among the files, those whose manifest is a board's with the
@@ -190,15 +191,15 @@ struct BoardResult {
 
 // Whether `path` names a board description: a .json, .yml or .yaml file
 // whose text says it is one (a manifest or any other JSON is not).
-bool is_board_description(const std::filesystem::path& path);
+CHROMATAG_EXPORT bool is_board_description(const std::filesystem::path& path);
 
-BoardResult check_board_description(const std::filesystem::path& description, const std::vector<FileResult>& files,
+CHROMATAG_EXPORT BoardResult check_board_description(const std::filesystem::path& description, const std::vector<FileResult>& files,
                                     double tolerance_mm);
 
 // The reports as JSON text, in the fields chromatag-verify --json prints
 // (docs/verify.md); text that is not UTF-8 is replaced, not refused.
-std::string to_json(const FileResult& result);
-std::string to_json(const SetResult& result, const std::filesystem::path& manifest);
-std::string to_json(const BoardResult& result);
+CHROMATAG_EXPORT std::string to_json(const FileResult& result);
+CHROMATAG_EXPORT std::string to_json(const SetResult& result, const std::filesystem::path& manifest);
+CHROMATAG_EXPORT std::string to_json(const BoardResult& result);
 
 }  // namespace chromatag

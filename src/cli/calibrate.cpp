@@ -14,6 +14,7 @@
 #include "chromatag/detect.hpp"
 #include "chromatag/frames.hpp"
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"

@@ -9,6 +9,7 @@
 
 #include "chromatag/board.hpp"
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/render.hpp"

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/simulate.hpp"
 #include "chromatag/verify.hpp"
 #include "chromatag/version.hpp"

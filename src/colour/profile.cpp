@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "chromatag/colour.hpp"
-#include "chromatag/data.hpp"
+#include "io/data_dir.hpp"
 #include "colour/lcms.hpp"
 #include "colour/profile_data.hpp"
 #include "common/text.hpp"

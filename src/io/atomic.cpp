@@ -1,4 +1,5 @@
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

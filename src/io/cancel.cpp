@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "io/tracking.hpp"
 
 namespace chromatag {

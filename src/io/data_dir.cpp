@@ -1,4 +1,4 @@
-#include "chromatag/data.hpp"
+#include "io/data_dir.hpp"
 
 #include <dlfcn.h>
 

@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "io/tracking.hpp"
 
 extern char** environ;

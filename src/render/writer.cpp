@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/render.hpp"
 #include "chromatag/units.hpp"
 #include "io/workers.hpp"

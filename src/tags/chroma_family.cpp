@@ -1,5 +1,5 @@
 #include "chromatag/chroma_family.hpp"
-#include "chromatag/data.hpp"
+#include "io/data_dir.hpp"
 #include "common/text.hpp"
 
 #include <cstdint>

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "verify/page_check.hpp"
 
 namespace chromatag::verify {

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "chromatag/manifest.hpp"
 #include "chromatag/simulate.hpp"
 #include "chromatag/verify.hpp"

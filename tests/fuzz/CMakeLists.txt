@@ -6,7 +6,7 @@ foreach(t ${CHROMATAG_FUZZ_TARGETS})
   target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(fuzz_${t} PRIVATE ${CHROMATAG_WARNINGS} -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${t} PRIVATE chromatag)
+  target_link_libraries(fuzz_${t} PRIVATE chromatag-internal)
   # -runs=0: every file of the corpus once, nothing new tried or written.
   add_test(NAME fuzz_replay_${t}
            COMMAND fuzz_${t} -runs=0 -timeout=60 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})

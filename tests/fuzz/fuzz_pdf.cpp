@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "chromatag/io.hpp"
+#include "chromatag/tool_support.hpp"
 #include "opened.hpp"
 #include "scratch.hpp"
 
