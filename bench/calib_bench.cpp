@@ -42,8 +42,8 @@ namespace {
 
 // The camera to be recovered: 4:3, the principal point off the centre, fy
 // a little under fx, barrel distortion as a wide webcam lens has.
-ViewCamera truth_camera() {
-    ViewCamera c;
+Camera truth_camera() {
+    Camera c;
     c.image_size = {1280, 960};
     c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
     c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
@@ -193,7 +193,7 @@ Solved calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Ptr<cv:
 // The detected corners against where the true camera puts them: the RMS
 // distance, and the mean offset (what a pose absorbs and a principal point
 // may take up).
-CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector<ViewPose>& poses, const ViewCamera& cam, bool by_tag) {
+CornerTruth corner_truth(const std::vector<ViewPoints>& views, const std::vector<ViewPose>& poses, const Camera& cam, bool by_tag) {
     double sum = 0, outward = 0;
     cv::Point2d mean;
     std::size_t n = 0;
@@ -226,7 +226,7 @@ cv::Matx33d rotation(const cv::Vec3d& axis_angle) {
 // 5-45 degrees about an axis in any direction, rolled within +-60 degrees,
 // off the frame's centre; every fifth pushed so that about a quarter of the
 // board leaves the frame.
-std::vector<ViewPose> make_poses(const ViewCamera& cam, const cv::Point3d& centre_in_print) {
+std::vector<ViewPose> make_poses(const Camera& cam, const cv::Point3d& centre_in_print) {
     cv::RNG rng(20240611);
     std::vector<ViewPose> poses;
     const double fx = cam.matrix(0, 0), fy = cam.matrix(1, 1);
@@ -350,7 +350,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
         for (cv::Point2f& p : v.charuco) p -= cv::Point2f(0.5f, 0.5f);
         for (cv::Point2f& p : v.image) p -= cv::Point2f(0.5f, 0.5f);
     }
-    const ViewCamera& cam = renderer.camera();
+    const Camera& cam = renderer.camera();
     r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
     r.chroma.all = calibrate_chromatag(r.chroma.detections, prints.board, size);
     for (int n : {5, 10, 15}) {
@@ -368,7 +368,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
 }
 
 // Relative errors of fx, fy, cx, cy, in percent.
-std::array<double, 4> errors(const Solved& c, const ViewCamera& truth) {
+std::array<double, 4> errors(const Solved& c, const Camera& truth) {
     const cv::Matx33d& k = c.matrix;
     const cv::Matx33d& t = truth.matrix;
     return {100 * (k(0, 0) - t(0, 0)) / t(0, 0), 100 * (k(1, 1) - t(1, 1)) / t(1, 1), 100 * (k(0, 2) - t(0, 2)) / t(0, 2),
@@ -388,7 +388,7 @@ double points_per_view(const SystemRun& s) {
     return v ? static_cast<double>(n) / static_cast<double>(v) : 0;
 }
 
-void print_run(const RunResult& r, const ViewCamera& truth) {
+void print_run(const RunResult& r, const Camera& truth) {
     std::printf("\n### %s%s\n\n", r.setting.c_str(), r.occluded ? ", a third of each board hidden" : "");
     std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
@@ -431,7 +431,7 @@ void print_run(const RunResult& r, const ViewCamera& truth) {
     }
 }
 
-nlohmann::json to_json(const Solved& c, const ViewCamera& truth) {
+nlohmann::json to_json(const Solved& c, const Camera& truth) {
     nlohmann::json j = {{"ok", c.ok}, {"views", c.views}};
     if (!c.ok) {
         j["error"] = c.error;
@@ -475,7 +475,7 @@ int main(int argc, char** argv) {
     }
     const fs::path dir = tmpl;
     try {
-        const ViewCamera truth = truth_camera();
+        const Camera truth = truth_camera();
         std::fprintf(stderr, "boards: writing and reading back the ChromaTag board, drawing the ChArUco board\n");
         // The ChArUco board's square length is fixed once the pixels are:
         // make it from a first guess, then again at the printed size.

@@ -47,9 +47,9 @@ struct Job {
 
 // What simulate_camera reads of a capture without noise: two such captures
 // that agree on it make the same frame.
-using Camera = std::tuple<int, bool, double, double, bool, int>;
+using CameraSettings = std::tuple<int, bool, double, double, bool, int>;
 
-Camera camera_of(const Capture& c) {
+CameraSettings camera_of(const Capture& c) {
     return {static_cast<int>(c.illuminant), c.white_balance, c.exposure_ev, c.blur_sigma_px, c.bayer, c.jpeg_quality};
 }
 
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
             const cv::Mat photo = cv::imread(photos[p].string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
             const cv::Mat scene = bench::cover(photo, size);
-            std::map<Camera, Found> seen;  // this photograph's noiseless frames, by camera
+            std::map<CameraSettings, Found> seen;  // this photograph's noiseless frames, by camera
             for (std::size_t j = 0; j < jobs.size(); ++j) {
                 const Job& job = jobs[j];
                 const bool same = job.capture && job.capture->noise == 0 && seen.count(camera_of(*job.capture));

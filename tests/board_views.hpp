@@ -12,34 +12,29 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/board.hpp"
+#include "chromatag/camera.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
 #include "perspective.hpp"
 #include "tag_image.hpp"
-
-struct ViewCamera {
-    cv::Matx33d K;
-    std::vector<double> distortion;  // OpenCV's order
-    cv::Size size;
-};
 
 class BoardViews {
 public:
     // `px` picture pixels a cell. Tags are placed on whole picture pixels:
     // a board whose pitch is a whole number of cells is drawn exactly.
     BoardViews(const chromatag::Board& board, const chromatag::ChromaFamily& family, const chromatag::Palette& palette,
-               const ViewCamera& camera, int px = 16)
+               const chromatag::Camera& camera, int px = 16)
         : board_(board), family_(family), palette_(palette), camera_(camera), px_(px) {
         cell_m_ = board.tag_size_m / family.width_at_border();
         margin_cells_ = 2 * family.border_offset() + 2;  // the grids beyond the size squares, then paper
         // The ray through every sample, once: it depends on the camera only.
-        const cv::Size big = camera.size * kSuper;
+        const cv::Size big = camera.image_size * kSuper;
         std::vector<cv::Point2f> pixels;
         pixels.reserve(static_cast<std::size_t>(big.area()));
         for (int y = 0; y < big.height; ++y)
             for (int x = 0; x < big.width; ++x)
                 pixels.emplace_back((static_cast<float>(x) + 0.5f) / kSuper - 0.5f, (static_cast<float>(y) + 0.5f) / kSuper - 0.5f);
-        cv::undistortPoints(pixels, rays_, camera.K, camera.distortion, cv::noArray(), cv::noArray(),
+        cv::undistortPoints(pixels, rays_, camera.matrix, camera.distortion, cv::noArray(), cv::noArray(),
                             cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 10, 1e-10));
     }
 
@@ -65,7 +60,7 @@ public:
         const cv::Matx33d G(R(0, 0), R(0, 1), t[0], R(1, 0), R(1, 1), t[1], R(2, 0), R(2, 1), t[2]);
         const cv::Matx33d Gi = G.inv();
         const double scale = px_ / cell_m_, off = (margin_cells_ - family_.border_offset()) * px_;
-        const cv::Size big = camera_.size * kSuper;
+        const cv::Size big = camera_.image_size * kSuper;
         cv::Mat mx(big, CV_32F), my(big, CV_32F);
         for (int y = 0; y < big.height; ++y)
             for (int x = 0; x < big.width; ++x) {
@@ -77,7 +72,7 @@ public:
             }
         cv::Mat sampled, frame;
         cv::remap(pic, sampled, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(90, 100, 95));
-        cv::resize(sampled, frame, camera_.size, 0, 0, cv::INTER_AREA);
+        cv::resize(sampled, frame, camera_.image_size, 0, 0, cv::INTER_AREA);
         return frame;
     }
 
@@ -86,7 +81,7 @@ public:
         cv::Vec3d rvec;
         cv::Rodrigues(R, rvec);
         std::vector<cv::Point2d> out;
-        cv::projectPoints(std::vector<cv::Point3d>{p}, rvec, t, camera_.K, camera_.distortion, out);
+        cv::projectPoints(std::vector<cv::Point3d>{p}, rvec, t, camera_.matrix, camera_.distortion, out);
         return out[0];
     }
 
@@ -100,7 +95,7 @@ private:
     const chromatag::Board& board_;
     const chromatag::ChromaFamily& family_;
     const chromatag::Palette& palette_;
-    ViewCamera camera_;
+    chromatag::Camera camera_;
     int px_;
     double cell_m_ = 0;
     int margin_cells_ = 0;
@@ -124,8 +119,8 @@ inline const chromatag::Board& board() {
     return b;
 }
 
-inline const ViewCamera& camera() {
-    static const ViewCamera c{cv::Matx33d(820, 0, 486.5, 0, 824, 355.25, 0, 0, 1), {-0.18, 0.09, 0.0012, -0.0008, 0}, {960, 720}};
+inline const chromatag::Camera& camera() {
+    static const chromatag::Camera c{cv::Matx33d(820, 0, 486.5, 0, 824, 355.25, 0, 0, 1), {-0.18, 0.09, 0.0012, -0.0008, 0}, {960, 720}};
     return c;
 }
 

@@ -18,7 +18,7 @@ const ChromaFamily& f36() { return ChromaFamily::get("tag36h11"); }
 
 std::vector<TagSpec> ids(std::uint32_t first, int n) { return scene::ids(first, n); }
 const Board& board() { return scene::board(); }
-const ViewCamera& camera() { return scene::camera(); }
+const Camera& camera() { return scene::camera(); }
 using scene::Placement;
 using scene::place;
 
@@ -26,14 +26,6 @@ const BoardViews& views() {
     static const Palette palette = choose_palette(Profile::srgb());
     static const BoardViews v(board(), f36(), palette, camera());
     return v;
-}
-
-CameraModel true_camera() {
-    CameraModel m;
-    m.matrix = camera().K;
-    m.distortion = camera().distortion;
-    m.image_size = camera().size;
-    return m;
 }
 
 std::vector<Detection> detect(const cv::Mat& frame) {
@@ -76,7 +68,7 @@ TEST(BoardMatch, ByCodeAWithCodeBAgreeing) {
         EXPECT_FLOAT_EQ(v.image_points[4 + k].x, static_cast<float>(100 + 10.0 * static_cast<double>(k) - 0.5));
     }
     EXPECT_EQ(match_board(b, {}).tag_count(), 0);
-    EXPECT_FALSE(estimate_board_pose(match_board(b, {}), true_camera()));
+    EXPECT_FALSE(estimate_board_pose(match_board(b, {}), camera()));
 }
 
 TEST(BoardPose, RecoveredFromEveryTagAndFromFewer) {
@@ -102,7 +94,7 @@ TEST(BoardPose, RecoveredFromEveryTagAndFromFewer) {
         const BoardView v = match_board(board(), detect(frame));
         EXPECT_EQ(v.tag_count(), 24 - static_cast<int>(c.hidden.size()));
         EXPECT_EQ(v.not_on_board + v.code_b_mismatch + v.repeated, 0);
-        const auto pose = estimate_board_pose(v, true_camera());
+        const auto pose = estimate_board_pose(v, camera());
         ASSERT_TRUE(pose);
         const double rot = rotation_error_deg(pose->R, c.at.R);
         const double trans = cv::norm(pose->tvec - c.at.t) / cv::norm(c.at.t);
@@ -120,10 +112,10 @@ TEST(BoardPose, RefusesABadCamera) {
     BoardView v;
     v.object_points.assign(4, {0, 0, 0});
     v.image_points.assign(4, {0, 0});
-    CameraModel c = true_camera();
+    Camera c = camera();
     c.matrix(0, 0) = 0;
     EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
-    c = true_camera();
+    c = camera();
     c.distortion = {0.1, 0.2, 0.3};
     EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
 }
@@ -132,9 +124,9 @@ TEST(Calibrate, RecoversTheCamera) {
     std::vector<BoardView> vs;
     for (const Placement& p : scene::calibration_placements())
         vs.push_back(match_board(board(), detect(views().render(p.R, p.t, views().picture()))));
-    const Calibration c = calibrate_camera(vs, camera().size);
+    const Calibration c = calibrate_camera(vs, camera().image_size);
     ASSERT_EQ(c.used_views(), static_cast<int>(vs.size()));
-    const cv::Matx33d& K = c.camera.matrix, &T = camera().K;
+    const cv::Matx33d& K = c.camera.matrix, &T = camera().matrix;
     const double efx = K(0, 0) / T(0, 0) - 1, efy = K(1, 1) / T(1, 1) - 1;
     const double ecx = (K(0, 2) - T(0, 2)) / T(0, 2), ecy = (K(1, 2) - T(1, 2)) / T(1, 2);
     std::printf("  %d views: RMS %.3f px; fx %.2f (%+.3f%%), fy %.2f (%+.3f%%), cx %.2f (%+.3f%%), cy %.2f (%+.3f%%)\n",
@@ -151,7 +143,7 @@ TEST(Calibrate, RecoversTheCamera) {
     EXPECT_LE(c.rms_px, 0.3);
     ASSERT_EQ(c.camera.distortion.size(), 5u);
     EXPECT_NEAR(c.camera.distortion[0], camera().distortion[0], 0.02);
-    EXPECT_EQ(c.camera.image_size, camera().size);
+    EXPECT_EQ(c.camera.image_size, camera().image_size);
     // Each view's pose is the board's as placed.
     for (std::size_t i = 0; i < vs.size(); ++i) {
         cv::Matx33d R;
@@ -165,8 +157,8 @@ TEST(Calibrate, RecoversTheCamera) {
     EXPECT_EQ(yaml, camera_yaml(c, board()));
     EXPECT_EQ(yaml.find("calibration_time"), std::string::npos);
     EXPECT_NE(camera_yaml(c, board(), "2024-01-02 03:04:05").find("calibration_time: \"2024-01-02 03:04:05\""), std::string::npos);
-    const CameraModel back = parse_camera(yaml, "camera.yml");
-    EXPECT_EQ(back.image_size, camera().size);
+    const Camera back = parse_camera(yaml, "camera.yml");
+    EXPECT_EQ(back.image_size, camera().image_size);
     for (int i = 0; i < 9; ++i) EXPECT_DOUBLE_EQ(back.matrix.val[i], K.val[i]);
     EXPECT_EQ(back.distortion, c.camera.distortion);
     for (const char* key : {"nr_of_frames: 14", "image_width: 960", "image_height: 720", "board_width: 4", "board_height: 6",
@@ -216,7 +208,7 @@ TEST(CameraFile, EveryFieldChecked) {
                              "   data: [ -0.1, 0.01, 0., 0., 0. ]\n"
                              "avg_reprojection_error: 0.2\n"
                              "per_view_reprojection_errors: !!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: f\n   data: [ 0.1, 0.3 ]\n";
-    const CameraModel c = parse_camera(good, "c.yml");
+    const Camera c = parse_camera(good, "c.yml");
     EXPECT_EQ(c.image_size, cv::Size(640, 480));
     EXPECT_EQ(c.intrinsics().fx, 600);
     EXPECT_EQ(c.distortion.size(), 5u);
@@ -264,7 +256,7 @@ TEST(CameraFile, EveryFieldChecked) {
 // (its XML parser crashes on some broken text): the camera fuzz target's
 // seeds.
 TEST(CameraFile, YamlReadXmlAndJsonRefused) {
-    const CameraModel c = read_camera("tests/fuzz/corpus/camera/seed-camera.yml");
+    const Camera c = read_camera("tests/fuzz/corpus/camera/seed-camera.yml");
     EXPECT_EQ(c.image_size, cv::Size(640, 480));
     EXPECT_EQ(c.intrinsics().fx, 600);
     ASSERT_EQ(c.distortion.size(), 5u);

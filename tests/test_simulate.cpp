@@ -478,8 +478,8 @@ TEST(Simulate, CameraRejectsWhatItCannotSimulate) {
 namespace {
 
 // A camera with the kind of distortion a wide phone or webcam lens has.
-ViewCamera view_camera() {
-    ViewCamera c;
+Camera view_camera() {
+    Camera c;
     c.matrix = cv::Matx33d(420, 0, 166.3, 0, 415, 118.7, 0, 0, 1);
     c.distortion = {-0.22, 0.05, 0.001, -0.0008, 0};
     c.image_size = {320, 240};
@@ -504,7 +504,7 @@ double srgb_to_linear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v 
 // Where the projected line from `a` to `b` (metres, the print's frame)
 // crosses image row (or column, `along_x` false) `at`, by projectPoints
 // at every hundredth of a millimetre.
-std::optional<double> crossing(const ViewCamera& cam, const cv::Vec3d& rvec, const cv::Vec3d& tvec, cv::Point3d a, cv::Point3d b,
+std::optional<double> crossing(const Camera& cam, const cv::Vec3d& rvec, const cv::Vec3d& tvec, cv::Point3d a, cv::Point3d b,
                                double at, bool along_x) {
     std::vector<cv::Point3d> line;
     const int steps = static_cast<int>(cv::norm(b - a) * 1e5);
@@ -528,7 +528,7 @@ TEST(SimulateView, EdgesLandWhereProjectPointsPutsThem) {
     // A black square 40 mm wide on white, its centre 40 mm into the print.
     cv::Mat print(800, 800, CV_8UC3, cv::Scalar::all(255));
     print(cv::Rect(200, 200, 400, 400)).setTo(cv::Scalar::all(0));
-    const ViewCamera cam = view_camera();
+    const Camera cam = view_camera();
     // Tilted, turned, off the frame's centre, where the distortion bends it.
     const cv::Vec3d rvec(0.35, -0.3, 0.15);
     cv::Matx33d r;
@@ -607,7 +607,7 @@ TEST(SimulateView, SameSeedSameBytes) {
 TEST(SimulateView, TheTagIsFoundWhereTheCameraPutsIt) {
     // The test print at 26 px a cell, taken as 10 px a millimetre.
     const Print& p = print();
-    const ViewCamera cam = view_camera();
+    const Camera cam = view_camera();
     const cv::Vec3d rvec(0.3, 0.25, 0.1), tvec(-0.03, -0.025, 0.12);
     const cv::Mat view = simulate_view(p.img, 10, cam, rvec, tvec, capture(), 3);
     const auto d = find_tag(view);
@@ -625,7 +625,7 @@ TEST(SimulateView, TheTagIsFoundWhereTheCameraPutsIt) {
 
 TEST(SimulateView, RejectsWhatItCannotRender) {
     const cv::Mat board = checker(2);
-    ViewCamera cam = view_camera();
+    Camera cam = view_camera();
     const ViewRenderer renderer(cam, 1);
     EXPECT_THROW(renderer.render(cv::Mat(), 10, kRvec, kTvec, capture(), 1), std::invalid_argument);
     cv::Mat grey;

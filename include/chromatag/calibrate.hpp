@@ -14,30 +14,18 @@
 #include <opencv2/core.hpp>
 
 #include "chromatag/board.hpp"
+#include "chromatag/camera.hpp"
 #include "chromatag/detect.hpp"
 
 namespace chromatag {
 
-// A camera as OpenCV models it: the matrix [fx 0 cx; 0 fy cy; 0 0 1] and
-// the distortion coefficients in OpenCV's order (k1 k2 p1 p2 [k3 [k4 k5 k6
-// [s1 s2 s3 s4 [tx ty]]]]; empty: none), for frames of image_size (0x0:
-// not known).
-struct CameraModel {
-    cv::Matx33d matrix = cv::Matx33d::eye();
-    std::vector<double> distortion;
-    cv::Size image_size;
-
-    static CameraModel pinhole(const CameraIntrinsics& k, cv::Size image_size = {});
-    CameraIntrinsics intrinsics() const {
-        return {matrix(0, 0), matrix(1, 1), matrix(0, 2), matrix(1, 2)};
-    }
-};
-
-// Throws std::invalid_argument naming what is wrong (as the Detector words
-// it): focal lengths not 1 to 10^6 px, a principal point not in (0, 10^6] px, a skew or a last
+// Whether a camera (camera.hpp) is usable for a pose: declared here, with
+// the pose that needs it, since camera.hpp is header-only. Throws
+// std::invalid_argument naming what is wrong (as the Detector words it):
+// focal lengths not 1 to 10^6 px, a principal point not in (0, 10^6] px, a skew or a last
 // row other than [0 0 1], a distortion count OpenCV does not take (0, 4, 5,
 // 8, 12, 14) or a coefficient that is not finite.
-void check_camera(const CameraModel& camera);
+void check_camera(const Camera& camera);
 
 // A frame's detections matched to a board: the tags used, and their corners
 // paired with the board's.
@@ -72,7 +60,7 @@ struct BoardPose {
 // solver, should it fail) refined by solvePnPRefineLM. One tag's four
 // corners are enough. Nothing when the view has no tags or every solver fails.
 // Throws std::invalid_argument when the camera fails check_camera.
-std::optional<BoardPose> estimate_board_pose(const BoardView& view, const CameraModel& camera);
+std::optional<BoardPose> estimate_board_pose(const BoardView& view, const Camera& camera);
 
 // What calibrate_camera asks of its views. A view with fewer tags than
 // min_tags is left out; fewer usable views than min_views is an error.
@@ -96,7 +84,7 @@ struct CalibrationView {
 };
 
 struct Calibration {
-    CameraModel camera;
+    Camera camera;
     double rms_px = 0;  // calibrateCamera's RMS reprojection error over every corner used
     int flags = 0;
     std::vector<CalibrationView> views;  // one per input view, in order
@@ -137,7 +125,7 @@ std::string camera_yaml(const Calibration& calibration, const Board& board, cons
 // other fields are checked when present (counts whole and positive, errors
 // finite and not negative, per-view errors nr_of_frames of them). Throws
 // ReadError (io.hpp) prefixed `where` and naming the field.
-CameraModel parse_camera(const std::string& text, const std::string& where);
-CameraModel read_camera(const std::filesystem::path& path);
+Camera parse_camera(const std::string& text, const std::string& where);
+Camera read_camera(const std::filesystem::path& path);
 
 }  // namespace chromatag

@@ -14,6 +14,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "chromatag/camera.hpp"
 #include "chromatag/chroma_family.hpp"
 
 namespace chromatag {
@@ -28,11 +29,6 @@ inline constexpr int kChromaMinWhiteBlackDiff = 30;
 enum class DetectMode {
     chroma,  // ChromaTags: a* to libapriltag, b* decoded in each quad
     april,   // plain black-and-white AprilTags on the grey image, for comparison
-};
-
-// A pinhole camera, in pixels.
-struct CameraIntrinsics {
-    double fx = 0, fy = 0, cx = 0, cy = 0;
 };
 
 // libapriltag's pose of a tag in the camera frame: the tag's x right, y down

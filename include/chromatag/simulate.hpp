@@ -12,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "chromatag/camera.hpp"
+
 namespace chromatag {
 
 enum class Illuminant { d65, a, f11 };   // daylight, tungsten, narrow-band fluorescent
@@ -74,16 +76,8 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
 // frame, or blur, noise, exposure or JPEG quality out of the ranges above.
 cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed);
 
-// A camera looking at a printed, planar target (a board, a page): its
-// intrinsics and distortion in OpenCV's model and convention (pixel (i, j)
-// centred on (i, j), as cv::projectPoints puts points), and its frame size.
-struct ViewCamera {
-    cv::Matx33d matrix = cv::Matx33d::eye();
-    std::vector<double> distortion;  // 0, 4, 5, 8, 12 or 14 coefficients, as OpenCV takes them
-    cv::Size image_size;
-};
-
-// Renders views of printed targets through one camera. The rays of the
+// Renders views of printed targets (a board, a page) through one camera
+// (camera.hpp: its intrinsics, distortion and frame size). The rays of the
 // camera's pixels (undistorted once, `supersample` x `supersample` a pixel)
 // are kept, so that views after the first cost only the sampling.
 class ViewRenderer {
@@ -92,7 +86,7 @@ public:
     // a matrix that is not a finite pinhole (fx, fy > 0, no skew, bottom row
     // 0 0 1), a distortion of another length or not finite, or a supersample
     // outside 1..8.
-    explicit ViewRenderer(const ViewCamera& camera, int supersample = 3);
+    explicit ViewRenderer(const Camera& camera, int supersample = 3);
 
     // `print`: 8-bit BGR sRGB image of the target as a D65 white-balanced
     // camera sees it face on, at `px_per_mm` pixels a millimetre. The
@@ -115,17 +109,17 @@ public:
     cv::Mat render(const cv::Mat& print, double px_per_mm, const cv::Vec3d& rvec, const cv::Vec3d& tvec_m,
                    const Capture& capture, std::uint64_t seed) const;
 
-    const ViewCamera& camera() const { return camera_; }
+    const Camera& camera() const { return camera_; }
     int supersample() const { return supersample_; }
 
 private:
-    ViewCamera camera_;
+    Camera camera_;
     int supersample_ = 3;
     cv::Mat rays_;  // CV_32FC2, the frame supersample times larger: normalised image coordinates
 };
 
 // One view through a renderer made for it (ViewRenderer for several views).
-cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const ViewCamera& camera, const cv::Vec3d& rvec,
+cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const Camera& camera, const cv::Vec3d& rvec,
                       const cv::Vec3d& tvec_m, const Capture& capture, std::uint64_t seed);
 
 // The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`

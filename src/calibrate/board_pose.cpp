@@ -10,14 +10,7 @@
 
 namespace chromatag {
 
-CameraModel CameraModel::pinhole(const CameraIntrinsics& k, cv::Size image_size) {
-    CameraModel c;
-    c.matrix = cv::Matx33d(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-    c.image_size = image_size;
-    return c;
-}
-
-void check_camera(const CameraModel& camera) {
+void check_camera(const Camera& camera) {
     const cv::Matx33d& K = camera.matrix;
     const auto focal_ok = [](double f) { return f >= 1 && f <= 1e6; };  // false for NaN
     const auto centre_ok = [](double c) { return c > 0 && c <= 1e6; };
@@ -80,7 +73,7 @@ BoardView match_board(const Board& board, const std::vector<Detection>& detectio
 
 namespace {
 
-double rms_reprojection(const BoardView& view, const CameraModel& camera, const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
+double rms_reprojection(const BoardView& view, const Camera& camera, const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
     std::vector<cv::Point2f> projected;
     cv::projectPoints(view.object_points, rvec, tvec, camera.matrix, camera.distortion, projected);
     double sum = 0;
@@ -95,7 +88,7 @@ bool finite(const cv::Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[
 
 }  // namespace
 
-std::optional<BoardPose> estimate_board_pose(const BoardView& view, const CameraModel& camera) {
+std::optional<BoardPose> estimate_board_pose(const BoardView& view, const Camera& camera) {
     check_camera(camera);
     if (view.object_points.size() < 4) return std::nullopt;
     // IPPE is exact for a plane, and it picks the better of a plane's two

@@ -110,7 +110,7 @@ private:
 
 }  // namespace
 
-CameraModel parse_camera(const std::string& text, const std::string& where) {
+Camera parse_camera(const std::string& text, const std::string& where) {
     // YAML only: OpenCV 4.6's XML parser crashes on some broken text (the
     // camera fuzz target found `<?xml version=` at the end of the text).
     if (text.rfind("%YAML", 0) != 0)
@@ -129,7 +129,7 @@ CameraModel parse_camera(const std::string& text, const std::string& where) {
         throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.what() + ")");
     }
     const Fields f(fs.root(), where);
-    CameraModel c;
+    Camera c;
     c.image_size.width = f.whole("image_width", 1, 1000000);
     c.image_size.height = f.whole("image_height", 1, 1000000);
     c.matrix = cv::Matx33d(f.matrix("camera_matrix", 3, 3).ptr<double>());
@@ -164,7 +164,7 @@ CameraModel parse_camera(const std::string& text, const std::string& where) {
     return c;
 }
 
-CameraModel read_camera(const std::filesystem::path& path) {
+Camera read_camera(const std::filesystem::path& path) {
     return parse_camera(read_input_text(path, "camera file"), path.string());
 }
 

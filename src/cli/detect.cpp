@@ -188,7 +188,7 @@ void configure(const CLI::App& app, Args& a) {
 // frame is: a file missing, malformed or of another family is bad usage.
 struct BoardSetup {
     std::optional<Board> board;
-    std::optional<CameraModel> camera;  // for the board's pose
+    std::optional<Camera> camera;  // for the board's pose
     std::string camera_name;
     bool size_warned = false;
 };
@@ -204,7 +204,7 @@ BoardSetup read_board_setup(const Args& a, DetectorOptions& options) {
         s.camera_name = a.camera_path;
         if (!a.size_text.empty()) options.camera = s.camera->intrinsics();
     } else if (s.board && a.fx > 0) {
-        s.camera = CameraModel::pinhole({a.fx, a.fy, a.cx, a.cy});
+        s.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
         check_camera(*s.camera);
     }
     return s;

@@ -29,7 +29,7 @@ void check_camera_stages(const Capture& c) {
     if (c.jpeg_quality < 0 || c.jpeg_quality > 100) bad(n + "jpeg_quality must be 0..100");
 }
 
-void check_view_camera(const ViewCamera& c) {
+void check_view_camera(const Camera& c) {
     if (c.image_size.width < 16 || c.image_size.height < 16 || c.image_size.width > 8192 || c.image_size.height > 8192)
         bad("the image size must be 16..8192 pixels a side");
     const cv::Matx33d& k = c.matrix;
@@ -122,7 +122,7 @@ cv::Mat reduced_linear(const cv::Mat& print, cv::Rect area, int k) {
 
 }  // namespace
 
-ViewRenderer::ViewRenderer(const ViewCamera& camera, int supersample) : camera_(camera), supersample_(supersample) {
+ViewRenderer::ViewRenderer(const Camera& camera, int supersample) : camera_(camera), supersample_(supersample) {
     check_view_camera(camera);
     if (supersample < 1 || supersample > 8) bad("the supersample must be 1..8");
     const int s = supersample, w = camera.image_size.width * s, h = camera.image_size.height * s;
@@ -260,7 +260,7 @@ cv::Mat ViewRenderer::render(const cv::Mat& print, double px_per_mm, const cv::V
     return simulate::develop(frame, capture, rng);
 }
 
-cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const ViewCamera& camera, const cv::Vec3d& rvec,
+cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const Camera& camera, const cv::Vec3d& rvec,
                       const cv::Vec3d& tvec_m, const Capture& capture, std::uint64_t seed) {
     return ViewRenderer(camera).render(print, px_per_mm, rvec, tvec_m, capture, seed);
 }

@@ -13,7 +13,7 @@ using namespace chromatag;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        const CameraModel c = parse_camera(text, "input");
+        const Camera c = parse_camera(text, "input");
         if (c.image_size.width < 1 || c.image_size.height < 1) __builtin_trap();
         for (double v : c.matrix.val)
             if (!std::isfinite(v)) __builtin_trap();
