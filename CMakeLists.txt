@@ -48,9 +48,9 @@ pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 
 # qpdf before 11.4 cannot be compiled by clang in C++20: a header in front
-# of every file skips its JSON.hh (tests/qpdf_clang_cxx20.hpp says why).
+# of every file skips its JSON.hh (cmake/qpdf_clang_cxx20.hpp says why).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND QPDF_VERSION VERSION_LESS 11.4)
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_CURRENT_SOURCE_DIR}/tests/qpdf_clang_cxx20.hpp>)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_CURRENT_SOURCE_DIR}/cmake/qpdf_clang_cxx20.hpp>)
 endif()
 
 set(CHROMATAG_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
