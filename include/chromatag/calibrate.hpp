@@ -14,30 +14,19 @@
 #include <opencv2/core.hpp>
 
 #include "chromatag/board.hpp"
+#include "chromatag/camera.hpp"
 #include "chromatag/detect.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
-// A camera as OpenCV models it: the matrix [fx 0 cx; 0 fy cy; 0 0 1] and
-// the distortion coefficients in OpenCV's order (k1 k2 p1 p2 [k3 [k4 k5 k6
-// [s1 s2 s3 s4 [tx ty]]]]; empty: none), for frames of image_size (0x0:
-// not known).
-struct CameraModel {
-    cv::Matx33d matrix = cv::Matx33d::eye();
-    std::vector<double> distortion;
-    cv::Size image_size;
-
-    static CameraModel pinhole(const CameraIntrinsics& k, cv::Size image_size = {});
-    CameraIntrinsics intrinsics() const {
-        return {matrix(0, 0), matrix(1, 1), matrix(0, 2), matrix(1, 2)};
-    }
-};
-
-// Throws std::invalid_argument naming what is wrong (as the Detector words
-// it): focal lengths not 1 to 10^6 px, a principal point not in (0, 10^6] px, a skew or a last
+// Whether a camera (camera.hpp) is usable for a pose: declared here, with
+// the pose that needs it, since camera.hpp is header-only. Throws
+// std::invalid_argument naming what is wrong (as the Detector words it):
+// focal lengths not 1 to 10^6 px, a principal point not in (0, 10^6] px, a skew or a last
 // row other than [0 0 1], a distortion count OpenCV does not take (0, 4, 5,
 // 8, 12, 14) or a coefficient that is not finite.
-void check_camera(const CameraModel& camera);
+CHROMATAG_EXPORT void check_camera(const Camera& camera);
 
 // A frame's detections matched to a board: the tags used, and their corners
 // paired with the board's.
@@ -57,7 +46,7 @@ struct BoardView {
 // Matches by code A; when code B was read it must be the board's code B
 // too. A board tag detected twice in one frame (a second board, a
 // reflection) is ambiguous, and neither detection is used.
-BoardView match_board(const Board& board, const std::vector<Detection>& detections);
+CHROMATAG_EXPORT BoardView match_board(const Board& board, const std::vector<Detection>& detections);
 
 // The board frame's pose in the camera's: x_camera = R x_board + tvec.
 struct BoardPose {
@@ -72,7 +61,7 @@ struct BoardPose {
 // solver, should it fail) refined by solvePnPRefineLM. One tag's four
 // corners are enough. Nothing when the view has no tags or every solver fails.
 // Throws std::invalid_argument when the camera fails check_camera.
-std::optional<BoardPose> estimate_board_pose(const BoardView& view, const CameraModel& camera);
+CHROMATAG_EXPORT std::optional<BoardPose> estimate_board_pose(const BoardView& view, const Camera& camera);
 
 // What calibrate_camera asks of its views. A view with fewer tags than
 // min_tags is left out; fewer usable views than min_views is an error.
@@ -95,8 +84,8 @@ struct CalibrationView {
     cv::Vec3d rvec, tvec;   // used: the board's pose in it
 };
 
-struct Calibration {
-    CameraModel camera;
+struct CHROMATAG_EXPORT Calibration {
+    Camera camera;
     double rms_px = 0;  // calibrateCamera's RMS reprojection error over every corner used
     int flags = 0;
     std::vector<CalibrationView> views;  // one per input view, in order
@@ -104,7 +93,7 @@ struct Calibration {
 };
 
 // Too few usable views: the counts, for a caller that names its options.
-class CalibrationError : public std::invalid_argument {
+class CHROMATAG_EXPORT CalibrationError : public std::invalid_argument {
 public:
     CalibrationError(const std::string& what, int usable, int total, int needed)
         : std::invalid_argument(what), usable_(usable), total_(total), needed_(needed) {}
@@ -119,7 +108,7 @@ private:
 // cv::calibrateCamera on the views with at least min_tags tags. Throws
 // CalibrationError ("N usable frames of M, calibration needs K") when too
 // few are; std::invalid_argument for options out of range or an empty size.
-Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image_size,
+CHROMATAG_EXPORT Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image_size,
                              const CalibrationOptions& options = {});
 
 // The camera file: OpenCV's calibration sample layout (cv::FileStorage
@@ -130,14 +119,14 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
 // extrinsic_parameters (a row of rvec, tvec a used view).
 // calibration_time goes first when given (empty: left out, so that the same
 // calibration gives the same bytes).
-std::string camera_yaml(const Calibration& calibration, const Board& board, const std::string& calibration_time = "");
+CHROMATAG_EXPORT std::string camera_yaml(const Calibration& calibration, const Board& board, const std::string& calibration_time = "");
 
 // Reads a camera file (ours, or OpenCV's sample's): camera_matrix,
 // distortion_coefficients, image_width and image_height are needed, the
 // other fields are checked when present (counts whole and positive, errors
 // finite and not negative, per-view errors nr_of_frames of them). Throws
 // ReadError (io.hpp) prefixed `where` and naming the field.
-CameraModel parse_camera(const std::string& text, const std::string& where);
-CameraModel read_camera(const std::filesystem::path& path);
+CHROMATAG_EXPORT Camera parse_camera(const std::string& text, const std::string& where);
+CHROMATAG_EXPORT Camera read_camera(const std::filesystem::path& path);
 
 }  // namespace chromatag

@@ -16,6 +16,7 @@
 
 #include "chromatag/chroma_family.hpp"
 #include "chromatag/detector_options.hpp"
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -73,7 +74,7 @@ struct DetectStats {
     std::vector<PassStats> passes;  // every pass run, in order
 };
 
-class Detector {
+class CHROMATAG_EXPORT Detector {
 public:
     // Chroma mode finds family.a() codes on the chosen a* channel and reads
     // family.b() codes on b*; april mode finds family.a() codes on grey.

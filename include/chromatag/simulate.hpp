@@ -12,12 +12,15 @@
 
 #include <opencv2/core.hpp>
 
+#include "chromatag/camera.hpp"
+#include "chromatag/export.hpp"
+
 namespace chromatag {
 
 enum class Illuminant { d65, a, f11 };   // daylight, tungsten, narrow-band fluorescent
 
 // "D65", "A", "F11".
-const char* to_string(Illuminant illuminant);
+CHROMATAG_EXPORT const char* to_string(Illuminant illuminant);
 
 struct Capture {
     std::string name;                       // e.g. "A, no white balance"
@@ -37,7 +40,7 @@ struct Capture {
 struct SimPreset { std::string name, description; std::vector<Capture> captures; };
 
 // The presets, in the order docs/simulation.md lists them.
-const std::vector<SimPreset>& simulation_presets();
+CHROMATAG_EXPORT const std::vector<SimPreset>& simulation_presets();
 const SimPreset& simulation_preset(std::string_view name);  // throws std::invalid_argument naming it and listing the presets
 
 struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit BGR frame; where the tag's size-square corners landed
@@ -58,7 +61,7 @@ struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit 
 // 4 px, blur outside 0..50, noise outside 0..1, |exposure_ev| > 10, JPEG
 // quality outside 0..100). docs/simulation.md describes the model and the
 // presets.
-SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture, std::uint64_t seed);
+CHROMATAG_EXPORT SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>& corners, const Capture& capture, std::uint64_t seed);
 
 // The camera without the geometry: `bgr`, an 8-bit BGR sRGB frame of a scene
 // as a D65 white-balanced camera recorded it, as the capture's camera would
@@ -72,27 +75,19 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
 // D65 they are 1, and with no neutral pixel the patch is white. Returns a
 // frame of the same size; same inputs and seed, same bytes. Throws std::invalid_argument for an empty or non-8-bit-BGR
 // frame, or blur, noise, exposure or JPEG quality out of the ranges above.
-cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed);
+CHROMATAG_EXPORT cv::Mat simulate_camera(const cv::Mat& bgr, const Capture& capture, std::uint64_t seed);
 
-// A camera looking at a printed, planar target (a board, a page): its
-// intrinsics and distortion in OpenCV's model and convention (pixel (i, j)
-// centred on (i, j), as cv::projectPoints puts points), and its frame size.
-struct ViewCamera {
-    cv::Matx33d matrix = cv::Matx33d::eye();
-    std::vector<double> distortion;  // 0, 4, 5, 8, 12 or 14 coefficients, as OpenCV takes them
-    cv::Size image_size;
-};
-
-// Renders views of printed targets through one camera. The rays of the
+// Renders views of printed targets (a board, a page) through one camera
+// (camera.hpp: its intrinsics, distortion and frame size). The rays of the
 // camera's pixels (undistorted once, `supersample` x `supersample` a pixel)
 // are kept, so that views after the first cost only the sampling.
-class ViewRenderer {
+class CHROMATAG_EXPORT ViewRenderer {
 public:
     // Throws std::invalid_argument for a frame size outside 16..8192 a side,
     // a matrix that is not a finite pinhole (fx, fy > 0, no skew, bottom row
     // 0 0 1), a distortion of another length or not finite, or a supersample
     // outside 1..8.
-    explicit ViewRenderer(const ViewCamera& camera, int supersample = 3);
+    explicit ViewRenderer(const Camera& camera, int supersample = 3);
 
     // `print`: 8-bit BGR sRGB image of the target as a D65 white-balanced
     // camera sees it face on, at `px_per_mm` pixels a millimetre. The
@@ -115,21 +110,21 @@ public:
     cv::Mat render(const cv::Mat& print, double px_per_mm, const cv::Vec3d& rvec, const cv::Vec3d& tvec_m,
                    const Capture& capture, std::uint64_t seed) const;
 
-    const ViewCamera& camera() const { return camera_; }
+    const Camera& camera() const { return camera_; }
     int supersample() const { return supersample_; }
 
 private:
-    ViewCamera camera_;
+    Camera camera_;
     int supersample_ = 3;
     cv::Mat rays_;  // CV_32FC2, the frame supersample times larger: normalised image coordinates
 };
 
 // One view through a renderer made for it (ViewRenderer for several views).
-cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const ViewCamera& camera, const cv::Vec3d& rvec,
+CHROMATAG_EXPORT cv::Mat simulate_view(const cv::Mat& print, double px_per_mm, const Camera& camera, const cv::Vec3d& rvec,
                       const cv::Vec3d& tvec_m, const Capture& capture, std::uint64_t seed);
 
 // The JPEG step on its own: `bgr` encoded by OpenCV's libjpeg at `quality`
 // (1..100), 4:2:0 chroma subsampling. simulate_capture decodes exactly these bytes.
-std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality);
+CHROMATAG_EXPORT std::vector<std::uint8_t> encode_jpeg(const cv::Mat& bgr, int quality);
 
 }  // namespace chromatag
