@@ -14,7 +14,7 @@
 namespace chromatag {
 
 enum class Format { pdf, svg, png };
-const char* to_string(Format format);  // "pdf", "svg", "png"
+CHROMATAG_EXPORT const char* to_string(Format format);  // "pdf", "svg", "png"
 
 // Vector PDF of `count` pages from `first`, in the device's own values
 // (DeviceCMYK for a CMYK profile), with the profile as OutputIntent.

@@ -41,7 +41,7 @@ struct SimPreset { std::string name, description; std::vector<Capture> captures;
 
 // The presets, in the order docs/simulation.md lists them.
 CHROMATAG_EXPORT const std::vector<SimPreset>& simulation_presets();
-const SimPreset& simulation_preset(std::string_view name);  // throws std::invalid_argument naming it and listing the presets
+CHROMATAG_EXPORT const SimPreset& simulation_preset(std::string_view name);  // throws std::invalid_argument naming it and listing the presets
 
 struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit BGR frame; where the tag's size-square corners landed
 

@@ -33,7 +33,7 @@ struct TagSpec {
     friend auto operator<=>(const TagSpec&, const TagSpec&) = default;
 };
 
-std::string to_string(const TagSpec& spec);  // "12" when a == b, else "12:40"
+CHROMATAG_EXPORT std::string to_string(const TagSpec& spec);  // "12" when a == b, else "12:40"
 
 // A malformed or out-of-range item of an id list, or a tag listed twice.
 // The reason says which remedy applies, for a caller that knows the options
