@@ -189,6 +189,9 @@ TEST(Soundness, ManifestPaperSizeDoesNotDecideTheRender) {
     r = verify_file(dir / "big.pdf", fine);
     EXPECT_FALSE(r.readable());
     EXPECT_NE(r.read_error.find("more than the verifier renders"), std::string::npos) << r.read_error;
+    // The remedy by the option's own name (VerifyOptions::dpi), no program's flag.
+    EXPECT_NE(r.read_error.find("; try a lower resolution (dpi)"), std::string::npos) << r.read_error;
+    EXPECT_EQ(r.read_error.find("--"), std::string::npos) << r.read_error;
 }
 
 TEST(Soundness, APageListingNoTagsFails) {
@@ -249,6 +252,27 @@ TEST(Soundness, ARunIsCheckedAsASet) {
     set = check_set(read_run_manifest(other.manifest), results);
     EXPECT_FALSE(set.ok());
     EXPECT_NE(set.problems[0].find("belongs to set"), std::string::npos) << set.problems[0];
+}
+
+// A file's manifest is not a run's: the error says so, and its reason lets
+// a caller name its own option for a run's manifest.
+TEST(Soundness, AFilesManifestIsNotARunsManifest) {
+    TempDir dir;
+    save(dir / "page.json", manifest_json(sheet_at("0-3", 20), 0, 1));
+    try {
+        read_run_manifest(dir / "page.json");
+        FAIL() << "a file's manifest was read as a run's";
+    } catch (const ReadError& e) {
+        EXPECT_EQ(e.reason(), ReadError::Reason::not_a_run);
+        EXPECT_EQ(std::string(e.what()), (dir / "page.json").string() + ": is the manifest of one file, not of a run");
+    }
+    save(dir / "broken.json", "{");
+    try {
+        read_run_manifest(dir / "broken.json");
+        FAIL() << "malformed JSON was read";
+    } catch (const ReadError& e) {
+        EXPECT_EQ(e.reason(), ReadError::Reason::other);
+    }
 }
 
 // The same sheet twice gives the same set; another id list another.

@@ -18,10 +18,21 @@
 namespace chromatag {
 
 // An input that could not be read: missing, truncated, corrupt, not a
-// generator output. The message starts with the file.
+// generator output. The message starts with the file. The reason is for a
+// caller that knows the options behind the input (a command line names its
+// flags).
 class ReadError : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    enum class Reason {
+        other,
+        not_a_run,  // a file's manifest where a run's was asked for (read_run_manifest)
+    };
+    explicit ReadError(const std::string& what, Reason reason = Reason::other)
+        : std::runtime_error(what), reason_(reason) {}
+    Reason reason() const noexcept { return reason_; }
+
+private:
+    Reason reason_;
 };
 
 // The whole text of an input file (`what` names it in messages: "board

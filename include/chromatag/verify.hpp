@@ -161,9 +161,10 @@ struct SetResult {
     bool ok() const { return problems.empty(); }
 };
 
-// The manifest of a run (--manifest), checked as parse_manifest checks a
-// file's, and that it is a run's: it names its formats, holds every page
-// of its set, and its pages hold the set's tags. Throws ReadError.
+// The manifest of a run (OutputOptions::manifest), checked as parse_manifest
+// checks a file's, and that it is a run's: it names its formats, holds every
+// page of its set, and its pages hold the set's tags. Throws ReadError;
+// its reason is not_a_run for the manifest of one file.
 Manifest read_run_manifest(const std::filesystem::path& path);
 
 // Whether `files` are the whole run: every page of the run in every format

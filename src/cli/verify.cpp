@@ -207,7 +207,8 @@ int run(const Request& r) {
         try {
             run = read_run_manifest(r.set);
         } catch (const ReadError& e) {
-            cli::error(kProgram, std::string("--set: ") + e.what());
+            const bool not_a_run = e.reason() == ReadError::Reason::not_a_run;
+            cli::error(kProgram, std::string("--set: ") + e.what() + (not_a_run ? " (chromatag-gen --manifest writes a run's)" : ""));
             return cli::kInput;
         }
     }

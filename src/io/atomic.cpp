@@ -120,12 +120,12 @@ std::vector<std::filesystem::path> AtomicFileSet::commit() {
     for (const Staged& s : staged_) check_regular(s.final);
     std::vector<std::filesystem::path> done;
     for (const Staged& s : staged_) {
-        // Without --force, refuse to replace a file that appeared meanwhile.
+        // Without force, refuse to replace a file that appeared meanwhile.
         const int rc = force_ ? ::rename(s.temp.c_str(), s.final.c_str())
                               : ::renameat2(AT_FDCWD, s.temp.c_str(), AT_FDCWD, s.final.c_str(), RENAME_NOREPLACE);
         if (rc != 0) {
             const std::string problem = "cannot move " + s.final.string() + " into place: " + why();
-            // All or nothing: without --force what was placed was new, so it goes.
+            // All or nothing: without force what was placed was new, so it goes.
             if (!force_)
                 for (const auto& placed : done) ::unlink(placed.c_str());
             throw OutputError(problem + (force_ || done.empty() ? "" : " (nothing was written)"));

@@ -70,7 +70,9 @@ py::dict verify(py::handle paths, py::handle simulate, const std::optional<std::
             try {
                 run = read_run_manifest(*set);
             } catch (const ReadError& e) {
-                throw ReadError(std::string("set: ") + e.what());
+                const bool not_a_run = e.reason() == ReadError::Reason::not_a_run;
+                throw ReadError(std::string("set: ") + e.what() + (not_a_run ? " (generate(manifest=...) writes a run's)" : ""),
+                                e.reason());
             }
         }
         try {
@@ -104,7 +106,7 @@ void bind_verify(py::module_& m) {
           "options' names and defaults; simulate is a preset name, a comma list or a sequence (see\n"
           "presets()). Returns {'ok': every check held, 'files': [...]} and, with set (a run's\n"
           "manifest, generate(manifest=...)), 'set': {...}; each file and the set in the fields of\n"
-          "chromatag-verify --json. A file that cannot be read is reported ('readable': False, 'error'),\n"
+          "the JSON report chromatag-verify prints. A file that cannot be read is reported ('readable': False, 'error'),\n"
           "not raised. Bad arguments raise ValueError or TypeError; a set manifest that cannot be read\n"
           "RuntimeError; an annotation that cannot be written OSError. The GIL is released meanwhile.");
 }

@@ -17,7 +17,7 @@ cv::Size render_pixels(cv::Size2d mm, double dpi, const std::filesystem::path& p
     if (w * h > kMaxCheckPixels || w > kMaxCheckSide || h > kMaxCheckSide)
         throw ReadError(at + text::format(" is %g x %g mm", mm.width, mm.height) +
                         text::format(": %g pixels at %g dpi, more than the verifier renders", w * h, dpi) +
-                        text::format(" (%g, %g a side; try a lower --dpi)", kMaxCheckPixels, kMaxCheckSide));
+                        text::format(" (%g, %g a side); try a lower resolution (dpi)", kMaxCheckPixels, kMaxCheckSide));
     return {static_cast<int>(w), static_cast<int>(h)};
 }
 

@@ -27,7 +27,7 @@ Manifest read_run_manifest(const std::filesystem::path& path) {
     if (std::filesystem::file_size(path, ec) > kMaxManifestBytes) throw ReadError(where + ": too large for a manifest");
     const Manifest m = parse_manifest(verify::read_all(path), where);
     if (m.set.id.empty() || m.formats.empty())
-        throw ReadError(where + ": is the manifest of one file, not of a run (chromatag-gen --manifest writes a run's)");
+        throw ReadError(where + ": is the manifest of one file, not of a run", ReadError::Reason::not_a_run);
     if (m.pages.size() != m.set.pages)
         throw ReadError(where + ": holds " + std::to_string(m.pages.size()) + " pages of a set of " + std::to_string(m.set.pages));
     const ChromaFamily* family = nullptr;

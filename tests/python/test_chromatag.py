@@ -372,6 +372,16 @@ def test_verify_bad_input_raises(sheets, arguments, error, text):
         chromatag.verify(**({"paths": [folder / "out" / "sheet.svg"]} | arguments))
 
 
+def test_verify_names_its_keyword_for_a_run_manifest(sheets, tmp_path):
+    """A file's manifest given as the set's: the hint is in Python's terms."""
+    folder, _ = sheets
+    one_file = json.loads((folder / "run.json").read_text())
+    one_file.pop("formats")
+    (tmp_path / "page.json").write_text(json.dumps(one_file))
+    with pytest.raises(RuntimeError, match=r"not of a run \(generate\(manifest=\.\.\.\) writes a run's\)$"):
+        chromatag.verify(folder / "out" / "sheet.svg", set=tmp_path / "page.json")
+
+
 @pytest.mark.parametrize("arguments,text", [
     (dict(ids="12,12"), "listed twice; pass allow_copies=True"),
     (dict(family="tag99h1"), "unknown family 'tag99h1'"),
