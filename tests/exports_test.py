@@ -35,6 +35,7 @@ def ours(name):
         if head.startswith(prefix):
             head = head[len(prefix):]
     head = re.sub(r"<.*>", "", head)  # template arguments
+    head = re.sub(r"\[abi:\w+\]", "", head)  # the ABI tag of functions returning std::string
     head = head.split(" ")[-1]  # a return type before the name
     return head if head.startswith("chromatag::") else None
 
