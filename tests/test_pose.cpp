@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <vector>
 
 #include <cstdio>
 
@@ -35,11 +36,27 @@ struct Measured {
     int found = 0;
 };
 
-Measured measure(bool april, bool refine = true, double blur_px = 0) {
+// The tag drawn face on (12 on a*, 40 on b*), seen in each case; `blur_px`
+// a Gaussian blur on the frames, which are grey for AprilTag.
+std::vector<PerspectiveScene> scenes(bool april, double blur_px = 0) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette p = april ? black_and_white_palette(Profile::srgb()) : choose_palette(Profile::srgb());
     const cv::Mat print = draw_grid(compose(f, {12, 40}), p, kPx, kMargin);
     const double x0 = kMargin + f.border_offset() * kPx;
+    std::vector<PerspectiveScene> out;
+    for (const Case& c : kCases) {
+        PerspectiveScene s = render_perspective(print, x0, x0, f.width_at_border(), kPx, kSize, kK,
+                                                rotation_xyz(c.rx, c.ry, c.rz), c.t, {1280, 720});
+        if (blur_px > 0) cv::GaussianBlur(s.frame, s.frame, {0, 0}, blur_px);
+        if (april) cv::cvtColor(s.frame, s.frame, cv::COLOR_BGR2GRAY);
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+// Detection and pose on each of `views` (scenes() of the same `april`).
+Measured measure(bool april, bool refine, const std::vector<PerspectiveScene>& views) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
     DetectorOptions o;
     o.mode = april ? TagMode::april : TagMode::chroma;
     o.camera = CameraIntrinsics{kK(0, 0), kK(1, 1), kK(0, 2), kK(1, 2)};
@@ -49,13 +66,11 @@ Measured measure(bool april, bool refine = true, double blur_px = 0) {
     Measured m;
     double corner_sum = 0;
     int corner_n = 0;
-    for (const Case& c : kCases) {
+    for (std::size_t i = 0; i < std::size(kCases); ++i) {
+        const Case& c = kCases[i];
+        const PerspectiveScene& s = views[i];
         const cv::Matx33d R = rotation_xyz(c.rx, c.ry, c.rz);
-        const PerspectiveScene s = render_perspective(print, x0, x0, f.width_at_border(), kPx, kSize, kK, R, c.t, {1280, 720});
-        cv::Mat frame = s.frame;
-        if (blur_px > 0) cv::GaussianBlur(s.frame, frame, {0, 0}, blur_px);
-        if (april) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
-        const auto found = det.detect(frame);
+        const auto found = det.detect(s.frame);
         if (found.size() != 1 || found[0].a.id != 12) continue;
         ++m.found;
         for (const auto& truth : s.corners) {
@@ -75,6 +90,8 @@ Measured measure(bool april, bool refine = true, double blur_px = 0) {
     m.corner_error_px = corner_n ? corner_sum / corner_n : 1e9;
     return m;
 }
+
+Measured measure(bool april) { return measure(april, true, scenes(april)); }
 
 }  // namespace
 
@@ -97,7 +114,8 @@ TEST(Pose, ChromaTagPoseWithinADegreeAndOnePercent) { expect_accurate("ChromaTag
 // The refit against libapriltag's own corners on the same channel, blurred
 // (sharp, the test above holds it to 0.05 px): better, and within a degree.
 TEST(Pose, RefittedCornersBeatLibapriltagsWhenBlurred) {
-    const Measured own = measure(false, false, 1.5), refit = measure(false, true, 1.5);
+    const std::vector<PerspectiveScene> blurred = scenes(false, 1.5);  // rendered once, searched both ways
+    const Measured own = measure(false, false, blurred), refit = measure(false, true, blurred);
     std::printf("blur 1.5 px: corner error %.3f px refitted, %.3f px libapriltag's\n", refit.corner_error_px, own.corner_error_px);
     EXPECT_EQ(refit.found, 6);
     EXPECT_LT(refit.corner_error_px, own.corner_error_px);
