@@ -65,7 +65,8 @@ case "$mode" in
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHROMATAG_SANITIZE=ON -DCHROMATAG_BENCH=OFF -DCHROMATAG_WERROR=ON >/dev/null
-    cmake --build build-asan
+    # Only what runs under the sanitizers: the unit tests and the fuzz targets.
+    cmake --build build-asan --target sanitizer-tests
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -L 'unit|fuzz'
     ;;
 esac
