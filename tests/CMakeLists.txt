@@ -70,24 +70,38 @@ target_link_libraries(chromatag-test-views PRIVATE chromatag)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
          $<TARGET_FILE:chromatag-calibrate> $<TARGET_FILE:chromatag-test-views>)
+set_tests_properties(cli PROPERTIES COST 45)
 
 # Every row of the bad-input table (docs/errors.md): exit code, message, nothing written.
 add_test(NAME errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors_test.sh
          $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-detect> $<TARGET_FILE:chromatag-verify>
          ${PROJECT_SOURCE_DIR}/docs/errors.md $<TARGET_FILE:chromatag-calibrate> $<TARGET_FILE:chromatag-test-views>)
-set_tests_properties(errors PROPERTIES TIMEOUT 600)
+set_tests_properties(errors PROPERTIES TIMEOUT 600 COST 50)
 
-# Every id of every family verified from the files, each run as a set.
-add_test(NAME family_gate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh
-         $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify>)
-set_tests_properties(family_gate PROPERTIES TIMEOUT 1500)
-set_tests_properties(cli family_gate PROPERTIES LABELS cli)
+# Every id of every family verified from the files, each run as a set: a
+# test a run of family_gate.sh, so that -j runs them side by side, and one
+# that checks that these are every run. COST: seconds of work, about (a
+# clean clone has no timings yet); CTest starts the costliest first.
+set(CHROMATAG_GATE_RUNS tagCircle49h12:200 tagStandard52h13:140 tagCustom48h12:110 tag36h11-srgb:30 tag36h11-swop:15
+    tagStandard41h12:6 tag36h10:5 tagCircle21h7:2 tag25h9:2 tag16h5:2)
+set(CHROMATAG_GATE_NAMES "")
+foreach(run_cost IN LISTS CHROMATAG_GATE_RUNS)
+  string(REPLACE ":" ";" run_cost "${run_cost}")
+  list(GET run_cost 0 run)
+  list(GET run_cost 1 cost)
+  list(APPEND CHROMATAG_GATE_NAMES ${run})
+  add_test(NAME family_gate.${run} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh
+           $<TARGET_FILE:chromatag-gen> $<TARGET_FILE:chromatag-verify> ${run})
+  set_tests_properties(family_gate.${run} PROPERTIES LABELS cli TIMEOUT 1500 COST ${cost})
+endforeach()
+add_test(NAME family_gate.covers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/family_gate.sh --covers ${CHROMATAG_GATE_NAMES})
+set_tests_properties(cli family_gate.covers PROPERTIES LABELS cli)
 
 # Installed into a fresh prefix and used from another project, with
 # find_package and with pkg-config (tests/consumer/).
 add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/output-samples/example-12-40.png)
-set_tests_properties(consumer PROPERTIES LABELS install TIMEOUT 600)
+set_tests_properties(consumer PROPERTIES LABELS install TIMEOUT 600 COST 30)
 
 if(CHROMATAG_FUZZ)
   add_subdirectory(fuzz)

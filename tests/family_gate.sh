@@ -8,10 +8,39 @@
 # doubled page fails it. The counts printed are counted from the verifier's
 # report, and must be the family's size in every format.
 #
-#   bash tests/family_gate.sh <chromatag-gen> <chromatag-verify> [family...]
+#   bash tests/family_gate.sh <chromatag-gen> <chromatag-verify> [RUN...]
+#   bash tests/family_gate.sh --covers RUN...
+#
+# Without RUNs every run, one after another; with RUNs (names below) those.
+# CTest runs each run as a test of its own, family_gate.RUN, so that -j
+# runs them side by side and beside the other tests; family_gate.covers
+# checks with --covers, which exits 0 only if the RUNs given are every run,
+# each once, that those tests leave none out.
 set -euo pipefail
+
+# Every run by name (run_named says what each generates and verifies).
+runs=(tag36h11-srgb tag36h11-swop tag16h5 tag25h9 tagCircle21h7
+      tag36h10 tagStandard41h12 tagCustom48h12 tagStandard52h13 tagCircle49h12)
+
+if [ "${1:-}" = --covers ]; then
+  shift
+  want=$(printf '%s\n' "${runs[@]}" | LC_ALL=C sort)
+  given=$(printf '%s\n' "$@" | LC_ALL=C sort)
+  if [ "$given" = "$want" ]; then echo "every run, each once: ${runs[*]}"; exit 0; fi
+  echo "not every run, each once:"
+  diff <(echo "$want") <(echo "$given") | sed -n 's/^< /    missing: /p; s/^> /    unknown or twice: /p'
+  exit 1
+fi
+if [ $# -lt 2 ]; then
+  echo "usage: bash $0 <chromatag-gen> <chromatag-verify> [RUN...] | --covers RUN..." >&2
+  exit 2
+fi
 gen=$1 verify=$2
 shift 2
+[ $# -gt 0 ] || set -- "${runs[@]}"
+for name in "$@"; do
+  case " ${runs[*]} " in *" $name "*) ;; *) echo "family_gate.sh: no run named '$name' (runs: ${runs[*]})" >&2; exit 2 ;; esac
+done
 root=$(mktemp -d "${TMPDIR:-/tmp}/chromatag-gate.XXXXXX")
 trap 'rm -rf -- "$root"' EXIT
 
@@ -64,14 +93,15 @@ sys.exit(0 if ok else 1)
 EOF
 }
 
-if [ $# -gt 0 ]; then
-  for family in "$@"; do run "$family" "$family" svg "--size 1cm" ""; done
-else
-  run tag36h11-srgb tag36h11 pdf,svg,png "--size 3cm" "--simulate default"
-  run tag36h11-swop tag36h11 pdf,svg,png "--size 3cm --profile swop" ""
-  for family in tag16h5 tag25h9 tagCircle21h7; do run "$family" "$family" pdf,svg,png "--size 2cm" ""; done
-  for family in tag36h10 tagStandard41h12 tagCustom48h12 tagStandard52h13 tagCircle49h12; do
-    run "$family" "$family" svg "--size 1cm" ""
-  done
-fi
+# run_named NAME: the run of that name.
+run_named() {
+  case $1 in
+    tag36h11-srgb) run "$1" tag36h11 pdf,svg,png "--size 3cm" "--simulate default" ;;
+    tag36h11-swop) run "$1" tag36h11 pdf,svg,png "--size 3cm --profile swop" "" ;;
+    tag16h5 | tag25h9 | tagCircle21h7) run "$1" "$1" pdf,svg,png "--size 2cm" "" ;;
+    *) run "$1" "$1" svg "--size 1cm" "" ;;
+  esac
+}
+
+for name in "$@"; do run_named "$name"; done
 exit $failed
