@@ -42,15 +42,21 @@ if(CHROMATAG_SANITIZE)
       "ASAN_OPTIONS=fast_unwind_on_malloc=0"
       "UBSAN_OPTIONS=print_stacktrace=1")
 endif()
-gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS unit)
-if(CHROMATAG_SANITIZE)
-  # gtest_discover_tests passes on one variable at most: the discovered
-  # tests get theirs from a script CTest runs after it has listed them.
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake
-       "foreach(t IN LISTS chromatag-tests_TESTS)\n"
-       "  set_tests_properties(\"\${t}\" PROPERTIES ENVIRONMENT \"${CHROMATAG_SANITIZER_ENV}\")\n"
-       "endforeach()\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake)
+if(NOT CHROMATAG_SANITIZE)
+  gtest_discover_tests(chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS unit)
+else()
+  # Each unit test a process of its own is what the Release build runs. Under
+  # the sanitizers a process takes about a second to start (whole stacks for
+  # every allocation of the libraries' start-up), more than most tests: there
+  # the same tests run in 8 processes, gtest's shards (each test in exactly
+  # one; a report or a leak fails its shard, whose output names the test).
+  set(CHROMATAG_UNIT_SHARDS 8)
+  math(EXPR last_shard "${CHROMATAG_UNIT_SHARDS} - 1")
+  foreach(i RANGE ${last_shard})
+    add_test(NAME unit_shard_${i} COMMAND chromatag-tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(unit_shard_${i} PROPERTIES LABELS unit ENVIRONMENT
+      "GTEST_TOTAL_SHARDS=${CHROMATAG_UNIT_SHARDS};GTEST_SHARD_INDEX=${i};${CHROMATAG_SANITIZER_ENV}")
+  endforeach()
 endif()
 
 # Every include of src/ and include/chromatag/ against the map in
