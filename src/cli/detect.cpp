@@ -171,7 +171,7 @@ void add_options(CLI::App& app, Args& a) {
 void configure(const CLI::App& app, Args& a) {
     DetectorOptions& o = a.options;
     const auto options = detector_options();
-    // Shorthands first, so that a step's own flag beside one wins.
+    // Shorthands first, so that a pass's own flag beside one wins.
     for (const bool shorthands : {true, false})
         for (std::size_t i = 0; i < options.size(); ++i) {
             const DetectorOption& option = options[i];
