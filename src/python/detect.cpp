@@ -68,7 +68,7 @@ py::object option_object(const OptionValue& v) {
 }
 
 // The keywords are the table's names (detector_options()), with camera and
-// tag_size_m for a pose. Shorthands first, so that a step's own keyword
+// tag_size_m for a pose. Shorthands first, so that a pass's own keyword
 // beside one wins, whatever the order the keywords came in.
 DetectorOptions parse_options(const py::kwargs& kwargs) {
     DetectorOptions o;
