@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 #include <string_view>
@@ -168,24 +169,20 @@ TEST(Detect, RefusesKnobsOutOfRange) {
         o.quad_decimate = d;
         EXPECT_EQ(message(o).rfind("detector option quad_decimate must be a number from 1 to 8 (got ", 0), 0u) << message(o);
     }
-    DetectorOptions sigma;
-    sigma.quad_sigma = nanf;
-    EXPECT_EQ(message(sigma), "detector option quad_sigma must be a number from 0 to 10 (got nan)");
-    DetectorOptions sharp;
-    sharp.decode_sharpening = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(message(sharp), "detector option decode_sharpening must be a number from 0 to 10 (got nan)");
-    DetectorOptions hamming;
-    hamming.max_hamming = 4;
-    EXPECT_EQ(message(hamming), "detector option max_hamming must be a whole number from 0 to 3 (got 4)");
-    DetectorOptions threads;
-    threads.threads = 0;
-    EXPECT_EQ(message(threads), "detector option threads must be a whole number from 1 to 64 (got 0)");
-    DetectorOptions floor;
-    floor.min_white_black_diff = 256;
-    EXPECT_EQ(message(floor), "detector option min_white_black_diff must be a whole number from 0 to 255 (got 256)");
-    DetectorOptions upsample;
-    upsample.upsample = 3;
-    EXPECT_EQ(message(upsample), "detector option upsample must be a whole number from 1 to 2 (got 3)");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::pair<std::function<void(DetectorOptions&)>, const char*> cases[] = {
+        {[&](DetectorOptions& o) { o.quad_sigma = nanf; }, "quad_sigma must be a number from 0 to 10 (got nan)"},
+        {[&](DetectorOptions& o) { o.decode_sharpening = nan; }, "decode_sharpening must be a number from 0 to 10 (got nan)"},
+        {[](DetectorOptions& o) { o.max_hamming = 4; }, "max_hamming must be a whole number from 0 to 3 (got 4)"},
+        {[](DetectorOptions& o) { o.threads = 0; }, "threads must be a whole number from 1 to 64 (got 0)"},
+        {[](DetectorOptions& o) { o.min_white_black_diff = 256; }, "min_white_black_diff must be a whole number from 0 to 255 (got 256)"},
+        {[](DetectorOptions& o) { o.upsample = 3; }, "upsample must be a whole number from 1 to 2 (got 3)"},
+    };
+    for (const auto& [set, expected] : cases) {
+        DetectorOptions o;
+        set(o);
+        EXPECT_EQ(message(o), std::string("detector option ") + expected);
+    }
     EXPECT_EQ(message(DetectorOptions{}), "no error");
 }
 
