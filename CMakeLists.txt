@@ -101,6 +101,7 @@ set(CHROMATAG_SOURCES
   src/render/chart.cpp
   src/detect/channels.cpp
   src/detect/decode.cpp
+  src/detect/pose.cpp
   src/detect/refine.cpp
   src/detect/regions.cpp
   src/detect/options.cpp

@@ -46,7 +46,7 @@ Camera truth_camera() {
     Camera c;
     c.image_size = {1280, 960};
     c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
-    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
+    c.distortion = std::getenv("CT_NODIST") ? std::vector<double>{0, 0, 0, 0, 0} : std::vector<double>{-0.21, 0.052, 0.0009, -0.0006, 0};
     return c;
 }
 

@@ -38,7 +38,7 @@ Print print_of(const CellGrid& g, const Palette& p, int border_offset, int width
             out.img(cv::Rect(margin + x * kPx, margin + y * kPx, kPx, kPx))
                 .setTo(cv::Scalar(std::round(c[2] * 255), std::round(c[1] * 255), std::round(c[0] * 255)));
         }
-    const double a = margin + border_offset * kPx, b = a + width_at_border * kPx;
+    const double a = margin + border_offset * kPx - 0.5, b = a + width_at_border * kPx;  // OpenCV pixel convention
     out.corners = {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
     return out;
 }

@@ -3,7 +3,7 @@
 // pose: ground truth for board pose and calibration. Each frame pixel's
 // ray (cv::undistortPoints) meets the board's plane at a point of the
 // board's picture, sampled with cv::remap at twice the frame's resolution
-// and averaged down. Frame coordinates are OpenCV's (pixel centres on whole
+// and averaged down, in linear light. Frame coordinates are OpenCV's (pixel centres on whole
 // numbers), as the camera model's.
 #include <set>
 #include <vector>
@@ -70,10 +70,11 @@ public:
                 mx.at<float>(y, x) = front ? static_cast<float>(b[0] / b[2] * scale + off - 0.5) : -1e6f;
                 my.at<float>(y, x) = front ? static_cast<float>(b[1] / b[2] * scale + off - 0.5) : -1e6f;
             }
-        cv::Mat sampled, frame;
-        cv::remap(pic, sampled, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(90, 100, 95));
+        // Light mixes in linear values, as in a camera.
+        cv::Mat sampled, frame, back(1, 1, CV_8UC3, cv::Scalar(90, 100, 95));
+        cv::remap(to_linear(pic), sampled, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::mean(to_linear(back)));
         cv::resize(sampled, frame, camera_.image_size, 0, 0, cv::INTER_AREA);
-        return frame;
+        return to_srgb8(frame);
     }
 
     // Where a board point (metres) projects in the frame.

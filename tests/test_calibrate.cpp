@@ -64,8 +64,8 @@ TEST(BoardMatch, ByCodeAWithCodeBAgreeing) {
     for (std::size_t k = 0; k < 4; ++k) {
         EXPECT_FLOAT_EQ(v.object_points[4 + k].x, static_cast<float>(b.tags[2].corners[k].x));
         EXPECT_FLOAT_EQ(v.object_points[4 + k].y, static_cast<float>(b.tags[2].corners[k].y));
-        // Into OpenCV's pixel coordinates: half a pixel less.
-        EXPECT_FLOAT_EQ(v.image_points[4 + k].x, static_cast<float>(100 + 10.0 * static_cast<double>(k) - 0.5));
+        // As the detection has them: both are in OpenCV's pixel convention.
+        EXPECT_FLOAT_EQ(v.image_points[4 + k].x, static_cast<float>(100 + 10.0 * static_cast<double>(k)));
     }
     EXPECT_EQ(match_board(b, {}).tag_count(), 0);
     EXPECT_FALSE(estimate_board_pose(match_board(b, {}), camera()));

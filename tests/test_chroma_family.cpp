@@ -126,7 +126,7 @@ TEST(ChromaFamily, CodeBSearchFollowsTheFamilysTurn) {
     for (int i = 0; i < 20; ++i) {
         const std::uint32_t a = static_cast<std::uint32_t>(i * 29), b = static_cast<std::uint32_t>(i * 101 + 7);
         const cv::Mat print = swatch_print(compose(f, {a, b}), swop, px, margin);
-        const double lo = margin + f.border_offset() * px, hi = lo + f.width_at_border() * px;
+        const double lo = margin + f.border_offset() * px - 0.5, hi = lo + f.width_at_border() * px;  // OpenCV pixel convention
         const std::array<cv::Point2d, 4> corners{cv::Point2d(lo, lo), {hi, lo}, {hi, hi}, {lo, hi}};
         Capture c;
         c.edge_px = 26;

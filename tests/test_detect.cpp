@@ -36,13 +36,14 @@ TEST(Detect, FindsBothCodesAndTheCorners) {
     EXPECT_EQ(found[0].a.hamming, 0);
     EXPECT_EQ(found[0].b->hamming, 0);
     EXPECT_GT(found[0].b->margin, 20);
-    // The border square spans pixels 60..220 (cells 1..9 at 20 px, 40 px margin).
+    // The border square spans pixels 60..219 (cells 1..9 at 20 px, 40 px
+    // margin): its edges at 59.5 and 219.5 in OpenCV's convention.
     for (const auto& c : found[0].corners) {
-        EXPECT_NEAR(std::min(std::abs(c.x - 60), std::abs(c.x - 220)), 0, 1.0) << c;
-        EXPECT_NEAR(std::min(std::abs(c.y - 60), std::abs(c.y - 220)), 0, 1.0) << c;
+        EXPECT_NEAR(std::min(std::abs(c.x - 59.5), std::abs(c.x - 219.5)), 0, 0.05) << c;
+        EXPECT_NEAR(std::min(std::abs(c.y - 59.5), std::abs(c.y - 219.5)), 0, 0.05) << c;
     }
-    EXPECT_NEAR(found[0].centre.x, 140, 1.0);
-    EXPECT_NEAR(found[0].centre.y, 140, 1.0);
+    EXPECT_NEAR(found[0].centre.x, 139.5, 0.05);
+    EXPECT_NEAR(found[0].centre.y, 139.5, 0.05);
 }
 
 // Refitted corners land on the cell edges, small tag or large: on a large
@@ -53,7 +54,8 @@ TEST(Detect, CornersOnTheBorderEdgeAtAnySize) {
         const int margin = 2 * px;
         const auto found = Detector(f).detect(draw_grid(compose(f, {12, 40}), palette(), px, margin));
         ASSERT_EQ(found.size(), 1u) << px;
-        const double lo = margin + px * f.border_offset(), hi = lo + px * f.width_at_border();
+        // OpenCV's convention: the edge between pixels i - 1 and i is at i - 0.5.
+        const double lo = margin + px * f.border_offset() - 0.5, hi = lo + px * f.width_at_border();
         for (const auto& c : found[0].corners) {
             EXPECT_NEAR(std::min(std::abs(c.x - lo), std::abs(c.x - hi)), 0, 0.02) << px << " px a cell: " << c;
             EXPECT_NEAR(std::min(std::abs(c.y - lo), std::abs(c.y - hi)), 0, 0.02) << px << " px a cell: " << c;
@@ -142,10 +144,10 @@ TEST(Detect, UpsampledSearchFindsTinyTags) {
     ASSERT_EQ(found.size(), 1u);
     EXPECT_EQ(found[0].a.id, 12);
     EXPECT_TRUE(Detector(f).detect(img).empty());
-    // Corners in the frame's own pixels: the border square spans 11.25..21.25.
+    // Corners in the frame's own pixels (OpenCV's convention): the border square spans 10.75..20.75.
     for (const auto& c : found[0].corners) {
-        EXPECT_NEAR(std::min(std::abs(c.x - 11.25), std::abs(c.x - 21.25)), 0, 0.5) << c;
-        EXPECT_NEAR(std::min(std::abs(c.y - 11.25), std::abs(c.y - 21.25)), 0, 0.5) << c;
+        EXPECT_NEAR(std::min(std::abs(c.x - 10.75), std::abs(c.x - 20.75)), 0, 0.5) << c;
+        EXPECT_NEAR(std::min(std::abs(c.y - 10.75), std::abs(c.y - 20.75)), 0, 0.5) << c;
     }
     far.upsample = 3;
     EXPECT_THROW(Detector(f, far), std::invalid_argument);
@@ -349,7 +351,7 @@ TEST(Detect, LightnessSearchFindsOverexposedTags) {
         // As a white-balanced camera sees the print: the swatches' sRGB, not their CMYK.
         const CellGrid g = compose(f, {id * 50, id * 50 + 7});
         const cv::Mat print = swatch_print(g, swop, px, margin);
-        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const double a = margin + f.border_offset() * px - 0.5, b = a + f.width_at_border() * px;  // OpenCV pixel convention
         const SimFrame frame = simulate_capture(print, {cv::Point2d(a, a), {b, a}, {b, b}, {a, b}}, c, id);
         DetectStats stats;
         const auto found_by = [&](const DetectorOptions& o) {
@@ -417,7 +419,7 @@ TEST(Detect, UndecodedRegionsSearchedAgainAtFullResolution) {
         cv::RNG rng(static_cast<std::uint64_t>(i) + 1);
         c.roll_deg = rng.uniform(-180.0, 180.0);
         c.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
-        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const double a = margin + f.border_offset() * px - 0.5, b = a + f.width_at_border() * px;  // OpenCV pixel convention
         const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
         const SimFrame chroma = simulate_capture(swatch_print(compose(f, {id, id + 3}), colour, px, margin), corners, c, id);
         const SimFrame twin = simulate_capture(swatch_print(compose(f, {id, id}), bw, px, margin), corners, c, id);
@@ -461,7 +463,7 @@ TEST(Detect, CodeBSearchedWhereNoTagWasFound) {
         cv::RNG rng(static_cast<std::uint64_t>(i) + 7);
         c.roll_deg = rng.uniform(-180.0, 180.0);
         c.shift_px = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
-        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const double a = margin + f.border_offset() * px - 0.5, b = a + f.width_at_border() * px;  // OpenCV pixel convention
         const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
         const cv::Mat print = swatch_print(compose(f, {id, id + 3}), swop, px, margin);
         const std::vector<Detection> clean = plain.detect(simulate_capture(print, corners, c, id).bgr);
@@ -510,7 +512,7 @@ TEST(Detect, NoisyCapturesSearchedOnBlockMeans) {
     for (std::uint32_t id = 0; id < 10; ++id) {
         const CellGrid g = compose(f, {id * 37, id * 37 + 5});
         const cv::Mat print = swatch_print(g, swop, px, margin);
-        const double a = margin + f.border_offset() * px, b = a + f.width_at_border() * px;
+        const double a = margin + f.border_offset() * px - 0.5, b = a + f.width_at_border() * px;  // OpenCV pixel convention
         const std::array<cv::Point2d, 4> corners{cv::Point2d(a, a), {b, a}, {b, b}, {a, b}};
         Capture c;
         c.illuminant = Illuminant::a;

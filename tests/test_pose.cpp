@@ -1,12 +1,18 @@
 // Pose and corners against synthetic renders with a known camera and pose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
 #include <cstdio>
 
+#include <opencv2/calib3d.hpp>
+
 #include "chromatag/detect.hpp"
+#include "chromatag/simulate.hpp"
+#include "detect/pose.hpp"
 #include "perspective.hpp"
 #include "tag_image.hpp"
 
@@ -37,7 +43,7 @@ struct Measured {
 };
 
 // The tag drawn face on (12 on a*, 40 on b*), seen in each case; `blur_px`
-// a Gaussian blur on the frames, which are grey for AprilTag.
+// a Gaussian blur in linear light; the frames are grey for AprilTag.
 std::vector<PerspectiveScene> scenes(bool april, double blur_px = 0) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     const Palette p = april ? black_and_white_palette(Profile::srgb()) : choose_palette(Profile::srgb());
@@ -46,8 +52,7 @@ std::vector<PerspectiveScene> scenes(bool april, double blur_px = 0) {
     std::vector<PerspectiveScene> out;
     for (const Case& c : kCases) {
         PerspectiveScene s = render_perspective(print, x0, x0, f.width_at_border(), kPx, kSize, kK,
-                                                rotation_xyz(c.rx, c.ry, c.rz), c.t, {1280, 720});
-        if (blur_px > 0) cv::GaussianBlur(s.frame, s.frame, {0, 0}, blur_px);
+                                                rotation_xyz(c.rx, c.ry, c.rz), c.t, {1280, 720}, {128, 128, 128}, blur_px);
         if (april) cv::cvtColor(s.frame, s.frame, cv::COLOR_BGR2GRAY);
         out.push_back(std::move(s));
     }
@@ -59,7 +64,7 @@ Measured measure(bool april, bool refine, const std::vector<PerspectiveScene>& v
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     DetectorOptions o;
     o.mode = april ? TagMode::april : TagMode::chroma;
-    o.camera = CameraIntrinsics{kK(0, 0), kK(1, 1), kK(0, 2), kK(1, 2)};
+    o.camera = Camera::pinhole({kK(0, 0), kK(1, 1), kK(0, 2), kK(1, 2)});
     o.tag_size_m = kSize;
     o.refine_corners = refine;
     Detector det(f, o);
@@ -133,7 +138,7 @@ TEST(Pose, FrontalTagFacesTheCamera) {
     const double x0 = kMargin + f.border_offset() * kPx;
     const PerspectiveScene s = render_perspective(print, x0, x0, 8, kPx, kSize, kK, cv::Matx33d::eye(), {0, 0, 0.5}, {1280, 720});
     DetectorOptions o;
-    o.camera = CameraIntrinsics{1000, 1000, 640, 360};
+    o.camera = Camera::pinhole({1000, 1000, 640, 360});
     o.tag_size_m = kSize;
     const auto found = Detector(f, o).detect(s.frame);
     ASSERT_EQ(found.size(), 1u);
@@ -146,26 +151,206 @@ TEST(Pose, FrontalTagFacesTheCamera) {
 
 TEST(Pose, RefusesBadIntrinsics) {
     DetectorOptions o;
-    o.camera = CameraIntrinsics{1000, 0, 640, 360};
+    o.camera = Camera::pinhole({1000, 0, 640, 360});
     o.tag_size_m = 0.03;
     EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
-    o.camera = CameraIntrinsics{1000, 1000, 640, 360};
-    o.tag_size_m = 0;
+    // A size without the camera: no pose could come of it.
+    o.camera.reset();
     EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
-    // Values libapriltag's pose code would abort on, or that are no camera.
+    // Distortion OpenCV does not take.
+    o.camera = Camera::pinhole({1000, 1000, 640, 360});
+    o.camera->distortion = {0.1, 0.01, 0};
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    o.camera->distortion = {0.1, std::numeric_limits<double>::quiet_NaN(), 0, 0};
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    // Values no camera has.
     const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
     for (const CameraIntrinsics& k : {CameraIntrinsics{900, 900, inf, 1}, CameraIntrinsics{1e-300, 900, 640, 360},
                                       CameraIntrinsics{900, 900, 1e300, 360}, CameraIntrinsics{inf, 900, 640, 360},
                                       CameraIntrinsics{900, nan, 640, 360}}) {
-        o.camera = k;
+        o.camera = Camera::pinhole(k);
         o.tag_size_m = 0.03;
         EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << k.fx << " " << k.fy << " " << k.cx;
     }
-    o.camera = CameraIntrinsics{900, 900, 640, 360};
+    o.camera = Camera::pinhole({900, 900, 640, 360});
     for (double size : {1e-303, inf, nan, 1e3}) {
         o.tag_size_m = size;
         EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << size;
     }
     o.tag_size_m = 0.03;
     EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
+    o.tag_size_m = 0;  // the camera alone: its distortion straightened out of the edges, no pose
+    EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
+}
+
+namespace {
+
+// A camera with a wide lens's barrel distortion, and tags seen through it
+// at several poses, off the frame's centre where the distortion bends edges.
+Camera lens() {
+    Camera c;
+    c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
+    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
+    c.image_size = {1280, 960};
+    return c;
+}
+
+struct LensView {
+    cv::Vec3d rvec, tvec;  // the tag's centre at the origin of its frame (x right, y down)
+};
+
+const LensView kLensViews[] = {
+    {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.45}},      {{0.35, -0.2, 0.3}, {0.09, -0.07, 0.5}}, {{-0.4, 0.3, -1.2}, {-0.12, 0.08, 0.55}},
+    {{0.2, 0.55, 2.0}, {0.1, 0.11, 0.6}},     {{-0.6, -0.1, 0.7}, {-0.08, -0.1, 0.45}},
+};
+
+struct LensResult {
+    double mean_offset = 0, rms = 0;  // px: signed outward of the tag, and against the truth
+    double worst_rotation_deg = 0, worst_translation = 0;
+    int found = 0;
+};
+
+// Each view rendered by ViewRenderer (light mixed in linear values), blurred
+// by `blur_px` in linear light, with noise; the detector given the camera.
+LensResult through_lens(bool april, bool refine, double blur_px) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const Palette p = april ? black_and_white_palette(Profile::srgb()) : choose_palette(Profile::srgb());
+    constexpr int px = 30;  // print pixels a cell, at 8 px a mm: 3.75 mm cells, a 30 mm tag (8-10 px cells in the frame)
+    constexpr double ppm = 8, margin = 4 * px;
+    const cv::Mat print = draw_grid(compose(f, {12, 40}), p, px, static_cast<int>(margin));
+    const double lo = margin + f.border_offset() * px, hi = lo + f.width_at_border() * px, mid = (lo + hi) / 2;
+    const double size_m = (hi - lo) / ppm / 1000;
+    const Camera cam = lens();
+    static const ViewRenderer renderer(cam);  // its rays, once
+    DetectorOptions o;
+    o.mode = april ? TagMode::april : TagMode::chroma;
+    o.camera = cam;
+    o.tag_size_m = size_m;
+    o.refine_corners = refine;
+    Detector det(f, o);
+    Capture c;
+    c.blur_sigma_px = blur_px, c.noise = 0.005;
+    LensResult r;
+    double sum = 0, sq = 0;
+    int n = 0;
+    for (std::size_t v = 0; v < std::size(kLensViews); ++v) {
+        // The print's frame (its top-left corner, metres) moved so that the tag's centre is the pose's origin.
+        const LensView& lv = kLensViews[v];
+        cv::Matx33d R;
+        cv::Rodrigues(lv.rvec, R);
+        const cv::Vec3d centre(mid / ppm / 1000, mid / ppm / 1000, 0);
+        const cv::Vec3d tvec = lv.tvec - R * centre;
+        cv::Mat frame = renderer.render(print, ppm, lv.rvec, tvec, c, 10 + v);
+        if (april) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);
+        const auto found = det.detect(frame);
+        if (found.size() != 1 || found[0].a.id != 12) continue;
+        ++r.found;
+        // The truth, in the corners' order: libapriltag's for code A, upright: bottom-left first.
+        const std::vector<cv::Point3d> square{{lo, hi, 0}, {hi, hi, 0}, {hi, lo, 0}, {lo, lo, 0}};
+        std::vector<cv::Point3d> in_print;
+        for (const cv::Point3d& q : square) in_print.emplace_back(q.x / ppm / 1000, q.y / ppm / 1000, 0);
+        std::vector<cv::Point2d> truth;
+        cv::projectPoints(in_print, lv.rvec, tvec, cam.matrix, cam.distortion, truth);
+        const cv::Point2d centre_px = (truth[0] + truth[1] + truth[2] + truth[3]) * 0.25;
+        for (std::size_t k = 0; k < 4; ++k) {
+            const cv::Point2d e = found[0].corners[k] - truth[k], out = truth[k] - centre_px;
+            sum += e.dot(out) / cv::norm(out), sq += e.dot(e), ++n;
+        }
+        if (!found[0].pose) continue;
+        const cv::Matx33d dR = R.t() * found[0].pose->R;
+        const double rot = std::acos(std::clamp((cv::trace(dR) - 1) / 2, -1.0, 1.0)) * 180 / CV_PI;
+        r.worst_rotation_deg = std::max(r.worst_rotation_deg, rot);
+        r.worst_translation = std::max(r.worst_translation, cv::norm(found[0].pose->t - lv.tvec) / cv::norm(lv.tvec));
+    }
+    if (n) r.mean_offset = sum / n, r.rms = std::sqrt(sq / n);
+    std::printf("%s, %s corners, blur %.1f px in linear light: %d/%zu found, offset %+.3f px, RMS %.3f px, worst rotation %.3f deg, "
+                "translation %.3f%%\n",
+                april ? "AprilTag" : "ChromaTag", refine ? "refitted" : "libapriltag's", blur_px, r.found, std::size(kLensViews),
+                r.mean_offset, r.rms, r.worst_rotation_deg, r.worst_translation * 100);
+    return r;
+}
+
+}  // namespace
+
+// Through a distorting lens, blurred in linear light as a lens blurs: the
+// refitted corners are unbiased (the edges placed in linear light, the
+// distortion taken off them), in both modes, and the pose uses the
+// distortion too. libapriltag's own corners are printed beside. (From 1.5 px of
+// blur, a sixth of these 8-10 px cells, the border's neighbours reach into
+// its profile; 2 px is printed only: docs/benchmarks.md gives the figures.)
+TEST(Pose, RefittedCornersUnbiasedThroughALens) {
+    for (const bool april : {false, true}) {
+        through_lens(april, false, 1.0);
+        for (const double blur : {0.0, 1.0, 1.5, 2.0}) {
+            if (blur == 2.0) {  // reported, not held to a bar
+                through_lens(april, true, blur);
+                continue;
+            }
+            const LensResult r = through_lens(april, true, blur);
+            EXPECT_EQ(r.found, static_cast<int>(std::size(kLensViews))) << april << " " << blur;
+            // The bars: unbiased and 0.15 px up to the default
+            // capture's blur; 0.3 px in the hard one's.
+            if (blur <= 1) {
+                EXPECT_LE(std::abs(r.mean_offset), 0.03) << april << " " << blur;
+            }
+            EXPECT_LE(r.rms, blur <= 1 ? 0.15 : 0.3) << april << " " << blur;
+            EXPECT_LT(r.worst_rotation_deg, blur <= 1 ? 0.5 : 2.0) << april << " " << blur;
+            EXPECT_LT(r.worst_translation, 0.005) << april << " " << blur;
+        }
+    }
+}
+
+// What users do with the corners: cv::solvePnP with the calibrated camera
+// gets the true pose back, as the detector's own pose does.
+TEST(Pose, ReportedCornersGiveSolvePnPTheTruePose) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    constexpr int px = 24;
+    constexpr double ppm = 8, margin = 4 * px;
+    const cv::Mat print = draw_grid(compose(f, {7, 9}), choose_palette(Profile::srgb()), px, static_cast<int>(margin));
+    const double lo = margin + f.border_offset() * px, hi = lo + f.width_at_border() * px;
+    const Camera cam = lens();
+    DetectorOptions o;
+    o.camera = cam;
+    Detector det(f, o);
+    const cv::Vec3d rvec(0.3, -0.25, 0.4), tvec(0.05, -0.04, 0.4);  // the print's top-left corner
+    const cv::Mat frame = simulate_view(print, ppm, cam, rvec, tvec, Capture{}, 1);
+    const auto found = det.detect(frame);
+    ASSERT_EQ(found.size(), 1u);
+    // The size square in the print's frame (metres), in the corners' order.
+    std::vector<cv::Point3d> object;
+    for (const cv::Point2d q : {cv::Point2d(lo, hi), {hi, hi}, {hi, lo}, {lo, lo}}) object.emplace_back(q.x / ppm / 1000, q.y / ppm / 1000, 0);
+    const std::vector<cv::Point2d> image(found[0].corners.begin(), found[0].corners.end());
+    cv::Vec3d r, t;
+    ASSERT_TRUE(cv::solvePnP(object, image, cam.matrix, cam.distortion, r, t));
+    cv::Matx33d R, Rt;
+    cv::Rodrigues(r, R), cv::Rodrigues(rvec, Rt);
+    EXPECT_LT(std::acos(std::clamp((cv::trace(Rt.t() * R) - 1) / 2, -1.0, 1.0)) * 180 / CV_PI, 0.2);
+    EXPECT_LT(cv::norm(t - tvec), 0.0005);  // 0.5 mm at 0.4 m
+}
+
+// Both solutions of the planar ambiguity, the true one first; and a quad no
+// square can make gives no pose, with the reason.
+TEST(Pose, BothSolutionsAndTheReasonWhenThereIsNone) {
+    const Camera cam = Camera::pinhole({1000, 1000, 640, 360});
+    const double s = 0.05;
+    const cv::Matx33d R = rotation_xyz(20, 0, 0);
+    const cv::Vec3d t(0.02, 0.01, 2.0);  // far: the two poses fit almost alike
+    cv::Vec3d rvec;
+    cv::Rodrigues(R, rvec);
+    std::vector<cv::Point2d> img;
+    cv::projectPoints(std::vector<cv::Point3d>{{-s / 2, s / 2, 0}, {s / 2, s / 2, 0}, {s / 2, -s / 2, 0}, {-s / 2, -s / 2, 0}}, rvec, t,
+                      cam.matrix, cam.distortion, img);
+    const detect::PoseResult p = detect::tag_pose({img[0], img[1], img[2], img[3]}, cam, s);
+    ASSERT_TRUE(p.pose) << p.why_not;
+    EXPECT_LT(cv::norm(p.pose->t - t), 1e-6);
+    EXPECT_LT(cv::norm(cv::Mat(p.pose->R - R), cv::NORM_INF), 1e-6);
+    ASSERT_TRUE(p.pose->alternative);
+    EXPECT_GT(p.pose->alternative->error, p.pose->error);
+    EXPECT_GT(cv::norm(cv::Mat(p.pose->alternative->R - R), cv::NORM_INF), 0.05) << "the mirror tilt";
+    const detect::PoseResult flat = detect::tag_pose({cv::Point2d(0, 0), {10, 0}, {20, 0}, {30, 0}}, cam, s);
+    EXPECT_FALSE(flat.pose);
+    EXPECT_EQ(flat.why_not, "the corners do not make a quadrilateral");
+    const detect::PoseResult bow = detect::tag_pose({cv::Point2d(0, 0), {10, 0}, {0, 10}, {10, 10}}, cam, s);
+    EXPECT_FALSE(bow.pose);
+    EXPECT_EQ(bow.why_not, "the corners do not make a convex quadrilateral");
 }

@@ -144,9 +144,9 @@ void expect_geometry(const std::filesystem::path& raster, const Sheet& s, double
         for (const Detection& d : found) {
             if (d.a.id != static_cast<int>(t.spec.a)) continue;
             matched = true;
-            // libapriltag reports continuous coordinates: pixel i spans [i, i+1).
-            EXPECT_NEAR(d.centre.x, t.centre_x_mm() * ppm, 0.5) << raster;
-            EXPECT_NEAR(d.centre.y, t.centre_y_mm() * ppm, 0.5) << raster;
+            // The detector reports OpenCV's pixel convention: pixel i's centre at i.
+            EXPECT_NEAR(d.centre.x, t.centre_x_mm() * ppm - 0.5, 0.5) << raster;
+            EXPECT_NEAR(d.centre.y, t.centre_y_mm() * ppm - 0.5, 0.5) << raster;
             const double edge = std::hypot(d.corners[1].x - d.corners[0].x, d.corners[1].y - d.corners[0].y);
             // libapriltag's quads come out about 0.8 px wide of an antialiased
             // edge here; the detector work measures and corrects that.

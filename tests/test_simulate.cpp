@@ -36,7 +36,8 @@ Print make_print(int px = 26, int margin = 40) {
     Print p;
     p.px = px, p.margin = margin;
     p.img = draw_grid(compose(family(), {12, 40}), palette(), px, margin);
-    const double lo = margin + px * family().border_offset(), hi = lo + px * family().width_at_border();
+    // The size square's corners in OpenCV's pixel convention (pixel i's centre at i).
+    const double lo = margin + px * family().border_offset() - 0.5, hi = lo + px * family().width_at_border();
     p.corners = {cv::Point2d(lo, lo), {hi, lo}, {hi, hi}, {lo, hi}};
     return p;
 }
@@ -84,9 +85,9 @@ cv::Point2d to_frame(const Print& p, const SimFrame& f, cv::Point2d print_xy) {
 }
 
 // OpenCV's Lab (D65, float) of the mean of a 5x5 patch around `at`
-// (libapriltag coordinates).
+// (OpenCV's pixel coordinates).
 cv::Vec3f lab_at(const cv::Mat& bgr, cv::Point2d at) {
-    const cv::Rect r(static_cast<int>(at.x) - 2, static_cast<int>(at.y) - 2, 5, 5);
+    const cv::Rect r(static_cast<int>(std::lround(at.x)) - 2, static_cast<int>(std::lround(at.y)) - 2, 5, 5);
     const cv::Scalar m = cv::mean(bgr(r));
     cv::Mat px(1, 1, CV_32FC3, cv::Scalar(m[0] / 255, m[1] / 255, m[2] / 255)), lab;
     cv::cvtColor(px, lab, cv::COLOR_BGR2Lab);
@@ -137,11 +138,11 @@ TEST(Simulate, CleanCaptureDecodesWithExactCorners) {
     EXPECT_EQ(f.bgr.type(), CV_8UC3);
     EXPECT_EQ(f.bgr.cols, 360);  // 3 tag edges
     EXPECT_EQ(f.bgr.rows, 360);
-    // Frontal, centred, 120 px.
-    EXPECT_NEAR(f.corners[0].x, 120, 1e-6);
-    EXPECT_NEAR(f.corners[0].y, 120, 1e-6);
-    EXPECT_NEAR(f.corners[2].x, 240, 1e-6);
-    EXPECT_NEAR(f.corners[2].y, 240, 1e-6);
+    // Frontal, centred, 120 px: pixels 120 to 239, edges half a pixel out.
+    EXPECT_NEAR(f.corners[0].x, 119.5, 1e-6);
+    EXPECT_NEAR(f.corners[0].y, 119.5, 1e-6);
+    EXPECT_NEAR(f.corners[2].x, 239.5, 1e-6);
+    EXPECT_NEAR(f.corners[2].y, 239.5, 1e-6);
     const auto d = find_tag(f.bgr);
     ASSERT_TRUE(d) << "clean capture lost tag 12:40";
     EXPECT_EQ(d->a.hamming, 0);
@@ -358,7 +359,7 @@ TEST(Simulate, RollAndShiftMoveTheTagAndItsCorners) {
     const SimFrame f0 = simulate_capture(print().img, print().corners, plain, 3);
     const auto d0 = find_tag(f0.bgr);
     ASSERT_TRUE(d0);
-    const cv::Point2d mid(f0.bgr.cols / 2.0, f0.bgr.rows / 2.0);  // the tag centre, unmoved
+    const cv::Point2d mid(f0.bgr.cols / 2.0 - 0.5, f0.bgr.rows / 2.0 - 0.5);  // the tag centre, unmoved (OpenCV's convention)
     struct Case { double roll, tilt; cv::Point2d shift; };
     for (const Case k : {Case{0, 0, {0.37, -0.81}}, Case{0, 0, {-3.5, 1.25}}, Case{30, 0, {2.25, -1.5}}, Case{180, 0, {0.5, 0.5}},
                          Case{-120, 40, {-2.6, 2.0}}}) {
@@ -613,12 +614,13 @@ TEST(SimulateView, TheTagIsFoundWhereTheCameraPutsIt) {
     const auto d = find_tag(view);
     ASSERT_TRUE(d);
     std::vector<cv::Point3d> corners;
-    for (const cv::Point2d& c : p.corners) corners.emplace_back(c.x / 10 / 1000, c.y / 10 / 1000, 0);
+    // The print's frame is continuous (pixel i spans [i, i + 1)); its corners, OpenCV's.
+    for (const cv::Point2d& c : p.corners) corners.emplace_back((c.x + 0.5) / 10 / 1000, (c.y + 0.5) / 10 / 1000, 0);
     std::vector<cv::Point2d> truth;
     cv::projectPoints(corners, rvec, tvec, cam.matrix, cam.distortion, truth);
     double worst = 0;
-    // The detector's pixel centres are at i + 0.5, OpenCV's at i.
-    for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, cv::norm(d->corners[3 - i] - cv::Point2d(0.5, 0.5) - truth[i]));
+    // Both in OpenCV's pixel convention.
+    for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, cv::norm(d->corners[3 - i] - truth[i]));
     std::printf("view: the detector's corners within %.3f px of projectPoints\n", worst);
     EXPECT_LT(worst, 0.5);
 }

@@ -20,22 +20,14 @@
 
 namespace chromatag {
 
-// Whether a camera (camera.hpp) is usable for a pose: declared here, with
-// the pose that needs it, since camera.hpp is header-only. Throws
-// std::invalid_argument naming what is wrong (as the Detector words it):
-// focal lengths not 1 to 10^6 px, a principal point not in (0, 10^6] px, a skew or a last
-// row other than [0 0 1], a distortion count OpenCV does not take (0, 4, 5,
-// 8, 12, 14) or a coefficient that is not finite.
-CHROMATAG_EXPORT void check_camera(const Camera& camera);
-
 // A frame's detections matched to a board: the tags used, and their corners
 // paired with the board's.
 struct BoardView {
     std::vector<int> tags;                   // index into Board::tags of each tag used, in detection order
     std::vector<cv::Point3f> object_points;  // 4 a tag, in the board's frame (metres, z = 0)
-    // The same corners in the frame, in OpenCV's pixel coordinates (pixel
-    // i's centre at i, where Detection::corners has i + 0.5), so that the
-    // camera calibrated from them is OpenCV's too (cv::undistort, ...).
+    // The same corners in the frame, as Detection::corners has them (OpenCV's
+    // pixel convention), so that the camera calibrated from them is OpenCV's
+    // too (cv::undistort, ...).
     std::vector<cv::Point2f> image_points;
     int not_on_board = 0;     // detections whose code A is none of the board's
     int code_b_mismatch = 0;  // code A on the board, code B read and not the board's: not used

@@ -2,12 +2,14 @@
 // A camera, one type for every stage that knows one: the detector's tag
 // poses (CameraIntrinsics), a board's pose and a calibration (calibrate.hpp),
 // the camera file, and the simulated views of a printed target
-// (simulate.hpp). Header-only. Whether a camera is usable for a pose is
-// calibrate.hpp's check_camera (the pose's rules, implemented with it in
-// src/calibrate/); ViewRenderer checks what it renders through itself.
+// (simulate.hpp). Whether a camera is usable for a pose is check_camera
+// (implemented with the tag's pose, in src/detect/); ViewRenderer checks
+// what it renders through itself.
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "chromatag/export.hpp"
 
 namespace chromatag {
 
@@ -36,5 +38,11 @@ struct Camera {
         return {matrix(0, 0), matrix(1, 1), matrix(0, 2), matrix(1, 2)};
     }
 };
+
+// Throws std::invalid_argument naming what is wrong: focal lengths not 1 to
+// 10^6 px, a principal point not in (0, 10^6] px, a skew or a last row
+// other than [0 0 1], a distortion count OpenCV does not take (0, 4, 5, 8,
+// 12, 14) or a coefficient that is not finite.
+CHROMATAG_EXPORT void check_camera(const Camera& camera);
 
 }  // namespace chromatag

@@ -20,12 +20,20 @@
 
 namespace chromatag {
 
-// libapriltag's pose of a tag in the camera frame: the tag's x right, y down
-// (as its code is drawn), z into the tag; t its centre, in metres.
-struct Pose {
+// A tag's pose in the camera frame (x_camera = R x_tag + t): the tag's x
+// right, y down (as its code is drawn), z into the tag; t its centre, in
+// metres. From the corners through the camera's distortion, by OpenCV's
+// IPPE for a square.
+struct PoseSolution {
     cv::Matx33d R;
     cv::Vec3d t;
-    double error = 0;  // libapriltag's object-space error of the fit
+    double error = 0;  // object-space error (libapriltag's measure, m^2 over the corners), lower is better
+};
+// A square seen small or face on has two poses that fit it almost equally
+// (its tilt towards or away from the camera): the better one, and the
+// other.
+struct Pose : PoseSolution {
+    std::optional<PoseSolution> alternative;
 };
 
 // One channel's decode.
@@ -39,12 +47,15 @@ struct Detection {
     std::string family;
     CodeRead a;                 // in april mode: the grey code
     std::optional<CodeRead> b;  // absent in april mode, and where code B could not be read (pairs_only off)
+    // Pixels are in OpenCV's convention, as cv::projectPoints and
+    // cv::solvePnP have them: pixel (i, j)'s centre is at (i, j).
     std::array<cv::Point2d, 4> corners;  // libapriltag's order, for code A
     cv::Point2d centre;
     // Tag coordinates (-1..1 across the border, code A's frame, as
     // libapriltag's) to pixels: the quad the corners and the pose are from.
     cv::Matx33d homography;
-    std::optional<Pose> pose;            // when the options give a camera and a size
+    std::optional<Pose> pose;  // when the options give a camera and this tag's size
+    std::string no_pose;       // why there is none though they do: "the corners do not undistort", ...
 };
 
 // One pass of the search (docs/method.md's table): its regions, and what

@@ -34,6 +34,16 @@ CHROMATAG_EXPORT const char* to_string(ChromaChannel channel);
 CHROMATAG_EXPORT std::optional<ChromaChannel> parse_chroma_channel(std::string_view word);
 CHROMATAG_EXPORT std::vector<std::string> chroma_channel_names();
 
+// How the frame's 8-bit levels encode light. A lens blurs light, not
+// levels: the corner refit undoes the curve to place edges where they are.
+enum class ToneCurve {
+    srgb,    // IEC 61966-2-1, what cameras and image files use
+    linear,  // levels proportional to light (raw or linear machine-vision frames)
+};
+// "srgb", "linear".
+CHROMATAG_EXPORT const char* to_string(ToneCurve curve);
+CHROMATAG_EXPORT std::optional<ToneCurve> parse_tone_curve(std::string_view word);
+
 // The knobs, named as libapriltag names its own. The search runs in passes,
 // each with its own switch but the first; docs/method.md has the table of
 // passes and why each exists.
@@ -48,7 +58,8 @@ struct DetectorOptions {
     bool refine_edges = true;                         // libapriltag: quad edges refitted on the full image
     double decode_sharpening = 0.25;                  // libapriltag: sharpening of the sampled bits, 0..10
     int max_hamming = 2;                              // bits corrected per channel, 0..3
-    bool refine_corners = true;                       // corners refitted to the border's edges (detect/refine.hpp)
+    bool refine_corners = true;                       // corners refitted to the border's edges in linear light
+    ToneCurve tone_curve = ToneCurve::srgb;           // how the frame's levels encode light, for the refit
     bool search_regions = true;                       // only regions with contrast searched (whole quad_decimate)
     bool pairs_only = false;                          // chroma: only tags whose code B was read too
     bool average_noisy = true;                        // a noisy region decimated on block means (whole quad_decimate >= 2)
@@ -58,8 +69,11 @@ struct DetectorOptions {
     bool retry_grown = true;                          // pass grown, april: undecoded regions grown by a quarter
     bool search_code_b = true;                        // pass code_b, chroma: small regions with no tag, for code B
     bool code_b_full_resolution = true;               // pass code_b_full_resolution: code_b's undecoded, undecimated
-    std::optional<CameraIntrinsics> camera;           // with tag_size_m: each detection's pose
-    double tag_size_m = 0;                            // edge where black and white borders meet, m (0.1 mm..100 m)
+    // The camera (matrix and distortion, OpenCV's convention; camera.hpp):
+    // the refit straightens its distortion out of each edge, and with a
+    // tag size each detection gets its pose.
+    std::optional<Camera> camera;
+    double tag_size_m = 0;                            // edge where black and white borders meet, m (0.1 mm..100 m); 0: no pose
 };
 
 // A value of one of the table's options.
@@ -73,7 +87,7 @@ enum class OptionType {
 };
 
 // One row of the table. camera and tag_size_m are not in it: a pose's
-// inputs, checked together by the Detector.
+// inputs, checked by the Detector (check_camera, and the size's range).
 struct CHROMATAG_EXPORT DetectorOption {
     std::string_view name;  // DetectorOptions' field, and the Python keyword
     std::string_view flag;  // chromatag-detect's long flag, without "--"

@@ -51,8 +51,8 @@ struct SimFrame { cv::Mat bgr; std::array<cv::Point2d, 4> corners; };  // 8-bit 
 // in the order top-left, top-right, bottom-right, bottom-left of the tag as
 // printed. Same inputs and seed, same frame.
 //
-// Pixel coordinates are libapriltag's (and so the detector's): pixel (i, j)
-// covers [i, i+1) x [j, j+1), its centre at (i + 0.5, j + 0.5). The print's
+// Pixel coordinates are OpenCV's (and so the detector's): pixel (i, j)'s
+// centre is at (i, j), in the print and in the frame. The print's
 // outermost ring (about 1/32 of its side, at least 2 pixels) must be paper:
 // white balance measures the paper there. Throws std::invalid_argument for
 // an empty or non-8-bit-BGR print, corners that are not a convex

@@ -6,29 +6,8 @@
 #include <opencv2/calib3d.hpp>
 
 #include "chromatag/calibrate.hpp"
-#include "common/text.hpp"
 
 namespace chromatag {
-
-void check_camera(const Camera& camera) {
-    const cv::Matx33d& K = camera.matrix;
-    const auto focal_ok = [](double f) { return f >= 1 && f <= 1e6; };  // false for NaN
-    const auto centre_ok = [](double c) { return c > 0 && c <= 1e6; };
-    if (!focal_ok(K(0, 0)) || !focal_ok(K(1, 1)))
-        throw std::invalid_argument(text::format("camera focal lengths fx and fy must be 1 to 1000000 pixels (fx %g, fy %g)",
-                                                 K(0, 0), K(1, 1)));
-    if (!centre_ok(K(0, 2)) || !centre_ok(K(1, 2)))
-        throw std::invalid_argument(text::format(
-            "camera principal point cx and cy must be positive and at most 1000000 pixels (cx %g, cy %g)", K(0, 2), K(1, 2)));
-    if (K(0, 1) != 0 || K(1, 0) != 0 || K(2, 0) != 0 || K(2, 1) != 0 || K(2, 2) != 1)
-        throw std::invalid_argument("a camera matrix must be [fx 0 cx; 0 fy cy; 0 0 1]");
-    const std::size_t n = camera.distortion.size();
-    if (n != 0 && n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
-        throw std::invalid_argument("a camera has 0, 4, 5, 8, 12 or 14 distortion coefficients, not " + std::to_string(n));
-    for (double d : camera.distortion)
-        if (!std::isfinite(d) || std::abs(d) > 1e6)
-            throw std::invalid_argument(text::format("distortion coefficient %g is not a usable number", d));
-}
 
 BoardView match_board(const Board& board, const std::vector<Detection>& detections) {
     std::map<std::uint32_t, int> index;  // code A to Board::tags index
@@ -63,9 +42,7 @@ BoardView match_board(const Board& board, const std::vector<Detection>& detectio
         for (std::size_t k = 0; k < 4; ++k) {
             v.object_points.emplace_back(static_cast<float>(t.corners[k].x), static_cast<float>(t.corners[k].y),
                                          static_cast<float>(t.corners[k].z));
-            // Detections put pixel i's centre at i + 0.5 (libapriltag's
-            // coordinates); OpenCV's camera models put it at i.
-            v.image_points.emplace_back(static_cast<float>(d.corners[k].x - 0.5), static_cast<float>(d.corners[k].y - 0.5));
+            v.image_points.emplace_back(static_cast<float>(d.corners[k].x), static_cast<float>(d.corners[k].y));
         }
     }
     return v;

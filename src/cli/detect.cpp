@@ -219,9 +219,8 @@ void configure(const CLI::App& app, Args& a) {
             throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
         if (a.camera_path.empty() && !(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
             throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
-        if (a.camera_path.empty()) o.camera = CameraIntrinsics{a.fx, a.fy, a.cx, a.cy};
+        if (a.camera_path.empty()) o.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
         if (!a.size_text.empty()) o.tag_size_m = parse_length_mm(a.size_text) / 1000;
-        else o.camera.reset();
     }
 }
 
@@ -243,9 +242,9 @@ BoardSetup read_board_setup(const Args& a, DetectorOptions& options) {
     if (!a.camera_path.empty()) {
         s.camera = read_camera(a.camera_path);
         s.camera_name = a.camera_path;
-        if (!a.size_text.empty()) options.camera = s.camera->intrinsics();
-    } else if (s.board && a.fx > 0) {
-        s.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
+        options.camera = *s.camera;  // its distortion straightened out of each edge, and each tag's pose with --size
+    } else if (options.camera) {
+        s.camera = options.camera;
         check_camera(*s.camera);
     }
     return s;

@@ -1,13 +1,11 @@
 #include "detect/accept.hpp"
 
-#include <apriltag/apriltag_pose.h>
-
 #include <cmath>
-#include <cstdlib>
-#include <memory>
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/geometry.hpp"
+#include "detect/pose.hpp"
 #include "detect/refine.hpp"
 #include "detect/search.hpp"
 
@@ -31,20 +29,13 @@ void place(const cv::Matx33d& H, const std::array<cv::Point2d, 4>& corners, Dete
 }
 
 // Moves the detection onto the refitted corners and the homography between.
-void refine(const cv::Mat& channel, int cells, Detection& d) {
-    const auto corners = refine_corners(channel, d.homography, cells);
+void refine(const cv::Mat& frame, const DetectorOptions& o, int cells, Detection& d) {
+    if (!o.refine_corners) return;
+    const auto corners = refine_corners(frame, linear_table(o.tone_curve), d.homography, cells, o.camera ? &*o.camera : nullptr);
     if (!corners) return;
-    cv::Point2f tag[4], img[4];
-    for (int k = 0; k < 4; ++k) {
-        tag[k] = cv::Point2f(static_cast<float>(kTagCorners[k][0]), static_cast<float>(kTagCorners[k][1]));
-        img[k] = cv::Point2f(static_cast<float>((*corners)[static_cast<std::size_t>(k)].x),
-                             static_cast<float>((*corners)[static_cast<std::size_t>(k)].y));
-    }
-    place(cv::Matx33d(cv::getPerspectiveTransform(tag, img, cv::DECOMP_SVD)), *corners, d);
-}
-
-void finish(Detection& d, const DetectorOptions& o) {
-    if (o.camera) d.pose = tag_pose(d, *o.camera, o.tag_size_m);
+    cv::Point2d tag[4], img[4];
+    for (int k = 0; k < 4; ++k) tag[k] = {kTagCorners[k][0], kTagCorners[k][1]}, img[k] = (*corners)[static_cast<std::size_t>(k)];
+    place(geometry::homography_of(tag, img), *corners, d);
 }
 
 }  // namespace
@@ -76,14 +67,13 @@ std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const Ch
         } else {
             ++stats.a_only;
         }
-        if (o.refine_corners) refine(channels.refit, det->family->width_at_border, d);
     }
-    finish(d, o);
+    refine(channels.frame, o, det->family->width_at_border, d);
     return d;
 }
 
 std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
-                                       const PixelChannel& green, const cv::Mat& refit, DetectStats& stats) {
+                                       const PixelChannel& green, const cv::Mat& frame, DetectStats& stats) {
     const int turns = (4 - family.b_quarter_turns()) % 4;  // code A as code B's frame sees it
     const CellGrid b_cells = family.b().render(static_cast<std::uint32_t>(det->id));
     const cv::Matx33d Hb = homography(det);
@@ -107,40 +97,21 @@ std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const Ch
     std::array<cv::Point2d, 4> corners;
     for (int k = 0; k < 4; ++k) corners[static_cast<std::size_t>(k)] = project(Ha, kTagCorners[k][0], kTagCorners[k][1]);
     place(Ha, corners, d);
-    if (o.refine_corners) refine(refit, det->family->width_at_border, d);
-    finish(d, o);
+    refine(frame, o, det->family->width_at_border, d);
     ++stats.found_by_code_b;
     return d;
 }
 
-Pose tag_pose(const Detection& d, const CameraIntrinsics& k, double size_m) {
-    // libapriltag's pose reads a detection's corners and homography only.
-    // Its matrices are one block each (a flexible array), freed with free:
-    // it does not export matd_create or matd_destroy.
-    const auto matrix = [](int rows, int cols) {
-        auto* m = static_cast<matd_t*>(std::malloc(sizeof(matd_t) + sizeof(double) * static_cast<std::size_t>(rows * cols)));
-        if (!m) throw std::bad_alloc();
-        m->nrows = static_cast<unsigned>(rows), m->ncols = static_cast<unsigned>(cols);
-        return std::unique_ptr<matd_t, decltype(&std::free)>(m, &std::free);
-    };
-    const auto H = matrix(3, 3);
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) MATD_EL(H.get(), r, c) = d.homography(r, c);
-    apriltag_detection_t det{};
-    det.H = H.get();
-    for (int i = 0; i < 4; ++i) det.p[i][0] = d.corners[static_cast<std::size_t>(i)].x, det.p[i][1] = d.corners[static_cast<std::size_t>(i)].y;
-    det.c[0] = d.centre.x, det.c[1] = d.centre.y;
-    apriltag_detection_info_t info{&det, size_m, k.fx, k.fy, k.cx, k.cy};
-    apriltag_pose_t pose{};
-    Pose out;
-    out.error = estimate_tag_pose(&info, &pose);
-    for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) out.R(r, c) = MATD_EL(pose.R, r, c);
-        out.t[r] = MATD_EL(pose.t, r, 0);
-    }
-    std::free(pose.R);
-    std::free(pose.t);
-    return out;
+void report(Detection& d, const DetectorOptions& o) {
+    // OpenCV's pixel convention from libapriltag's: half a pixel back.
+    const cv::Matx33d back(1, 0, -0.5, 0, 1, -0.5, 0, 0, 1);
+    for (cv::Point2d& c : d.corners) c -= cv::Point2d(0.5, 0.5);
+    d.centre -= cv::Point2d(0.5, 0.5);
+    d.homography = back * d.homography;
+    if (!o.camera || o.tag_size_m <= 0) return;
+    PoseResult p = tag_pose(d.corners, *o.camera, o.tag_size_m);
+    d.pose = std::move(p.pose);
+    d.no_pose = std::move(p.why_not);
 }
 
 }  // namespace chromatag::detect

@@ -12,23 +12,25 @@ namespace chromatag::detect {
 
 // The channels a detection is checked on.
 struct AcceptChannels {
-    const cv::Mat& refit;                // the channel searched: the corner refit reads it
+    const cv::Mat& frame;                // 8-bit, as given: the corner refit reads it in linear light
     const PixelChannel* b_star;          // chroma mode's code A quads: b*, where code B is read; else nullptr
 };
 
 // A detection of code A (steps 1-4). In chroma mode (`b_star` given) code B
-// is read, its turn checked, and the corners refitted.
+// is read and its turn checked. The corners are refitted in both modes.
 std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
                                        const AcceptChannels& channels, DetectStats& stats);
 
 // A detection of code B (steps 5-6): code A is read inside it, within each
 // group of cells code B's bit makes, on `green` (the inverted green), turned
 // from code B as the family says. The detection is moved onto code A's
-// frame (corners in libapriltag's order for code A), refitted on `refit`.
+// frame (corners in libapriltag's order for code A), refitted on `frame`.
 std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
-                                       const PixelChannel& green, const cv::Mat& refit, DetectStats& stats);
+                                       const PixelChannel& green, const cv::Mat& frame, DetectStats& stats);
 
-// libapriltag's pose of a detection, from its corners and homography.
-Pose tag_pose(const Detection& d, const CameraIntrinsics& camera, double size_m);
+// A detection as the library reports it: moved into OpenCV's pixel
+// convention (the detector works in libapriltag's, pixel i spanning
+// [i, i+1)), with its pose when the options give the camera and a size.
+void report(Detection& d, const DetectorOptions& o);
 
 }  // namespace chromatag::detect

@@ -13,6 +13,7 @@
 #include "detect/accept.hpp"
 #include "detect/channels.hpp"
 #include "detect/passes.hpp"
+#include "detect/pose.hpp"
 #include "detect/regions.hpp"
 #include "detect/search.hpp"
 
@@ -25,9 +26,7 @@ struct Detector::Impl {
 };
 
 namespace {
-// What a pose accepts: a camera's focal length and principal point in
-// pixels, and a tag's size.
-constexpr double kMinFocalPx = 1, kMaxCameraPx = 1e6;
+// The tag sizes a pose accepts.
 constexpr double kMinTagSizeM = 1e-4, kMaxTagSizeM = 100;
 
 void check_options(const DetectorOptions& o) {
@@ -35,21 +34,10 @@ void check_options(const DetectorOptions& o) {
         if (const std::string why = check_option(option, option.get(o)); !why.empty())
             throw std::invalid_argument("detector option " + std::string(option.name) + " " + why + " (got " +
                                         option_text(option.get(o)) + ")");
-    if (o.camera) {
-        // Bounds, not only signs: libapriltag's pose code asserts (and
-        // aborts) on infinite or extreme values, and a finite 1e300 is no
-        // camera either.
-        const CameraIntrinsics& k = *o.camera;
-        const auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };  // false for NaN
-        if (!in(k.fx, kMinFocalPx, kMaxCameraPx) || !in(k.fy, kMinFocalPx, kMaxCameraPx))
-            throw std::invalid_argument("camera focal lengths fx and fy must be " + std::to_string(static_cast<int>(kMinFocalPx)) +
-                                        " to " + std::to_string(static_cast<int>(kMaxCameraPx)) + " pixels");
-        if (!(k.cx > 0 && k.cx <= kMaxCameraPx) || !(k.cy > 0 && k.cy <= kMaxCameraPx))
-            throw std::invalid_argument("camera principal point cx and cy must be positive and at most " +
-                                        std::to_string(static_cast<int>(kMaxCameraPx)) + " pixels");
-        if (!in(o.tag_size_m, kMinTagSizeM, kMaxTagSizeM))
-            throw std::invalid_argument("a pose needs the tag size, 0.1 mm to 100 m");
-    }
+    if (o.camera) check_camera(*o.camera);
+    if (o.tag_size_m != 0 && !(o.tag_size_m >= kMinTagSizeM && o.tag_size_m <= kMaxTagSizeM))
+        throw std::invalid_argument("a tag size for the pose must be 0.1 mm to 100 m");
+    if (o.tag_size_m != 0 && !o.camera) throw std::invalid_argument("a tag size gives a pose only with the camera");
 }
 
 }  // namespace
@@ -182,7 +170,7 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
     for (const Ran& r : ran) {
         // Code B is read inside every chroma-mode quad (grown is april mode's).
-        const detect::AcceptChannels channels{*r.channel, chroma ? &b_star : nullptr};
+        const detect::AcceptChannels channels{bgr, chroma ? &b_star : nullptr};
         for (const apriltag_detection_t* det : r.found.all)
             if (&r == &ran.front() || !seen(det))
                 if (auto d = detect::accept_code_a(det, family_, options_, channels, local)) {
@@ -206,13 +194,14 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
             for (const Ran& r : b_ran)
                 for (const apriltag_detection_t* det : r.found.all)
                     if (!seen(det))
-                        if (auto d = detect::accept_code_b(det, family_, options_, green, code_b, local)) {
+                        if (auto d = detect::accept_code_b(det, family_, options_, green, bgr, local)) {
                             out.push_back(std::move(*d));
                             ++local.passes[r.stats].found;
                         }
         }
     }
 
+    for (Detection& d : out) detect::report(d, options_);
     // A stable, readable order: by ids, then position.
     const auto key = [](const Detection& d) { return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x); };
     std::sort(out.begin(), out.end(), [&](const Detection& x, const Detection& y) { return key(x) < key(y); });

@@ -15,6 +15,8 @@ constexpr std::array<ChromaChannel, 3> kChannels = {ChromaChannel::opponent, Chr
                                                     ChromaChannel::opponent_and_lightness};
 constexpr const char* kChannelWords[] = {"opponent", "lab_a", "opponent+lightness"};
 constexpr const char* kModeWords[] = {"chroma", "april"};
+constexpr std::array<ToneCurve, 2> kCurves = {ToneCurve::srgb, ToneCurve::linear};
+constexpr const char* kCurveWords[] = {"srgb", "linear"};
 
 // Accessors for the table's rows: a field of each type, by pointer to member.
 template <auto Field>
@@ -56,6 +58,8 @@ OptionValue get_mode(const DetectorOptions& o) { return std::string(to_string(o.
 void set_mode(DetectorOptions& o, const OptionValue& v) { o.mode = *parse_tag_mode(std::get<std::string>(v)); }
 OptionValue get_channel(const DetectorOptions& o) { return std::string(to_string(o.channel)); }
 void set_channel(DetectorOptions& o, const OptionValue& v) { o.channel = *parse_chroma_channel(std::get<std::string>(v)); }
+OptionValue get_curve(const DetectorOptions& o) { return std::string(to_string(o.tone_curve)); }
+void set_curve(DetectorOptions& o, const OptionValue& v) { o.tone_curve = *parse_tone_curve(std::get<std::string>(v)); }
 
 // retry_undecoded: every pass that searches undecoded regions again.
 constexpr bool DetectorOptions::*kRetries[] = {&DetectorOptions::retry_lightness, &DetectorOptions::retry_full_resolution,
@@ -100,8 +104,11 @@ const DetectorOption kOptions[] = {
     {"max_hamming", "max-hamming", T::whole, 0, 3, {}, false, false, "2",
      "bits corrected per channel (libapriltag corrects at most 3)", get_whole<&O::max_hamming>, set_whole<&O::max_hamming>},
     {"refine_corners", "refine-corners", T::flag, 0, 0, {}, false, false, "on",
-     "chroma mode: corners refitted to the border's edges on the full-resolution channel", get_flag<&O::refine_corners>,
+     "corners refitted to the border's edges, placed in linear light on the full-resolution frame", get_flag<&O::refine_corners>,
      set_flag<&O::refine_corners>},
+    {"tone_curve", "tone-curve", T::word, 0, 0, kCurveWords, false, false, "srgb",
+     "how the frame's levels encode light, undone by the corner refit: srgb (cameras, image files) or linear (raw frames)",
+     get_curve, set_curve},
     {"search_regions", "search-regions", T::flag, 0, 0, {}, false, false, "on",
      "search only the regions where the threshold finds contrast (a whole quad_decimate)", get_flag<&O::search_regions>,
      set_flag<&O::search_regions>},
@@ -154,6 +161,18 @@ std::optional<ChromaChannel> parse_chroma_channel(std::string_view word) {
 }
 
 std::vector<std::string> chroma_channel_names() { return {std::begin(kChannelWords), std::end(kChannelWords)}; }
+
+const char* to_string(ToneCurve curve) {
+    for (std::size_t i = 0; i < kCurves.size(); ++i)
+        if (kCurves[i] == curve) return kCurveWords[i];
+    return "?";
+}
+
+std::optional<ToneCurve> parse_tone_curve(std::string_view word) {
+    for (std::size_t i = 0; i < kCurves.size(); ++i)
+        if (word == kCurveWords[i]) return kCurves[i];
+    return std::nullopt;
+}
 
 std::span<const DetectorOption> detector_options() { return kOptions; }
 

@@ -72,19 +72,32 @@ py::object option_object(const OptionValue& v) {
 // beside one wins, whatever the order the keywords came in.
 DetectorOptions parse_options(const py::kwargs& kwargs) {
     DetectorOptions o;
-    bool tag_size_given = false;
+    bool tag_size_given = false, distortion_given = false, camera_given = false;
     for (const auto& [key, value] : kwargs) {
         const std::string k = py::str(key);
         if (k == "camera") {
             if (value.is_none()) {
                 o.camera.reset();
+                camera_given = false;
                 continue;
             }
             if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value) || py::len(value) != 4)
                 throw py::type_error("camera must be (fx, fy, cx, cy) in pixels, or None");
             const py::sequence s = py::reinterpret_borrow<py::sequence>(value);
-            o.camera = CameraIntrinsics{finite_number(s[0], "camera fx"), finite_number(s[1], "camera fy"),
-                                        finite_number(s[2], "camera cx"), finite_number(s[3], "camera cy")};
+            camera_given = true;
+            std::vector<double> distortion = o.camera ? o.camera->distortion : std::vector<double>{};
+            o.camera = Camera::pinhole({finite_number(s[0], "camera fx"), finite_number(s[1], "camera fy"),
+                                        finite_number(s[2], "camera cx"), finite_number(s[3], "camera cy")});
+            o.camera->distortion = std::move(distortion);
+        } else if (k == "distortion") {
+            distortion_given = !value.is_none();
+            if (!distortion_given) continue;
+            if (!py::isinstance<py::sequence>(value) || py::isinstance<py::str>(value))
+                throw py::type_error("distortion must be OpenCV's coefficients (k1, k2, p1, p2[, k3, ...]), or None");
+            std::vector<double> d;
+            for (const py::handle v : py::reinterpret_borrow<py::sequence>(value)) d.push_back(finite_number(v, "a distortion coefficient"));
+            if (!o.camera) o.camera = Camera{};
+            o.camera->distortion = std::move(d);
         } else if (k == "tag_size_m") {
             o.tag_size_m = finite_number(value, "tag_size_m");
             tag_size_given = o.tag_size_m != 0;
@@ -100,14 +113,22 @@ DetectorOptions parse_options(const py::kwargs& kwargs) {
     // As chromatag-detect: a size without a camera gives no pose, which is
     // not what was meant.
     if (tag_size_given && !o.camera) throw py::value_error("tag_size_m gives a pose only with camera=(fx, fy, cx, cy)");
+    if (distortion_given && !camera_given)
+        throw py::value_error("distortion is the camera's: give camera=(fx, fy, cx, cy) as well");
     return o;
 }
 
 py::dict options_dict(const DetectorOptions& o) {
     py::dict d;
     for (const DetectorOption& option : detector_options()) d[py::str(std::string(option.name))] = option_object(option.get(o));
-    d["camera"] = o.camera ? py::object(py::make_tuple(o.camera->fx, o.camera->fy, o.camera->cx, o.camera->cy))
-                           : py::object(py::none());
+    if (o.camera) {
+        const CameraIntrinsics k = o.camera->intrinsics();
+        d["camera"] = py::make_tuple(k.fx, k.fy, k.cx, k.cy);
+        d["distortion"] = py::cast(o.camera->distortion);
+    } else {
+        d["camera"] = py::none();
+        d["distortion"] = py::none();
+    }
     d["tag_size_m"] = o.tag_size_m;
     return d;
 }
@@ -229,7 +250,8 @@ void bind_detect(py::module_& m) {
         "Finds ChromaTags (mode 'chroma') or plain AprilTags (mode 'april') in frames.\n"
         "Options, by DetectorOptions' names:\n" +
         option_help() +
-        "  camera=(fx, fy, cx, cy) in pixels and tag_size_m (both: each detection's pose).\n"
+        "  camera=(fx, fy, cx, cy) in pixels (OpenCV's convention), distortion=(k1, k2, p1, p2[, k3...]) and\n"
+        "  tag_size_m (camera and size: each detection's pose).\n"
         "An unknown option is a TypeError, a bad value a ValueError or TypeError naming it.\n"
         "Calls on one Detector take turns; use one Detector per thread to detect side by side.";
     py::class_<DetectStats>(m, "DetectStats", "What the detector saw besides its detections (Detector.last_stats).")

@@ -49,10 +49,7 @@ SimFrame simulate_capture(const cv::Mat& print, const std::array<cv::Point2d, 4>
 
     SimFrame result;
     result.bgr = develop(frame, capture, rng);
-    for (std::size_t i = 0; i < 4; ++i) {
-        const cv::Point2d p = geometry::project(g.print_to_frame, g.at[i]);
-        result.corners[i] = {p.x + 0.5, p.y + 0.5};
-    }
+    for (std::size_t i = 0; i < 4; ++i) result.corners[i] = geometry::project(g.print_to_frame, g.at[i]);
     return result;
 }
 

@@ -59,11 +59,10 @@ cv::Mat background(int n, cv::RNG& rng) {
 }  // namespace
 
 Placement place(const std::array<cv::Point2d, 4>& corners, const Capture& capture) {
-    // OpenCV puts pixel centres on integers, libapriltag on half-integers.
     Placement g;
     std::array<cv::Point2f, 4> src, plane;
     for (std::size_t i = 0; i < 4; ++i) {
-        g.at[i] = corners[i] - cv::Point2d(0.5, 0.5);
+        g.at[i] = corners[i];
         if (!std::isfinite(g.at[i].x) || !std::isfinite(g.at[i].y)) throw std::invalid_argument("the tag corners must be finite");
         src[i] = cv::Point2f(static_cast<float>(g.at[i].x), static_cast<float>(g.at[i].y));
     }

@@ -20,6 +20,10 @@ struct Page {
     TagMode mode;
 };
 
+// A detection's pixel coordinate (OpenCV's: pixel i's centre at i) on the
+// page, in mm from its edge.
+double mm(const Page& page, double px) { return (px + 0.5) / page.ppm; }
+
 // Whether a detection carries the ids of `spec` (in AprilTag mode a* alone).
 bool has_ids(const Detection& d, const TagSpec& spec, TagMode mode) {
     return d.a.id == static_cast<int>(spec.a) && (mode == TagMode::april || (d.b && d.b->id == static_cast<int>(spec.b)));
@@ -34,7 +38,7 @@ int nearest_match(const Page& page, const std::vector<Detection>& found, const s
     for (std::size_t i = 0; i < found.size(); ++i) {
         const Detection& d = found[i];
         if (used[i] || !has_ids(d, e.spec, page.mode)) continue;
-        const double dist = std::hypot(d.centre.x / page.ppm - e.centre_x_mm, d.centre.y / page.ppm - e.centre_y_mm);
+        const double dist = std::hypot(mm(page, d.centre.x) - e.centre_x_mm, mm(page, d.centre.y) - e.centre_y_mm);
         if (dist < best_d) best_d = dist, best = static_cast<int>(i);
     }
     *distance = best_d;
@@ -92,12 +96,14 @@ cv::Mat crop_for_capture(const Page& page, const ManifestTag& t, std::array<cv::
     // The whole grid and a ring of paper (the camera white-balances on it).
     const double half = t.size_mm * page.ppm / 2;
     const double reach = half * (static_cast<double>(page.family.total_width()) / page.family.width_at_border() + 0.35);
-    const double cx = t.centre_x_mm * page.ppm, cy = t.centre_y_mm * page.ppm;  // continuous, as libapriltag
+    const double cx = t.centre_x_mm * page.ppm, cy = t.centre_y_mm * page.ppm;  // continuous: pixel i spans [i, i + 1)
     const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(cx - reach), static_cast<int>(cy - reach)),
                                 cv::Point(static_cast<int>(cx + reach) + 1, static_cast<int>(cy + reach) + 1)) &
                        cv::Rect(0, 0, page.image.cols, page.image.rows);
     const double ox = cx - r.x, oy = cy - r.y;
-    corners = {cv::Point2d(ox - half, oy - half), {ox + half, oy - half}, {ox + half, oy + half}, {ox - half, oy + half}};
+    // simulate_capture's corners are in OpenCV's convention, pixel i's centre at i.
+    const double x = ox - 0.5, y = oy - 0.5;
+    corners = {cv::Point2d(x - half, y - half), {x + half, y - half}, {x + half, y + half}, {x - half, y + half}};
     return page.image(r).clone();
 }
 
@@ -150,7 +156,7 @@ void report_strangers(const Page& page, const std::vector<Detection>& found, con
             const Detection& d = found[i];
             problems.push_back("page " + std::to_string(page.index + 1) + ": unexpected tag " + std::to_string(d.a.id) +
                                (d.b ? ":" + std::to_string(d.b->id) : "") +
-                               format(" at (%.1f, %.1f) mm", d.centre.x / page.ppm, d.centre.y / page.ppm));
+                               format(" at (%.1f, %.1f) mm", mm(page, d.centre.x), mm(page, d.centre.y)));
         }
 }
 
