@@ -46,7 +46,7 @@ Camera truth_camera() {
     Camera c;
     c.image_size = {1280, 960};
     c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
-    c.distortion = std::getenv("CT_NODIST") ? std::vector<double>{0, 0, 0, 0, 0} : std::vector<double>{-0.21, 0.052, 0.0009, -0.0006, 0};
+    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
     return c;
 }
 
@@ -103,9 +103,8 @@ struct SystemRun {
 };
 
 // Detections matched to the board by code A (code B, when read, must be
-// the board's too), four corners a tag. The detector's pixel centres are at
-// i + 0.5 (libapriltag's), OpenCV's at i: its corners move half a pixel
-// back for OpenCV.
+// the board's too), four corners a tag, in OpenCV's pixel convention as
+// the detector reports them.
 ViewPoints chromatag_points(const std::vector<Detection>& found, const Board& board, const cv::Point3d& board_in_print) {
     ViewPoints v;
     std::vector<std::uint32_t> seen;
@@ -117,7 +116,7 @@ ViewPoints chromatag_points(const std::vector<Detection>& found, const Board& bo
         for (std::size_t i = 0; i < 4; ++i) {
             const cv::Point3d& p = tag->corners[i];
             v.object.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), 0.0f);
-            v.image.emplace_back(static_cast<float>(d.corners[i].x - 0.5), static_cast<float>(d.corners[i].y - 0.5));
+            v.image.emplace_back(static_cast<float>(d.corners[i].x), static_cast<float>(d.corners[i].y));
             v.in_print.push_back(p + board_in_print);
         }
     }
@@ -314,14 +313,17 @@ struct RunResult {
     bool occluded = false;
     // charuco_fixed: ChArUco's corners with OpenCV 4.6's half pixel taken
     // off (interpolateCornersCharuco returns them +0.5 px in x and y).
-    SystemRun chroma, charuco, charuco_fixed;
+    // chroma: two rounds, as chromatag-calibrate (the second's corners
+    // straightened through the first's camera); chroma_once: the first alone.
+    SystemRun chroma, chroma_once, charuco, charuco_fixed;
 };
 
 RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::vector<ViewPose>& poses, const ViewRenderer& renderer,
               Detector& detector, const cv::Ptr<cv::aruco::CharucoBoard>& charuco, double* render_seconds) {
     RunResult r;
     r.setting = s.name, r.occluded = occluded;
-    r.chroma.name = "ChromaTag", r.charuco.name = "ChArUco", r.charuco_fixed.name = "ChArUco, half pixel off";
+    r.chroma.name = "ChromaTag", r.chroma_once.name = "ChromaTag, one round", r.charuco.name = "ChArUco",
+    r.charuco_fixed.name = "ChArUco, half pixel off";
     cv::Mat chroma_print = prints.chroma, charuco_print = prints.charuco;
     if (occluded) {
         chroma_print = prints.chroma.clone(), charuco_print = prints.charuco.clone();
@@ -329,6 +331,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
         charuco_print(prints.occluder).setTo(cv::Scalar::all(128));
     }
     const cv::Size size = renderer.camera().image_size;
+    std::vector<cv::Mat> frames;
     for (std::size_t i = 0; i < poses.size(); ++i) {
         std::fprintf(stderr, "\r%s%s: view %zu/%zu", s.name.c_str(), occluded ? ", occluded" : "", i + 1, poses.size());
         const std::uint64_t seed = 1000 + i;
@@ -342,6 +345,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
         }
         r.chroma.detections.push_back(detector.detect(a));
         r.chroma.views.push_back(chromatag_points(r.chroma.detections.back(), prints.board, prints.chroma_origin));
+        frames.push_back(a);
         r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin));
     }
     std::fprintf(stderr, "\n");
@@ -352,12 +356,38 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
     }
     const Camera& cam = renderer.camera();
     r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
-    r.chroma.all = calibrate_chromatag(r.chroma.detections, prints.board, size);
+    // As chromatag-calibrate does: a first calibration, then the frames
+    // detected again with its camera (the refit takes the distortion off
+    // each edge) and calibrated again, on the same frames.
+    const auto two_rounds = [&](std::size_t n, SystemRun* second) {
+        const std::vector<std::vector<Detection>> a(r.chroma.detections.begin(), r.chroma.detections.begin() + static_cast<long>(n));
+        const Solved first = calibrate_chromatag(a, prints.board, size);
+        if (!first.ok) return first;
+        DetectorOptions o = detector.options();
+        o.camera = Camera{first.matrix, first.distortion, size};
+        Detector again(detector.family(), o);
+        std::vector<std::vector<Detection>> b;
+        for (std::size_t i = 0; i < n; ++i) b.push_back(again.detect(frames[i]));
+        if (second) {
+            for (const std::vector<Detection>& found : b) second->views.push_back(chromatag_points(found, prints.board, prints.chroma_origin));
+            second->detections = b;
+        }
+        return calibrate_chromatag(b, prints.board, size);
+    };
+    r.chroma_once.all = calibrate_chromatag(r.chroma.detections, prints.board, size);
+    r.chroma_once.views = r.chroma.views;
+    r.chroma_once.corners = r.chroma.corners;
+    SystemRun second;
+    r.chroma.all = two_rounds(poses.size(), &second);
+    r.chroma.views = second.views;
+    r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
     for (int n : {5, 10, 15}) {
+        r.chroma.first[n] = two_rounds(static_cast<std::size_t>(n), nullptr);
         const std::vector<std::vector<Detection>> a(r.chroma.detections.begin(), r.chroma.detections.begin() + n);
-        r.chroma.first[n] = calibrate_chromatag(a, prints.board, size);
+        r.chroma_once.first[n] = calibrate_chromatag(a, prints.board, size);
     }
     r.chroma.first[kViews] = r.chroma.all;
+    r.chroma_once.first[kViews] = r.chroma_once.all;
     for (SystemRun* c : {&r.charuco, &r.charuco_fixed}) {
         c->corners = corner_truth(c->views, poses, cam, false);
         c->all = calibrate_charuco(c->views, charuco, size);
@@ -392,7 +422,7 @@ void print_run(const RunResult& r, const Camera& truth) {
     std::printf("\n### %s%s\n\n", r.setting.c_str(), r.occluded ? ", a third of each board hidden" : "");
     std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed}) {
+    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed}) {
         const Solved& c = s->all;
         if (!c.ok) {
             std::printf("| %s | %d/%d | %.1f | failed: %s | | | | | %.3f | %+.2f %+.2f |\n", s->name.c_str(), c.views, kViews,
@@ -404,20 +434,21 @@ void print_run(const RunResult& r, const Camera& truth) {
                     s->name.c_str(), c.views, kViews, points_per_view(*s), c.matrix(0, 0), e[0], c.matrix(1, 1), e[1], c.matrix(0, 2),
                     e[2], c.matrix(1, 2), e[3], c.rms, s->corners.rms, s->corners.mean.x, s->corners.mean.y);
     }
-    std::printf("\nChromaTag's corners sit %+.3f px outward of their tags' true corners on average (negative: inward).\n",
-                r.chroma.corners.outward);
+    std::printf("\nChromaTag's corners sit %+.3f px outward of their tags' true corners on average (negative: inward); "
+                "%+.3f px in the first round.\n",
+                r.chroma.corners.outward, r.chroma_once.corners.outward);
     std::printf("\n| system | k1 | k2 | p1 | p2 | k3 |\n| --- | --- | --- | --- | --- | --- |\n");
     std::printf("| truth | %.4f | %.4f | %.5f | %.5f | %.4f |\n", truth.distortion[0], truth.distortion[1], truth.distortion[2],
                 truth.distortion[3], truth.distortion[4]);
-    for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed})
+    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed})
         if (s->all.ok && s->all.distortion.size() >= 5) {
             const std::vector<double>& d = s->all.distortion;
             std::printf("| %s | %.4f | %.4f | %.5f | %.5f | %.4f |\n", s->name.c_str(), d[0], d[1], d[2], d[3], d[4]);
         }
     std::printf("\nFrames needed: calibrated on the first N poses' views; the worst of the four relative errors, and RMS.\n\n");
-    std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | ChArUco views | ChArUco worst error | ChArUco RMS px "
-                "| ChArUco, half pixel off: views | worst error | RMS px |\n");
-    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    std::printf("| N | ChromaTag views | ChromaTag worst error | ChromaTag RMS px | one round: worst error | ChArUco views | ChArUco worst error "
+                "| ChArUco RMS px | ChArUco, half pixel off: views | worst error | RMS px |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (const auto& [n, c] : r.chroma.first) {
         const Solved& d = r.charuco.first.at(n);
         const Solved& f = r.charuco_fixed.first.at(n);
@@ -427,7 +458,10 @@ void print_run(const RunResult& r, const Camera& truth) {
             else std::snprintf(buf, sizeof buf, "%d | failed | -", x.views);
             return std::string(buf);
         };
-        std::printf("| %d | %s | %s | %s |\n", n, cell(c).c_str(), cell(d).c_str(), cell(f).c_str());
+        const Solved& once = r.chroma_once.first.at(n);
+        char one[32] = "failed";
+        if (once.ok) std::snprintf(one, sizeof one, "%.3f%%", worst(errors(once, truth)));
+        std::printf("| %d | %s | %s | %s | %s |\n", n, cell(c).c_str(), one, cell(d).c_str(), cell(f).c_str());
     }
 }
 
@@ -450,6 +484,7 @@ nlohmann::json to_json(const Solved& c, const Camera& truth) {
 int main(int argc, char** argv) {
     std::string json_file;
     bool hard = false;
+    std::vector<double> blurred;
     // The default capture: optics blur, noise, Bayer, JPEG.
     Capture first;
     first.name = "calibration";
@@ -458,12 +493,13 @@ int main(int argc, char** argv) {
         const std::string a = argv[i];
         if (a == "--json" && i + 1 < argc) json_file = argv[++i];
         else if (a == "--hard") hard = true;
+        else if (a == "--blurred") blurred = {1.5, 2.0};
         else if (a == "--blur" && i + 1 < argc) first.blur_sigma_px = std::atof(argv[++i]);
         else if (a == "--noise" && i + 1 < argc) first.noise = std::atof(argv[++i]);
         else if (a == "--jpeg" && i + 1 < argc) first.jpeg_quality = std::atoi(argv[++i]);
         else if (a == "--no-bayer") first.bayer = false;
         else {
-            std::fprintf(stderr, "usage: chromatag-bench-calibrate [--hard] [--json FILE] [--blur SIGMA_PX] [--noise SIGMA] [--jpeg QUALITY|0] [--no-bayer]\n");
+            std::fprintf(stderr, "usage: chromatag-bench-calibrate [--hard] [--blurred] [--json FILE] [--blur SIGMA_PX] [--noise SIGMA] [--jpeg QUALITY|0] [--no-bayer]\n");
             return 2;
         }
     }
@@ -505,6 +541,11 @@ int main(int argc, char** argv) {
             h.blur_sigma_px = 1.5, h.noise = 0.02, h.bayer = true, h.jpeg_quality = 75;
             settings.push_back({describe(h), h});
         }
+        for (const double b : blurred) {  // the default capture, more defocused
+            Capture c = first;
+            c.blur_sigma_px = b;
+            settings.push_back({describe(c), c});
+        }
 
         double render_seconds = 0;
         std::vector<RunResult> results;
@@ -523,10 +564,22 @@ int main(int argc, char** argv) {
                     kSquaresY, sq * 1000, sq * kMarkerShare * 1000, (kSquaresX - 1) * (kSquaresY - 1), prints.ppm * 25.4);
         for (const RunResult& r : results) print_run(r, truth);
 
-        const Solved& c = results[0].chroma.all;
-        const bool met = c.ok && worst(errors(c, truth)) <= 0.5 && c.rms <= 0.3;
-        std::printf("\nTargets (the first setting, ChromaTag): fx, fy, cx, cy within 0.5%% of the truth and RMS <= 0.3 px -> %s\n",
-                    met ? "met" : "NOT met");
+        // The targets: in the default capture, corners unbiased (within
+        // +-0.03 px) and 0.15 px RMS from the truth, the worst of fx, fy, cx,
+        // cy within 0.05%; in every setting, at most ChArUco's (half pixel off).
+        const RunResult& d = results[0];
+        const Solved& c = d.chroma.all;
+        const bool met = c.ok && std::abs(d.chroma_once.corners.outward) <= 0.03 && d.chroma_once.corners.rms <= 0.15 &&
+                         worst(errors(c, truth)) <= 0.05;
+        std::printf("\nTargets (default capture, ChromaTag): corners within +-0.03 px on average and 0.15 px RMS of the truth, "
+                    "fx, fy, cx, cy within 0.05%% -> %s\n", met ? "met" : "NOT met");
+        for (const RunResult& r : results) {
+            const Solved& x = r.chroma.all;
+            const Solved& y = r.charuco_fixed.all;
+            const double wx = x.ok ? worst(errors(x, truth)) : 1e9, wy = y.ok ? worst(errors(y, truth)) : 1e9;
+            std::printf("  %s%s: ChromaTag's worst %.3f%%, ChArUco's (half pixel off) %.3f%% -> %s\n", r.setting.c_str(),
+                        r.occluded ? ", a third hidden" : "", wx, wy, wx <= wy ? "ChromaTag at most ChArUco's" : "ChArUco better");
+        }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("Run: %.0f s in all, %.0f s of it rendering %zu views.\n", seconds, render_seconds, results.size() * poses.size() * 2);
 
@@ -535,11 +588,11 @@ int main(int argc, char** argv) {
             j["truth"] = {{"fx", k(0, 0)}, {"fy", k(1, 1)}, {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"distortion", truth.distortion}};
             for (const RunResult& r : results) {
                 nlohmann::json run_json = {{"setting", r.setting}, {"occluded", r.occluded}};
-                for (const SystemRun* s : {&r.chroma, &r.charuco, &r.charuco_fixed}) {
+                for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed}) {
                     nlohmann::json sj = to_json(s->all, truth);
                     sj["corner_rms_px"] = s->corners.rms;
                     sj["corner_mean_offset_px"] = {s->corners.mean.x, s->corners.mean.y};
-                    if (s == &r.chroma) sj["corner_outward_px"] = s->corners.outward;
+                    if (s == &r.chroma || s == &r.chroma_once) sj["corner_outward_px"] = s->corners.outward;
                     sj["points_per_view"] = points_per_view(*s);
                     for (const auto& [n, cal] : s->first) sj["first"][std::to_string(n)] = to_json(cal, truth);
                     run_json[s->name] = sj;

@@ -29,7 +29,7 @@ struct Args {
     std::string board_path, out_path, family_name = "tag36h11";
     std::vector<std::string> inputs;
     CalibrationOptions calibration;
-    int threads = 1;
+    int threads = 1, rounds = 2;
     bool force = false, json = false, quiet = false, far = false, timestamp = false;
     bool fix_k3 = false, zero_tangent = false, fix_aspect = false, fix_centre = false, rational = false;
 };
@@ -65,6 +65,11 @@ void add_options(CLI::App& app, Args& a) {
     app.add_flag("--fix-aspect-ratio", a.fix_aspect, "fx = fy (CALIB_FIX_ASPECT_RATIO)");
     app.add_flag("--fix-principal-point", a.fix_centre, "Principal point at the frame's centre (CALIB_FIX_PRINCIPAL_POINT)");
     app.add_flag("--rational", a.rational, "Eight coefficients, k4-k6 too (CALIB_RATIONAL_MODEL): wide-angle lenses");
+    app.add_option("--rounds", a.rounds,
+                   "Calibrations: each after the first detects the frames again with the camera found, its\n"
+                   "distortion taken off every tag edge before the corners are fitted (1: one calibration)")
+        ->check(CLI::Range(1, 3))
+        ->capture_default_str();
     app.add_flag("--timestamp", a.timestamp, "Write calibration_time (UTC) into the camera file: it then differs run to run");
     app.add_option("--threads", a.threads, "Detector threads")->check(CLI::Range(1, 64))->capture_default_str();
     app.add_flag("--far", a.far, "Find smaller tags: quad_decimate 1, regions searched at twice their size (slower)");
@@ -156,6 +161,7 @@ nlohmann::ordered_json report_json(const Args& a, const Board& board, const Cali
     j["distortion"] = c.camera.distortion;
     j["distortion_names"] = coefficient_names(c.camera.distortion.size());
     j["flags"] = c.flags;
+    j["rounds"] = a.rounds;
     j["frames_used"] = c.used_views();
     j["frames_skipped"] = static_cast<int>(c.views.size()) - c.used_views();
     j["frames"] = nlohmann::ordered_json::array();
@@ -197,14 +203,15 @@ std::string utc_now() {
 int run(const Args& a) {
     Board board;
     std::unique_ptr<Detector> detector;
+    DetectorOptions o;
+    const ChromaFamily* family = nullptr;
     try {
-        const ChromaFamily& family = ChromaFamily::get(a.family_name);
+        family = &ChromaFamily::get(a.family_name);
         board = read_board(a.board_path);
-        check_board_family(board, family, a.board_path);
-        DetectorOptions o;
+        check_board_family(board, *family, a.board_path);
         o.threads = a.threads;
         if (a.far) o.quad_decimate = 1.0f, o.upsample = 2;
-        detector = std::make_unique<Detector>(family, o);
+        detector = std::make_unique<Detector>(*family, o);
     } catch (const std::exception& e) {
         throw Refusal{e.what(), cli::kUsage};
     }
@@ -212,19 +219,29 @@ int run(const Args& a) {
     AtomicFileSet out(a.force);
     if (!a.out_path.empty()) out.reserve(a.out_path);
 
-    cv::Size size;
-    const std::vector<Frame> frames = read_frames(a, board, *detector, size);
-    std::vector<BoardView> views;
-    for (const Frame& f : frames) views.push_back(f.view);
     CalibrationOptions options = a.calibration;
     options.flags = (a.fix_k3 ? cv::CALIB_FIX_K3 : 0) | (a.zero_tangent ? cv::CALIB_ZERO_TANGENT_DIST : 0) |
                     (a.fix_aspect ? cv::CALIB_FIX_ASPECT_RATIO : 0) | (a.fix_centre ? cv::CALIB_FIX_PRINCIPAL_POINT : 0) |
                     (a.rational ? cv::CALIB_RATIONAL_MODEL : 0);
+    cv::Size size;
+    std::vector<Frame> frames;
     Calibration c;
-    try {
-        c = calibrate_camera(views, size.area() > 0 ? size : cv::Size(1, 1), options);
-    } catch (const CalibrationError& e) {
-        throw Refusal{e.what() + std::string(" (--min-frames, --min-tags)"), cli::kUsage};
+    // A lens bends a tag's edges; the first round fits straight lines to
+    // them, each later one takes the camera it found off the edges first.
+    for (int round = 1; round <= a.rounds; ++round) {
+        if (round > 1) {
+            if (!a.quiet && !a.json) std::fprintf(stderr, "round %d: the frames again, the distortion taken off each edge\n", round);
+            o.camera = c.camera;
+            detector = std::make_unique<Detector>(*family, o);
+        }
+        frames = read_frames(a, board, *detector, size);
+        std::vector<BoardView> views;
+        for (const Frame& f : frames) views.push_back(f.view);
+        try {
+            c = calibrate_camera(views, size.area() > 0 ? size : cv::Size(1, 1), options);
+        } catch (const CalibrationError& e) {
+            throw Refusal{e.what() + std::string(" (--min-frames, --min-tags)"), cli::kUsage};
+        }
     }
     if (!a.out_path.empty()) {
         out.add(a.out_path, camera_yaml(c, board, a.timestamp ? utc_now() : ""));
