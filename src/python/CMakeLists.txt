@@ -1,5 +1,6 @@
-# The Python module `chromatag`: the library's detector, generator and
-# verifier, bound with pybind11 (docs/python.md).
+# The Python module `chromatag`: the library's detector, generator,
+# verifier, boards, pose, calibration and simulated views, bound with
+# pybind11 (docs/python.md).
 
 # Debian's python3 unless told otherwise: its numpy and pytest are the ones
 # apt installs, and lib/python3/dist-packages is where it looks under a
@@ -16,9 +17,14 @@ set(CHROMATAG_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
 # NO_EXTRAS: no LTO (the library it links has none) and no strip step.
 pybind11_add_module(chromatag_python NO_EXTRAS
   module.cpp
+  arrays.cpp
+  board.cpp
+  calibrate.cpp
+  camera.cpp
   detect.cpp
   frames.cpp
   generate.cpp
+  simulate.cpp
   verify.cpp
 )
 set_target_properties(chromatag_python PROPERTIES
@@ -41,5 +47,5 @@ if(BUILD_TESTING OR CHROMATAG_TESTS)
   set_tests_properties(python PROPERTIES
     LABELS python
     TIMEOUT 900
-    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;CHROMATAG_SOURCE_DIR=${CMAKE_SOURCE_DIR};CHROMATAG_DETECT=$<TARGET_FILE:chromatag-detect>;CHROMATAG_GEN=$<TARGET_FILE:chromatag-gen>;CHROMATAG_VERIFY=$<TARGET_FILE:chromatag-verify>")
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;CHROMATAG_SOURCE_DIR=${CMAKE_SOURCE_DIR};CHROMATAG_DETECT=$<TARGET_FILE:chromatag-detect>;CHROMATAG_GEN=$<TARGET_FILE:chromatag-gen>;CHROMATAG_VERIFY=$<TARGET_FILE:chromatag-verify>;CHROMATAG_CALIBRATE=$<TARGET_FILE:chromatag-calibrate>")
 endif()

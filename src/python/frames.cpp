@@ -1,6 +1,5 @@
 // frames(): images, folders of images and videos read as chromatag-detect
 // reads its inputs, each frame a numpy array over the decoded pixels.
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -18,17 +17,6 @@ struct Frames {
     std::unique_ptr<FrameSource> source;
 };
 
-// The decoded cv::Mat becomes the array's owner: no copy of the pixels.
-py::array to_array(const cv::Mat& frame) {
-    auto* owner = new cv::Mat(frame.isContinuous() ? frame : frame.clone());
-    py::capsule base(owner, [](void* p) { delete static_cast<cv::Mat*>(p); });
-    const auto step = static_cast<py::ssize_t>(owner->step[0]);
-    const auto channels = static_cast<py::ssize_t>(owner->channels());
-    if (channels == 1) return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(owner->rows), static_cast<py::ssize_t>(owner->cols)}, {step, py::ssize_t{1}}, owner->data, base);
-    return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(owner->rows), static_cast<py::ssize_t>(owner->cols), channels},
-                                     {step, channels, py::ssize_t{1}}, owner->data, base);
-}
-
 }  // namespace
 
 void bind_frames(py::module_& m) {
@@ -44,7 +32,7 @@ void bind_frames(py::module_& m) {
             }
             if (!more) throw py::stop_iteration();
             if (frame.depth() != CV_8U) throw py::value_error(name + ": not an 8-bit image");
-            return py::make_tuple(text(name), to_array(frame));
+            return py::make_tuple(text(name), image_array(frame));
         })
         .def_property_readonly("is_sequence", [](const Frames& f) { return f.source->is_sequence(); },
                                "True for a folder or a video, False for one image");

@@ -1,5 +1,6 @@
-// The Python module `chromatag`: the detector, the generator and the
-// verifier, as the command-line programs call them (docs/python.md).
+// The Python module `chromatag`: the detector, the generator, the verifier,
+// boards, board poses and calibration, as the command-line programs call
+// them, and simulated views (docs/python.md).
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -90,7 +91,10 @@ PYBIND11_MODULE(chromatag, m) {
     m.doc() =
         "ChromaTag: colour fiducial markers carrying two AprilTag codes, one on CIELab a*, one on b*.\n\n"
         "Detector finds them in numpy frames (frames() reads images and videos as chromatag-detect does); generate() writes printable sheets as chromatag-gen does;\n"
-        "verify() checks such files as chromatag-verify does.";
+        "verify() checks such files as chromatag-verify does. read_board(), match_board(), estimate_board_pose() and\n"
+        "calibrate_camera() give a board's pose and a camera as chromatag-detect --board and chromatag-calibrate do;\n"
+        "ViewRenderer and simulate_view() render a printed target through a known Camera.\n"
+        "Pixels are OpenCV's: pixel (i, j)'s centre is at (i, j).";
     m.attr("__version__") = kVersion;
 
     // pybind11 already makes std::invalid_argument a ValueError and
@@ -125,4 +129,8 @@ PYBIND11_MODULE(chromatag, m) {
     chromatag::python::bind_frames(m);
     chromatag::python::bind_generate(m);
     chromatag::python::bind_verify(m);
+    chromatag::python::bind_board(m);
+    chromatag::python::bind_camera(m);
+    chromatag::python::bind_calibrate(m);
+    chromatag::python::bind_simulate(m);
 }

@@ -1,12 +1,13 @@
 """The Python module against the programs: same inputs, same answers.
 
-ctest sets CHROMATAG_DETECT, CHROMATAG_GEN and CHROMATAG_VERIFY to the built
-programs and PYTHONPATH to the module's folder (src/python/CMakeLists.txt).
+ctest sets CHROMATAG_DETECT, CHROMATAG_GEN, CHROMATAG_VERIFY and
+CHROMATAG_CALIBRATE to the built programs and PYTHONPATH to the module's
+folder (src/python/CMakeLists.txt). Boards, poses, calibration and simulated
+views are test_calibrate.py's.
 """
 import json
 import os
 import pathlib
-import subprocess
 import threading
 import time
 import tracemalloc
@@ -15,32 +16,11 @@ import numpy as np
 import pytest
 
 import chromatag
+from programs import run, run_json, write_ppm
 
 SOURCE = pathlib.Path(os.environ.get("CHROMATAG_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 SAMPLE = SOURCE / "output-samples" / "example-12-40.png"  # ids 12 and 40, 600 dpi
 CROP = (slice(0, 1400), slice(1200, 3700))  # both tags, with paper around them
-
-
-def program(variable):
-    path = os.environ.get(variable)
-    assert path and os.access(path, os.X_OK), f"{variable} must name the built program (ctest sets it)"
-    return path
-
-
-def run(variable, *args, expect=0):
-    done = subprocess.run([program(variable), *map(str, args)], capture_output=True, text=True)
-    assert done.returncode == expect, done.stderr
-    return done
-
-
-def run_json(variable, *args, expect=0):
-    return json.loads(run(variable, *args, expect=expect).stdout)
-
-
-def write_ppm(path, bgr):
-    """A frame as a file the programs read: binary PPM is RGB."""
-    h, w, _ = bgr.shape
-    path.write_bytes(b"P6\n%d %d\n255\n" % (w, h) + np.ascontiguousarray(bgr[:, :, ::-1]).tobytes())
 
 
 def by_id(detections):
