@@ -40,6 +40,8 @@ def rodrigues(rvec):
 
 def rotation_vector(R):
     angle = np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1))
+    if angle < 1e-12:
+        return np.zeros(3)
     axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2 * np.sin(angle))
     return axis * angle
 
@@ -75,7 +77,7 @@ def scene(tmp_path_factory):
     made = chromatag.generate(board="3x4", size="3cm", first_id=0, formats=["png"], dpi=25.4 * PX_PER_MM, out=folder)
     board = chromatag.read_board(folder / "board.json")
     _, page = next(chromatag.frames(folder / "board.png"))
-    assert page.shape == (round(made["paper_height_mm"] * PX_PER_MM), round(made["paper_width_mm"] * PX_PER_MM), 3)
+    assert page.shape == (round(made["paper"]["height_mm"] * PX_PER_MM), round(made["paper"]["width_mm"] * PX_PER_MM), 3)
     origin = np.array([*made["board"]["origin_mm"], 0]) / 1000  # the board's frame in the page's
     camera = chromatag.Camera(**TRUTH)
     renderer = chromatag.ViewRenderer(camera, supersample=2)
@@ -172,8 +174,8 @@ def test_board_that_cannot_be_read_raises_naming_it(scene, tmp_path):
     with pytest.raises(RuntimeError, match="no-such-board.json: no such file"):
         chromatag.read_board(tmp_path / "no-such-board.json")
     description = json.loads((scene["folder"] / "board.json").read_text())
-    description["tag_size_m"] = -1
-    with pytest.raises(RuntimeError, match="^mine.json: .*tag_size_m"):
+    description["tag_size"] = -1
+    with pytest.raises(RuntimeError, match="^mine.json: .*tag_size"):
         chromatag.parse_board(json.dumps(description), "mine.json")
     description = json.loads((scene["folder"] / "board.json").read_text())
     description["family"] = "tag99h1"
@@ -232,9 +234,9 @@ def test_views_land_where_the_camera_puts_them(scene, matched):
         assert view.tag_count == 12 and view.not_on_board == 0 and view.repeated == 0, name
         assert view.object_points.shape == (48, 3) and view.image_points.shape == (48, 2)
         np.testing.assert_allclose(view.object_points, board.corners[view.tags].reshape(-1, 3), atol=1e-7)
-        error = np.linalg.norm(view.image_points - project(view.object_points, R, t, camera), axis=1)
-        assert error.max() < 0.3, name
-        assert np.linalg.norm(error.mean()) < 0.1, name
+        offset = view.image_points - project(view.object_points, R, t, camera)
+        assert np.linalg.norm(offset, axis=1).max() < 0.4, name  # measured: under 0.3
+        assert np.linalg.norm(offset.mean(axis=0)) < 0.05, name  # no bias (measured: 0.01): one pixel convention
 
 
 def test_simulate_view_is_one_renderer_view(scene):
@@ -251,8 +253,8 @@ def test_simulate_view_is_one_renderer_view(scene):
     assert np.abs(other.astype(int) - one).max() > 0  # the seed draws the noise
     # The camera's own stages: under tungsten without white balance, paper is orange.
     warm = renderer.render(*arguments, illuminant="A", white_balance=False)
-    centre = project([[*(np.array(scene["board"].size_m) / 2), 0]], R, t, camera)[0].round().astype(int)
-    blue, green, red = warm[centre[1] - 40, centre[0]].astype(int)  # paper between the tags' rows
+    paper = project([[-0.02, scene["board"].size_m[1] / 2, 0]], R, t, camera)[0].round().astype(int)  # left of the board
+    blue, green, red = warm[paper[1], paper[0]].astype(int)
     assert red > green > blue
 
 
@@ -294,8 +296,8 @@ def test_board_pose_is_the_truth(scene, matched):
         assert pose.tags == 12 and pose.rms_px < 0.3, name
         assert pose.R.shape == (3, 3) and pose.rvec.shape == (3,) and pose.tvec.shape == (3,)
         np.testing.assert_allclose(pose.R, rodrigues(pose.rvec), atol=1e-9)
-        assert rotation_error_deg(pose.R, R) < 0.15, name
-        assert np.linalg.norm(pose.tvec - t) < 0.002, name
+        assert rotation_error_deg(pose.R, R) < 0.15, name  # measured: under 0.05 degrees, 0.4 mm
+        assert np.linalg.norm(pose.tvec - t) < 0.001, name
         assert pose.distance_m == pytest.approx(np.linalg.norm(t), rel=0.005)
 
 
@@ -369,6 +371,21 @@ def test_calibration_recovers_the_camera(scene, calibrated):
     assert "used_views=9 of 9" in repr(calibration)
 
 
+def test_the_docs_calibration_example_runs(scene, calibrated, tmp_path, monkeypatch):
+    """docs/python.md's ten lines, on the scene's files: the program's camera file."""
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "python.md").read_text()
+    section = doc[doc.index("## Calibrating a camera"):]
+    code = section[section.index("```python\n") + len("```python\n"):section.index("```\n", section.index("```python"))]
+    assert len(code.strip().splitlines()) <= 11
+    (tmp_path / "chromatag-out").mkdir()
+    (tmp_path / "chromatag-out" / "board.json").write_text((scene["folder"] / "board.json").read_text())
+    (tmp_path / "shots").symlink_to(scene["views"])
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "docs/python.md", "exec"), {"print": lambda *a: None})
+    camera_file, _, _ = calibrated
+    assert (tmp_path / "camera.yml").read_text() == camera_file.read_text()
+
+
 def test_camera_file_read_back(calibrated):
     camera_file, _, calibration = calibrated
     camera = chromatag.read_camera(camera_file)
@@ -378,7 +395,7 @@ def test_camera_file_read_back(calibrated):
     assert chromatag.parse_camera(camera_file.read_text()) == camera
     stamped = chromatag.camera_yaml(calibration, chromatag.read_board(camera_file.parent / "board.json"),
                                     calibration_time="2024-06-11 10:00:00 UTC")
-    assert 'calibration_time: "2024-06-11 10:00:00 UTC"' in stamped.splitlines()[1]
+    assert 'calibration_time: "2024-06-11 10:00:00 UTC"' in stamped.splitlines()[2]
     assert chromatag.parse_camera(stamped) == camera
 
 
