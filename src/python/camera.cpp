@@ -37,7 +37,8 @@ Camera make_camera(py::handle matrix, py::handle distortion, py::handle image_si
     }
     if (!image_size.is_none()) c.image_size = size_input(image_size, "image_size", 0, kMaxImageSide);
     if ((c.image_size.width == 0) != (c.image_size.height == 0))
-        throw py::value_error("image_size must be both positive, or None (not known)");
+        throw py::value_error("image_size must be (width, height), both positive, or None when not known (got " +
+                              py::repr(image_size).cast<std::string>() + ")");
     check_camera(c);  // the pose's rules: focal lengths, principal point, the matrix's shape
     return c;
 }

@@ -216,7 +216,7 @@ def test_camera_holds_what_it_is_given():
     (dict(distortion=[0.1, 0, 0, float("inf")]), ValueError, "distortion must hold finite numbers"),
     (dict(image_size=(800,)), TypeError, "image_size must be \\(width, height\\)"),
     (dict(image_size=(800, -1)), ValueError, "image_size height must be from 0"),
-    (dict(image_size=(800, 0)), ValueError, "image_size must be both positive"),
+    (dict(image_size=(800, 0)), ValueError, r"image_size must be \(width, height\), both positive, or None.*\(800, 0\)"),
 ])
 def test_bad_camera_raises_naming_the_argument(arguments, error, text):
     with pytest.raises(error, match=text):
