@@ -577,8 +577,11 @@ int main(int argc, char** argv) {
             const Solved& x = r.chroma.all;
             const Solved& y = r.charuco_fixed.all;
             const double wx = x.ok ? worst(errors(x, truth)) : 1e9, wy = y.ok ? worst(errors(y, truth)) : 1e9;
-            std::printf("  %s%s: ChromaTag's worst %.3f%%, ChArUco's (half pixel off) %.3f%% -> %s\n", r.setting.c_str(),
-                        r.occluded ? ", a third hidden" : "", wx, wy, wx <= wy ? "ChromaTag at most ChArUco's" : "ChArUco better");
+            char cx[32] = "failed", cy[32] = "failed";
+            if (x.ok) std::snprintf(cx, sizeof cx, "%.3f%%", wx);
+            if (y.ok) std::snprintf(cy, sizeof cy, "%.3f%%", wy);
+            std::printf("  %s%s: ChromaTag's worst %s, ChArUco's (half pixel off) %s -> %s\n", r.setting.c_str(),
+                        r.occluded ? ", a third hidden" : "", cx, cy, wx <= wy ? "ChromaTag at most ChArUco's" : "ChArUco better");
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("Run: %.0f s in all, %.0f s of it rendering %zu views.\n", seconds, render_seconds, results.size() * poses.size() * 2);

@@ -36,10 +36,17 @@ nlohmann::ordered_json detection_json(const Detection& d) {
     j["b"] = d.b ? read_json(*d.b) : nlohmann::ordered_json(nullptr);  // null: code B not read, or april mode
     for (const auto& c : d.corners) j["corners"].push_back({c.x, c.y});
     j["centre"] = {d.centre.x, d.centre.y};
-    if (d.pose) {
+    const auto solution = [](const PoseSolution& p) {
         nlohmann::ordered_json R = nlohmann::ordered_json::array();
-        for (int r = 0; r < 3; ++r) R.push_back({d.pose->R(r, 0), d.pose->R(r, 1), d.pose->R(r, 2)});
-        j["pose"] = {{"R", R}, {"t_m", {d.pose->t[0], d.pose->t[1], d.pose->t[2]}}, {"error", d.pose->error}};
+        for (int r = 0; r < 3; ++r) R.push_back({p.R(r, 0), p.R(r, 1), p.R(r, 2)});
+        return nlohmann::ordered_json{{"R", R}, {"t_m", {p.t[0], p.t[1], p.t[2]}}, {"error", p.error}};
+    };
+    if (d.pose) {
+        j["pose"] = solution(*d.pose);
+        j["pose"]["alternative"] = d.pose->alternative ? solution(*d.pose->alternative) : nlohmann::ordered_json(nullptr);
+    } else if (!d.no_pose.empty()) {
+        j["pose"] = nullptr;
+        j["no_pose"] = d.no_pose;
     }
     return j;
 }
@@ -62,6 +69,10 @@ void print_detection(const Detection& d, bool chroma) {
         std::printf("            pose t (%.4f, %.4f, %.4f) m, %.3f m away, rotated %.2f deg about (%.3f, %.3f, %.3f)\n",
                     t[0], t[1], t[2], cv::norm(t), angle * 180 / CV_PI, angle > 0 ? axis[0] / angle : 0,
                     angle > 0 ? axis[1] / angle : 0, angle > 0 ? axis[2] / angle : 1);
+        if (d.pose->alternative)
+            std::printf("            error %.3g; the other solution of the planar ambiguity: %.3g\n", d.pose->error, d.pose->alternative->error);
+    } else if (!d.no_pose.empty()) {
+        std::printf("            no pose: %s\n", d.no_pose.c_str());
     }
 }
 

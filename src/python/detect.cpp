@@ -208,16 +208,22 @@ void bind_detect(py::module_& m) {
         .def_readonly("margin", &CodeRead::margin)
         .def("__repr__", &code_repr);
 
-    py::class_<Pose>(m, "Pose",
-                     "libapriltag's pose of a tag in the camera frame: the tag's x right, y down, z into the tag;\n"
-                     "t its centre in metres; error libapriltag's object-space error of the fit.")
-        .def_property_readonly("R", [](const Pose& p) { return matrix(p.R.val, 3, 3); }, "3x3 rotation, numpy float64")
-        .def_property_readonly("t", [](const Pose& p) { return matrix(p.t.val, 1, 3); }, "translation in metres, numpy float64 (3,)")
-        .def_readonly("error", &Pose::error)
-        .def("__repr__", [](const Pose& p) {
-            return "Pose(t=(" + number(p.t[0], "%.4f") + ", " + number(p.t[1], "%.4f") + ", " + number(p.t[2], "%.4f") +
-                   "), error=" + number(p.error, "%.3g") + ")";
-        });
+    const auto pose_repr = [](const PoseSolution& p) {
+        return "Pose(t=(" + number(p.t[0], "%.4f") + ", " + number(p.t[1], "%.4f") + ", " + number(p.t[2], "%.4f") +
+               "), error=" + number(p.error, "%.3g") + ")";
+    };
+    py::class_<PoseSolution>(m, "PoseSolution", "One pose of a tag: R, t and its object-space error.")
+        .def_property_readonly("R", [](const PoseSolution& p) { return matrix(p.R.val, 3, 3); }, "3x3 rotation, numpy float64")
+        .def_property_readonly("t", [](const PoseSolution& p) { return matrix(p.t.val, 1, 3); },
+                               "translation in metres, numpy float64 (3,)")
+        .def_readonly("error", &PoseSolution::error)
+        .def("__repr__", pose_repr);
+    py::class_<Pose, PoseSolution>(m, "Pose",
+                     "A tag's pose in the camera frame (x_camera = R x_tag + t): the tag's x right, y down, z into the tag;\n"
+                     "t its centre in metres; error libapriltag's object-space error; alternative the other solution of\n"
+                     "a square's planar ambiguity (a PoseSolution), or None.")
+        .def_property_readonly("alternative", [](const Pose& p) { return p.alternative; })
+        .def("__repr__", pose_repr);
 
     py::class_<Detection>(m, "Detection", "One tag found in a frame.")
         .def_readonly("family", &Detection::family)
@@ -231,12 +237,13 @@ void bind_detect(py::module_& m) {
                 for (int i = 0; i < 4; ++i) xy[2 * i] = d.corners[static_cast<std::size_t>(i)].x, xy[2 * i + 1] = d.corners[static_cast<std::size_t>(i)].y;
                 return matrix(xy, 4, 2);
             },
-            "the four corners in pixels, libapriltag's order, numpy float64 (4, 2)")
+            "the four corners in pixels (OpenCV's convention: pixel i's centre at i), libapriltag's order, numpy float64 (4, 2)")
         .def_property_readonly("centre", [](const Detection& d) { return py::make_tuple(d.centre.x, d.centre.y); }, "(x, y) in pixels")
         .def_property_readonly("homography", [](const Detection& d) { return matrix(d.homography.val, 3, 3); },
                                "tag coordinates (-1..1 across the border, libapriltag's) to pixels, numpy float64 (3, 3)")
         .def_property_readonly("pose", [](const Detection& d) { return d.pose; },
                                "Pose, when the detector has a camera and a tag size; else None")
+        .def_readonly("no_pose", &Detection::no_pose, "why there is no pose though the detector has a camera and size; else ''")
         .def("__repr__", [](const Detection& d) {
             std::string s = "Detection(family='" + d.family + "', a=" + std::to_string(d.a.id) +
                             ", b=" + (d.b ? std::to_string(d.b->id) : "None") + ", centre=(" + number(d.centre.x) + ", " +

@@ -108,8 +108,9 @@ def matched(scene):
 def calibrated(scene, matched):
     """The program's camera file and report, and the module's calibration, of the same frames."""
     camera_file = scene["folder"] / "camera.yml"
+    # One round: the module's calibrate_camera is one calibration of the views it is given.
     report = run_json("CHROMATAG_CALIBRATE", "--board", scene["folder"] / "board.json", scene["views"], "-o", camera_file,
-                      "--json")
+                      "--json", "--rounds", 1)
     calibration = chromatag.calibrate_camera([v for _, _, v in matched], matched[0][1].shape[1::-1])
     return camera_file, report, calibration
 
@@ -307,7 +308,11 @@ def test_board_pose_matches_the_program(scene, matched, calibrated):
     (report,) = run_json("CHROMATAG_DETECT", "--json", "--board", scene["folder"] / "board.json", "--camera", camera_file,
                          scene["views"])
     camera = chromatag.read_camera(camera_file)
-    for (name, _, view), frame in zip(matched, report["frames"], strict=True):
+    # The program detects with the camera it is given: its distortion is taken off each edge.
+    detector = chromatag.Detector(scene["board"].family, camera=(camera.fx, camera.fy, camera.cx, camera.cy),
+                                  distortion=list(camera.distortion))
+    for (name, image, _), frame in zip(matched, report["frames"], strict=True):
+        view = chromatag.match_board(scene["board"], detector.detect(image))
         assert frame["frame"] == name
         reported = frame["board"]
         assert [scene["board"].tags[i].a for i in view.tags] == reported["tags"]
@@ -371,19 +376,20 @@ def test_calibration_recovers_the_camera(scene, calibrated):
     assert "used_views=9 of 9" in repr(calibration)
 
 
-def test_the_docs_calibration_example_runs(scene, calibrated, tmp_path, monkeypatch):
-    """docs/python.md's ten lines, on the scene's files: the program's camera file."""
+def test_the_docs_calibration_example_runs(scene, tmp_path, monkeypatch):
+    """docs/python.md's dozen lines, on the scene's files: the program's camera file."""
     doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "python.md").read_text()
     section = doc[doc.index("## Calibrating a camera"):]
     code = section[section.index("```python\n") + len("```python\n"):section.index("```\n", section.index("```python"))]
-    assert len(code.strip().splitlines()) <= 11
+    assert len(code.strip().splitlines()) <= 12
     (tmp_path / "chromatag-out").mkdir()
     (tmp_path / "chromatag-out" / "board.json").write_text((scene["folder"] / "board.json").read_text())
     (tmp_path / "shots").symlink_to(scene["views"])
     monkeypatch.chdir(tmp_path)
     exec(compile(code, "docs/python.md", "exec"), {"print": lambda *a: None})
-    camera_file, _, _ = calibrated
-    assert (tmp_path / "camera.yml").read_text() == camera_file.read_text()
+    program = tmp_path / "program.yml"  # its default two rounds, as the example
+    run("CHROMATAG_CALIBRATE", "--board", scene["folder"] / "board.json", scene["views"], "-o", program, "-q")
+    assert (tmp_path / "camera.yml").read_text() == program.read_text()
 
 
 def test_camera_file_read_back(calibrated):
@@ -412,7 +418,7 @@ def test_calibration_options_as_the_programs_flags(scene, matched):
     views = [v for _, _, v in matched]
     fixed = chromatag.calibrate_camera(views, (800, 600), fix_k3=True, zero_tangent=True, fix_aspect_ratio=True)
     report = run_json("CHROMATAG_CALIBRATE", "--board", scene["folder"] / "board.json", scene["views"], "--fix-k3",
-                      "--zero-tangent", "--fix-aspect-ratio", "--json")
+                      "--zero-tangent", "--fix-aspect-ratio", "--json", "--rounds", 1)
     assert fixed.flags == report["flags"] == 128 + 8 + 2  # cv2.CALIB_FIX_K3, CALIB_ZERO_TANGENT_DIST, CALIB_FIX_ASPECT_RATIO
     np.testing.assert_allclose(fixed.camera.matrix, report["camera_matrix"], rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(fixed.camera.distortion, report["distortion"], rtol=1e-9, atol=1e-12)
