@@ -113,6 +113,7 @@ set(CHROMATAG_SOURCES
   src/calibrate/board_pose.cpp
   src/calibrate/calibrate.cpp
   src/calibrate/camera_file.cpp
+  src/calibrate/tag_sizes.cpp
   src/simulate/colour.cpp
   src/simulate/geometry.cpp
   src/simulate/sensor.cpp

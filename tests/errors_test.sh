@@ -52,6 +52,12 @@ LIE_BOARD=$FX/lie-board.json
 sed 's/"col":0,/"col":7,/' "$BOARD_JSON" >"$LIE_BOARD"
 FILE=$FX/file.txt
 printf 'a plain text file\n' >"$FILE"
+# Tag size files as apriltag_ros's tags.yaml, and a camera file with three distortion coefficients.
+SIZES_OK=$FX/sizes.yaml SIZES_TWICE=$FX/sizes-twice.yaml SIZES_ZERO=$FX/sizes-zero.yaml CAMERA_3K=$FX/camera-3k.yml
+printf 'standalone_tags:\n  [\n    {id: 12, size: 0.03},\n    {id: 40, size: 0.05}\n  ]\n' >"$SIZES_OK"
+printf 'standalone_tags:\n  [\n    {id: 12, size: 0.03},\n    {id: 12, size: 0.05}\n  ]\n' >"$SIZES_TWICE"
+printf 'standalone_tags: [{id: 12, size: 0}]\n' >"$SIZES_ZERO"
+printf '%%YAML:1.0\n---\nimage_width: 1280\nimage_height: 720\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 900., 0., 640., 0., 900., 360., 0., 0., 1. ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0.01, 0. ]\n' >"$CAMERA_3K"
 TEXT_PNG=$FX/text.png
 printf 'this is not an image\n' >"$TEXT_PNG"
 EMPTY_PNG=$FX/empty.png
@@ -147,7 +153,8 @@ sed 's/"tag_size": [0-9.e+-]*/"tag_size": -1/' "$BOARD" >"$BOARD_BAD"
 FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING BOARD_DIR BOARD_JSON BOARD_PNG MISSING_JSON LIE_BOARD FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
-          LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST SCENE BOARD BOARD_25H9 BOARD_BAD VIEWS VIEW_PNG)
+          LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST SCENE BOARD BOARD_25H9 BOARD_BAD VIEWS VIEW_PNG
+          SIZES_OK SIZES_TWICE SIZES_ZERO CAMERA_3K)
 
 # What the fixtures are: names, kinds, modes, sizes, link targets, and
 # inodes and modification times (a file replaced or written to changes them).

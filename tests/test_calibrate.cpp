@@ -316,3 +316,44 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
         }
     }
 }
+
+// apriltag_ros's config/tags.yaml as it is written: no %YAML header, flow
+// lists opening on the line below their key, names, bundles.
+TEST(TagSizes, ReadAsApriltagRosWritesThem) {
+    const std::string ros = "# Definitions of tags to detect\n"
+                            "standalone_tags:\n"
+                            "  [\n"
+                            "    {id: 10, size: 0.15},\n"
+                            "    {id: 20, size: 0.1, name: a}\n"
+                            "  ]\n"
+                            "tag_bundles:\n"
+                            "  [\n"
+                            "    {\n"
+                            "      name: 'my_bundle',\n"
+                            "      layout:\n"
+                            "        [\n"
+                            "          {id: 0, size: 0.05, x: 0.0, y: 0.0, z: 0.0, qw: 1.0, qx: 0.0, qy: 0.0, qz: 0.0},\n"
+                            "          {id: 4, size: 0.025, x: -0.08, y: 0.0, z: 0.0, qw: 1.0, qx: 0.0, qy: 0.0, qz: 0.0}\n"
+                            "        ]\n"
+                            "    }\n"
+                            "  ]\n";
+    const std::map<int, double> sizes = parse_tag_sizes(ros, "tags.yaml");
+    EXPECT_EQ(sizes, (std::map<int, double>{{0, 0.05}, {4, 0.025}, {10, 0.15}, {20, 0.1}}));
+    EXPECT_EQ(parse_tag_sizes("%YAML:1.0\nstandalone_tags: [{id: 3, size: 0.2}]\n", "t"), (std::map<int, double>{{3, 0.2}}));
+    const auto refused = [](const std::string& text) {
+        try {
+            parse_tag_sizes(text, "t.yaml");
+        } catch (const ReadError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(refused("standalone_tags: [{id: 3, size: 0.2}, {id: 3, size: 0.1}]\n"), "t.yaml: standalone_tags entry 2: id 3 is given twice");
+    EXPECT_EQ(refused("standalone_tags: [{id: 3, size: -0.2}]\n"), "t.yaml: standalone_tags entry 1 (id 3): size -0.2 m is not 0.1 mm to 100 m");
+    EXPECT_EQ(refused("standalone_tags: [{id: 3, size: 0}]\n"), "t.yaml: standalone_tags entry 1 (id 3): size 0 m is not 0.1 mm to 100 m");
+    EXPECT_EQ(refused("standalone_tags: [{id: 1.5, size: 0.1}]\n"), "t.yaml: standalone_tags entry 1: id must be a whole number");
+    EXPECT_EQ(refused("standalone_tags: [{id: 3}]\n"), "t.yaml: standalone_tags entry 1 (id 3): size must be a number, in metres");
+    EXPECT_EQ(refused("sizes: 3\n"), "t.yaml: no standalone_tags (a list of {id: N, size: S}, as apriltag_ros's tags.yaml)");
+    EXPECT_EQ(refused("standalone_tags: 3\n"), "t.yaml: standalone_tags must be a list of {id: N, size: S}");
+    EXPECT_NE(refused("a plain text file\n").find("t.yaml: not a tag size file"), std::string::npos);
+}

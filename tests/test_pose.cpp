@@ -147,6 +147,12 @@ TEST(Pose, FrontalTagFacesTheCamera) {
     EXPECT_NEAR(found[0].pose->R(0, 0), 1, 0.01);
     EXPECT_NEAR(found[0].pose->R(1, 1), 1, 0.01);
     EXPECT_NEAR(found[0].pose->R(2, 2), 1, 0.01);
+    // A size for this id wins over the default: twice the size, twice as far.
+    o.tag_sizes_m = {{7, 2 * kSize}, {8, kSize}};
+    const auto sized = Detector(f, o).detect(s.frame);
+    ASSERT_EQ(sized.size(), 1u);
+    ASSERT_TRUE(sized[0].pose);
+    EXPECT_NEAR(sized[0].pose->t[2], 1.0, 0.01);
 }
 
 TEST(Pose, RefusesBadIntrinsics) {
@@ -181,6 +187,13 @@ TEST(Pose, RefusesBadIntrinsics) {
     EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
     o.tag_size_m = 0;  // the camera alone: its distortion straightened out of the edges, no pose
     EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
+    o.tag_sizes_m = {{3, 0.05}, {4, 0}};
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    o.tag_sizes_m = {{-1, 0.05}};
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    o.tag_sizes_m = {{3, 0.05}};
+    o.camera.reset();
+    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
 }
 
 namespace {

@@ -6,6 +6,7 @@
 // for a pose, calibrateCamera over many views for the camera.
 // docs/calibration.md describes the method, the minimums and the camera file.
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -120,5 +121,15 @@ CHROMATAG_EXPORT std::string camera_yaml(const Calibration& calibration, const B
 // ReadError (io.hpp) prefixed `where` and naming the field.
 CHROMATAG_EXPORT Camera parse_camera(const std::string& text, const std::string& where);
 CHROMATAG_EXPORT Camera read_camera(const std::filesystem::path& path);
+
+// Tag sizes (metres) by code A id, for each tag's pose
+// (DetectorOptions::tag_sizes_m), as apriltag_ros's config/tags.yaml gives
+// them: `standalone_tags: [{id: 10, size: 0.15}, {id: 20, size: 0.1, name:
+// a}]`, and the ids and sizes of `tag_bundles`' layouts (their places are
+// not read). The %YAML header is optional. Throws ReadError prefixed
+// `where`: an id twice, negative or not whole, a size not 0.1 mm to 100 m,
+// no list.
+CHROMATAG_EXPORT std::map<int, double> parse_tag_sizes(const std::string& text, const std::string& where);
+CHROMATAG_EXPORT std::map<int, double> read_tag_sizes(const std::filesystem::path& path);
 
 }  // namespace chromatag

@@ -3,6 +3,7 @@
 // ranges and explains each of them (detector_options()): the Detector checks
 // its options against the table, and chromatag-detect's flags and the
 // Python module's keywords are made from it.
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -74,6 +75,7 @@ struct DetectorOptions {
     // tag size each detection gets its pose.
     std::optional<Camera> camera;
     double tag_size_m = 0;                            // edge where black and white borders meet, m (0.1 mm..100 m); 0: no pose
+    std::map<int, double> tag_sizes_m;                // by code A id, for the tags whose size is not tag_size_m (read_tag_sizes)
 };
 
 // A value of one of the table's options.
@@ -86,8 +88,8 @@ enum class OptionType {
     word,    // std::string, one of words
 };
 
-// One row of the table. camera and tag_size_m are not in it: a pose's
-// inputs, checked by the Detector (check_camera, and the size's range).
+// One row of the table. camera, tag_size_m and tag_sizes_m are not in it: a
+// pose's inputs, checked by the Detector (check_camera, and the sizes' range).
 struct CHROMATAG_EXPORT DetectorOption {
     std::string_view name;  // DetectorOptions' field, and the Python keyword
     std::string_view flag;  // chromatag-detect's long flag, without "--"

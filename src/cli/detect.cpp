@@ -89,7 +89,7 @@ struct OptionSlot {
 struct Args {
     std::vector<std::string> images;
     std::string family_name = "tag36h11", size_text;
-    std::string board_path, camera_path;
+    std::string board_path, camera_path, sizes_path;
     double fx = 0, fy = 0, cx = 0, cy = 0;
     bool json = false, far = false, whole_frame = false, libapriltag_corners = false;
     std::vector<OptionSlot> slots = std::vector<OptionSlot>(detector_options().size());  // one a row of the table
@@ -158,6 +158,9 @@ void add_options(CLI::App& app, Args& a) {
                "another family included), 3 an image could not be read.");
     app.add_option("inputs", a.images, "Images, folders of images (in name order) or video files")->required();
     app.add_option("--size", a.size_text, "Tag size with unit (e.g. 3cm): report each tag's pose (needs --fx --fy --cx --cy)");
+    app.add_option("--tag-sizes", a.sizes_path,
+                   "Sizes by id, as apriltag_ros's tags.yaml (standalone_tags: [{id: 10, size: 0.15}, ...], metres):\n"
+                   "each listed tag's pose at its size, the others' at --size (needs the camera)");
     app.add_option("--board", a.board_path,
                    "Board description (chromatag-gen --board's JSON or YAML): report the board's tags in each frame\n"
                    "and, with the camera, the board's pose");
@@ -222,12 +225,15 @@ void configure(const CLI::App& app, Args& a) {
     const bool any_intrinsic = a.fx != 0 || a.fy != 0 || a.cx != 0 || a.cy != 0;
     if (any_intrinsic && !a.camera_path.empty())
         throw std::invalid_argument("give the camera as --camera or as --fx --fy --cx --cy, not both");
-    if (!a.camera_path.empty() && a.board_path.empty() && a.size_text.empty())
-        throw std::invalid_argument("--camera is for a pose: give --board, or --size for each tag's");
-    if (!a.size_text.empty() || any_intrinsic) {
+    const bool sized = !a.size_text.empty() || !a.sizes_path.empty();
+    if (!a.camera_path.empty() && a.board_path.empty() && !sized)
+        throw std::invalid_argument("--camera is for a pose: give --board, or --size or --tag-sizes for each tag's");
+    if (sized && a.camera_path.empty() && !any_intrinsic)
+        throw std::invalid_argument("a tag's pose needs the camera: --camera, or --fx --fy --cx --cy");
+    if (sized || any_intrinsic) {
         // A board's pose needs the intrinsics only; a tag's, the size as well.
-        if (a.size_text.empty() && a.board_path.empty())
-            throw std::invalid_argument("a pose needs --size as well as --fx --fy --cx --cy");
+        if (!sized && a.board_path.empty())
+            throw std::invalid_argument("a pose needs --size (or --tag-sizes) as well as --fx --fy --cx --cy");
         if (a.camera_path.empty() && !(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
             throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
         if (a.camera_path.empty()) o.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
@@ -258,6 +264,7 @@ BoardSetup read_board_setup(const Args& a, DetectorOptions& options) {
         s.camera = options.camera;
         check_camera(*s.camera);
     }
+    if (!a.sizes_path.empty()) options.tag_sizes_m = read_tag_sizes(a.sizes_path);
     return s;
 }
 

@@ -108,8 +108,10 @@ void report(Detection& d, const DetectorOptions& o) {
     for (cv::Point2d& c : d.corners) c -= cv::Point2d(0.5, 0.5);
     d.centre -= cv::Point2d(0.5, 0.5);
     d.homography = back * d.homography;
-    if (!o.camera || o.tag_size_m <= 0) return;
-    PoseResult p = tag_pose(d.corners, *o.camera, o.tag_size_m);
+    const auto sized = o.tag_sizes_m.find(d.a.id);
+    const double size = sized != o.tag_sizes_m.end() ? sized->second : o.tag_size_m;
+    if (!o.camera || size <= 0) return;
+    PoseResult p = tag_pose(d.corners, *o.camera, size);
     d.pose = std::move(p.pose);
     d.no_pose = std::move(p.why_not);
 }

@@ -30,7 +30,8 @@ std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const Ch
 
 // A detection as the library reports it: moved into OpenCV's pixel
 // convention (the detector works in libapriltag's, pixel i spanning
-// [i, i+1)), with its pose when the options give the camera and a size.
+// [i, i+1)), with its pose when the options give the camera and its size
+// (tag_sizes_m for its code A, else tag_size_m).
 void report(Detection& d, const DetectorOptions& o);
 
 }  // namespace chromatag::detect

@@ -35,9 +35,15 @@ void check_options(const DetectorOptions& o) {
             throw std::invalid_argument("detector option " + std::string(option.name) + " " + why + " (got " +
                                         option_text(option.get(o)) + ")");
     if (o.camera) check_camera(*o.camera);
-    if (o.tag_size_m != 0 && !(o.tag_size_m >= kMinTagSizeM && o.tag_size_m <= kMaxTagSizeM))
-        throw std::invalid_argument("a tag size for the pose must be 0.1 mm to 100 m");
-    if (o.tag_size_m != 0 && !o.camera) throw std::invalid_argument("a tag size gives a pose only with the camera");
+    const auto size_ok = [](double s) { return s >= kMinTagSizeM && s <= kMaxTagSizeM; };  // false for NaN
+    if (o.tag_size_m != 0 && !size_ok(o.tag_size_m)) throw std::invalid_argument("a tag size for the pose must be 0.1 mm to 100 m");
+    for (const auto& [id, size] : o.tag_sizes_m) {
+        if (id < 0) throw std::invalid_argument("a tag size is given for id " + std::to_string(id) + ", which no tag has");
+        if (!size_ok(size))
+            throw std::invalid_argument("the size of tag " + std::to_string(id) + " must be 0.1 mm to 100 m");
+    }
+    if ((o.tag_size_m != 0 || !o.tag_sizes_m.empty()) && !o.camera)
+        throw std::invalid_argument("a tag size gives a pose only with the camera");
 }
 
 }  // namespace

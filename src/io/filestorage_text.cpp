@@ -25,6 +25,7 @@ bool key_line(std::string_view rest) {
 std::string yaml_problem(std::string_view text) {
     std::size_t line_no = 0;
     int depth = 0;
+    bool value_below = false;  // the last key line at depth 0 had its value on the lines below
     for (std::size_t start = 0; start < text.size();) {
         std::size_t end = text.find('\n', start);
         if (end == std::string_view::npos) end = text.size();
@@ -62,7 +63,11 @@ std::string yaml_problem(std::string_view text) {
         // FileStorage writes nothing else there, and the parser loops on
         // some texts that break this (a bare word after a scalar such as
         // "L:0", or a second "%YAML:1.0" indented).
-        if (depth == 0 && !key_line(rest)) return at + "not a \"key: value\" line";
+        // A flow collection may open on the line below its key, as
+        // hand-written YAML has it ("standalone_tags:" then "  [").
+        const bool opens_value = value_below && (rest[0] == '[' || rest[0] == '{');
+        if (depth == 0 && !opens_value && !key_line(rest)) return at + "not a \"key: value\" line";
+        if (depth == 0) value_below = !opens_value && rest.back() == ':';
         // Outside strings, a dash that starts a token starts a number, and
         // FileStorage writes a string on one line: the parser loops on
         // dashes in most other places, and on a quote left open. Its

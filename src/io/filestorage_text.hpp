@@ -22,8 +22,8 @@ inline constexpr int kMaxFileStorageDepth = 32;
 // kMaxFileStorageDepth deep; a quoted string closed on its line; a document
 // marker only on a line of its own; no block sequence item ("- ", the files
 // read here are maps with flow lists); outside a flow list, every line a key,
-// its colon and a space or the end; and a dash starting a token only in a
-// number. Otherwise what is wrong, for a ReadError.
+// its colon and a space or the end (or a flow collection opening below a key
+// with no value on its line); and a dash starting a token only in a number. Otherwise what is wrong, for a ReadError.
 std::string filestorage_text_problem(const std::string& text);
 
 }  // namespace chromatag::io

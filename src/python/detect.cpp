@@ -98,9 +98,19 @@ DetectorOptions parse_options(const py::kwargs& kwargs) {
             for (const py::handle v : py::reinterpret_borrow<py::sequence>(value)) d.push_back(finite_number(v, "a distortion coefficient"));
             if (!o.camera) o.camera = Camera{};
             o.camera->distortion = std::move(d);
+        } else if (k == "tag_sizes_m") {
+            o.tag_sizes_m.clear();
+            if (value.is_none()) continue;
+            if (!py::isinstance<py::dict>(value)) throw py::type_error("tag_sizes_m must be a dict {id: size in metres}");
+            for (const auto& [id, size] : py::reinterpret_borrow<py::dict>(value)) {
+                if (!py::isinstance<py::int_>(id)) throw py::type_error("tag_sizes_m's ids must be whole numbers");
+                const std::string what = "tag_sizes_m's size of tag " + std::string(py::str(id));
+                o.tag_sizes_m[id.cast<int>()] = finite_number(size, what.c_str());
+            }
+            tag_size_given = tag_size_given || !o.tag_sizes_m.empty();
         } else if (k == "tag_size_m") {
             o.tag_size_m = finite_number(value, "tag_size_m");
-            tag_size_given = o.tag_size_m != 0;
+            tag_size_given = tag_size_given || o.tag_size_m != 0;
         } else if (!find_detector_option(k)) {
             throw py::type_error("Detector() got an unknown option '" + k + "'");
         }
@@ -130,6 +140,7 @@ py::dict options_dict(const DetectorOptions& o) {
         d["distortion"] = py::none();
     }
     d["tag_size_m"] = o.tag_size_m;
+    d["tag_sizes_m"] = py::cast(o.tag_sizes_m);
     return d;
 }
 
@@ -258,7 +269,7 @@ void bind_detect(py::module_& m) {
         "Options, by DetectorOptions' names:\n" +
         option_help() +
         "  camera=(fx, fy, cx, cy) in pixels (OpenCV's convention), distortion=(k1, k2, p1, p2[, k3...]) and\n"
-        "  tag_size_m (camera and size: each detection's pose).\n"
+        "  tag_size_m, tag_sizes_m={id: size} (camera and size: each detection's pose).\n"
         "An unknown option is a TypeError, a bad value a ValueError or TypeError naming it.\n"
         "Calls on one Detector take turns; use one Detector per thread to detect side by side.";
     py::class_<DetectStats>(m, "DetectStats", "What the detector saw besides its detections (Detector.last_stats).")

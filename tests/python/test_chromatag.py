@@ -99,7 +99,7 @@ def test_detect_matches_the_program(sample, sample_report):
     same_as_program(found, sample_report["detections"])
     assert all(d.pose is None for d in found)
     text = repr(by_id(found)[0])
-    assert "a=12" in text and "b=12" in text and "tag36h11" in text and "centre=(1990.00, 679.00)" in text
+    assert "a=12" in text and "b=12" in text and "tag36h11" in text and "centre=(1989.50, 678.50)" in text  # OpenCV's pixel convention
 
 
 def test_pose_matches_the_program(sample, tmp_path):
@@ -184,7 +184,7 @@ def test_every_option_by_its_name():
                  decode_sharpening=0.5, max_hamming=1, pairs_only=True, retry_lightness=False,
                  retry_full_resolution=False, retry_grown=False, search_code_b=False, code_b_full_resolution=False,
                  retry_undecoded=False, average_noisy=False, upsample=2, camera=(900.0, 910.0, 640.0, 360.0),
-                 tag_size_m=0.05)
+                 distortion=[-0.1, 0.01, 0.001, 0.0], tone_curve="linear", tag_size_m=0.05, tag_sizes_m={12: 0.03})
     detector = chromatag.Detector("tag16h5", **given)
     assert detector.family == "tag16h5"
     assert detector.options == given
@@ -223,7 +223,14 @@ BAD_OPTIONS = [
     (dict(camera=(float("inf"), 900, 640, 360), tag_size_m=0.03), ValueError, "camera fx"),
     (dict(camera=(0.5, 900, 640, 360), tag_size_m=0.03), ValueError, "focal lengths"),
     (dict(camera=(900, 900, -1, 360), tag_size_m=0.03), ValueError, "principal point"),
-    (dict(camera=(900, 900, 640, 360)), ValueError, "tag size"),
+    (dict(camera=(900, 900, 640, 360), tag_size_m=1e-6), ValueError, "tag size"),
+    (dict(distortion=[-0.1, 0.01, 0, 0]), ValueError, "distortion"),
+    (dict(camera=(900, 900, 640, 360), distortion=[-0.1, 0.01, 0]), ValueError, "distortion coefficients"),
+    (dict(camera=(900, 900, 640, 360), distortion="abc"), TypeError, "distortion"),
+    (dict(tone_curve="gamma"), ValueError, "tone_curve"),
+    (dict(camera=(900, 900, 640, 360), tag_sizes_m={12: 0}), ValueError, "size of tag 12"),
+    (dict(camera=(900, 900, 640, 360), tag_sizes_m=[0.03]), TypeError, "tag_sizes_m"),
+    (dict(tag_sizes_m={12: 0.03}), ValueError, "tag_size_m"),
     (dict(tag_size_m=0.03), ValueError, "tag_size_m"),
 ]
 
