@@ -374,6 +374,17 @@ import json, sys
 d = json.load(sys.stdin)[0]["detections"]
 sys.exit(0 if len(d) == 2 and all(len(x["pose"]["t_m"]) == 3 and x["pose"]["t_m"][2] > 0 for x in d) else 1)
 ' <"$TMP/stdout"
+cp "$TMP/stdout" "$TMP/pose.json"
+# Sizes by id: tag 12 listed at twice its size is seen twice as far; 40 keeps --size's.
+printf 'standalone_tags:\n  [\n    {id: 12, size: 0.06}\n  ]\n' >"$TMP/tags.yaml"
+run "$DET" --size 3cm --tag-sizes "$TMP/tags.yaml" --fx 2000 --fy 2000 --cx 1240 --cy 1754 --json "$SHEET"
+check "detect --tag-sizes poses each listed tag at its own size" python3 -c '
+import json, sys
+before, d = json.load(open(sys.argv[1]))[0]["detections"], json.load(sys.stdin)[0]["detections"]
+z = lambda ds, i: [x["pose"]["t_m"][2] for x in ds if x["a"]["id"] == i][0]
+both = all(x["pose"]["alternative"] is None or x["pose"]["alternative"]["error"] >= x["pose"]["error"] for x in d)
+sys.exit(0 if abs(z(d, 12) / z(before, 12) - 2) < 1e-6 and abs(z(d, 40) - z(before, 40)) < 1e-12 and both else 1)
+' "$TMP/pose.json" <"$TMP/stdout"
 run "$DET" --size 3cm "$SHEET"
 check "detect --size without intrinsics exits 2" rc_is 2
 check "detect --size without intrinsics says what is missing" stderr_has "fx"

@@ -179,6 +179,7 @@ const std::array<float, 256>& linear_table(ToneCurve curve) {
 
 std::optional<std::array<cv::Point2d, 4>> refine_corners(const cv::Mat& frame, const std::array<float, 256>& linear,
                                                          const cv::Matx33d& H, int width_at_border, const Camera* camera) {
+    if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3)) return std::nullopt;  // grey or BGR only
     const bool straighten = distorted(camera);
     // The corners in tag coordinates, libapriltag's order, and the edge
     // between each and the next.
