@@ -619,3 +619,29 @@ TEST(Detect, RejectsFramesItCannotUse) {
     bad.threads = 0;
     EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), bad), std::invalid_argument);
 }
+
+// Two families in one detector, as libapriltag's add_family: one search,
+// each tag reported with its own family; either alone finds only its own.
+TEST(Detect, SeveralFamiliesInOneDetector) {
+    const ChromaFamily& f36 = ChromaFamily::get("tag36h11");
+    const ChromaFamily& f25 = ChromaFamily::get("tag25h9");
+    const cv::Mat a = draw_grid(compose(f36, {12, 40}), palette(), 16, 32);
+    const cv::Mat b = draw_grid(compose(f25, {7, 9}), palette(), 16, 32);
+    cv::Mat frame(std::max(a.rows, b.rows), a.cols + b.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+    a.copyTo(frame(cv::Rect(0, 0, a.cols, a.rows)));
+    b.copyTo(frame(cv::Rect(a.cols, 0, b.cols, b.rows)));
+    const auto names = [](const std::vector<Detection>& found) {
+        std::vector<std::string> v;
+        for (const Detection& d : found) v.push_back(d.family + " " + std::to_string(d.a.id) + ":" + (d.b ? std::to_string(d.b->id) : "?"));
+        std::sort(v.begin(), v.end());
+        return v;
+    };
+    Detector both(std::vector<const ChromaFamily*>{&f36, &f25});
+    EXPECT_EQ(names(both.detect(frame)), (std::vector<std::string>{"tag25h9 7:9", "tag36h11 12:40"}));
+    EXPECT_EQ(both.families().size(), 2u);
+    EXPECT_EQ(&both.family(), &f36);
+    EXPECT_EQ(names(Detector(f36).detect(frame)), (std::vector<std::string>{"tag36h11 12:40"}));
+    EXPECT_EQ(names(Detector(f25).detect(frame)), (std::vector<std::string>{"tag25h9 7:9"}));
+    EXPECT_THROW(Detector(std::vector<const ChromaFamily*>{&f36, &f36}), std::invalid_argument);
+    EXPECT_THROW(Detector(std::vector<const ChromaFamily*>{}), std::invalid_argument);
+}

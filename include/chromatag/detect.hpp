@@ -90,6 +90,10 @@ public:
     // Chroma mode finds family.a() codes on the chosen a* channel and reads
     // family.b() codes on b*; april mode finds family.a() codes on grey.
     explicit Detector(const ChromaFamily& family, DetectorOptions options = {});
+    // Several families at once, as libapriltag's add_family: one search of
+    // the quads, each decoded against every family (Detection::family says
+    // whose). Throws std::invalid_argument for none, or one given twice.
+    explicit Detector(const std::vector<const ChromaFamily*>& families, DetectorOptions options = {});
     ~Detector();
     Detector(const Detector&) = delete;
     Detector& operator=(const Detector&) = delete;
@@ -97,11 +101,13 @@ public:
     // `frame` is 8-bit BGR (or grey, in april mode).
     std::vector<Detection> detect(const cv::Mat& frame, DetectStats* stats = nullptr);
 
-    const ChromaFamily& family() const { return family_; }
+    const ChromaFamily& family() const { return family_; }  // the first
+    const std::vector<const ChromaFamily*>& families() const { return families_; }
     const DetectorOptions& options() const { return options_; }
 
 private:
     const ChromaFamily& family_;
+    std::vector<const ChromaFamily*> families_;
     DetectorOptions options_;
     struct Impl;
     std::unique_ptr<Impl> impl_;

@@ -1,4 +1,5 @@
 // chromatag-detect: find ChromaTags (or plain AprilTags) in images.
+#include <algorithm>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -171,7 +172,10 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--fy", a.fy, "Focal length in y, pixels");
     app.add_option("--cx", a.cx, "Principal point x, pixels");
     app.add_option("--cy", a.cy, "Principal point y, pixels");
-    app.add_option("--family", a.family_name, "AprilTag family")->capture_default_str();
+    app.add_option("--family", a.family_name,
+                   "AprilTag family, or several separated by commas (tag36h11,tag25h9): one search, each quad\n"
+                   "decoded against every family")
+        ->capture_default_str();
     add_detector_options(app, a);
     app.add_flag("--far", a.far, "Find smaller tags: --decimate 1 --upsample 2 (about four times the time)");
     app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast (--no-search-regions)");
@@ -241,6 +245,24 @@ void configure(const CLI::App& app, Args& a) {
     }
 }
 
+// --family's list: one name or several, separated by commas. Throws
+// std::invalid_argument for an unknown one (ChromaFamily::get names it) or
+// one given twice.
+std::vector<const ChromaFamily*> families_of(const std::string& list) {
+    std::vector<const ChromaFamily*> out;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t comma = list.find(',', start);
+        const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (name.empty()) throw std::invalid_argument("--family has an empty name in '" + list + "'");
+        const ChromaFamily* f = &ChromaFamily::get(name);
+        if (std::find(out.begin(), out.end(), f) != out.end()) throw std::invalid_argument("--family names " + name + " twice");
+        out.push_back(f);
+        if (comma == std::string::npos) return out;
+        start = comma + 1;
+    }
+}
+
 // The board and camera the arguments name, read and checked before any
 // frame is: a file missing, malformed or of another family is bad usage.
 struct BoardSetup {
@@ -254,7 +276,9 @@ BoardSetup read_board_setup(const Args& a, DetectorOptions& options) {
     BoardSetup s;
     if (!a.board_path.empty()) {
         s.board = read_board(a.board_path);
-        check_board_family(*s.board, ChromaFamily::get(a.family_name), a.board_path);
+        const std::vector<const ChromaFamily*> families = families_of(a.family_name);
+        const auto same = std::find_if(families.begin(), families.end(), [&](const ChromaFamily* f) { return f->name() == s.board->family; });
+        check_board_family(*s.board, same != families.end() ? **same : *families[0], a.board_path);
     }
     if (!a.camera_path.empty()) {
         s.camera = read_camera(a.camera_path);
@@ -434,9 +458,9 @@ int main(int argc, char** argv) {
     BoardSetup setup;
     try {
         configure(app, args);
-        const ChromaFamily& family = ChromaFamily::get(args.family_name);  // an unknown family first
+        const std::vector<const ChromaFamily*> families = families_of(args.family_name);  // an unknown family first
         setup = read_board_setup(args, args.options);
-        detector = std::make_unique<Detector>(family, args.options);
+        detector = std::make_unique<Detector>(families, args.options);
     } catch (const std::exception& e) {
         cli::error(kProgram, e.what());
         return cli::kUsage;

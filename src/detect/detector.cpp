@@ -48,13 +48,41 @@ void check_options(const DetectorOptions& o) {
 
 }  // namespace
 
-Detector::Detector(const ChromaFamily& family, DetectorOptions options)
-    : family_(family), options_(options), impl_(std::make_unique<Impl>()) {
-    check_options(options_);
-    impl_->engines = detect::make_engines(family.a(), options_);
-    if (options_.mode == TagMode::chroma && options_.search_code_b && &family.b() != &family.a())
-        impl_->b_engines = detect::make_engines(family.b(), options_);
+Detector::Detector(const ChromaFamily& family, DetectorOptions options) : Detector(std::vector<const ChromaFamily*>{&family}, options) {}
+
+namespace {
+const ChromaFamily& first_of(const std::vector<const ChromaFamily*>& families) {
+    if (families.empty() || !families[0]) throw std::invalid_argument("a detector needs a family");
+    return *families[0];
 }
+
+// The family a libapriltag detection decoded as: by its code A's name, or
+// (code_b) its code B's.
+const ChromaFamily* family_of(const std::vector<const ChromaFamily*>& families, const apriltag_detection_t* det, bool code_b) {
+    for (const ChromaFamily* f : families)
+        if ((code_b ? f->b() : f->a()).name() == det->family->name) return f;
+    return nullptr;
+}
+}  // namespace
+
+Detector::Detector(const std::vector<const ChromaFamily*>& families, DetectorOptions options)
+    : family_(first_of(families)), families_(families), options_(options), impl_(std::make_unique<Impl>()) {
+    check_options(options_);
+    std::vector<const Family*> a, b;
+    bool b_own = false;  // a family whose code B is of another family than its code A
+    for (std::size_t i = 0; i < families.size(); ++i) {
+        if (!families[i]) throw std::invalid_argument("a detector needs a family");
+        for (std::size_t j = 0; j < i; ++j)
+            if (families[j]->name() == families[i]->name()) throw std::invalid_argument("family " + families[i]->name() + " is given twice");
+        a.push_back(&families[i]->a());
+        b.push_back(&families[i]->b());
+        b_own = b_own || &families[i]->b() != &families[i]->a();
+    }
+    impl_->engines = detect::make_engines(a, options_);
+    if (options_.mode == TagMode::chroma && options_.search_code_b && b_own) impl_->b_engines = detect::make_engines(b, options_);
+}
+
+
 
 Detector::~Detector() = default;
 
@@ -179,10 +207,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
         const detect::AcceptChannels channels{bgr, chroma ? &b_star : nullptr};
         for (const apriltag_detection_t* det : r.found.all)
             if (&r == &ran.front() || !seen(det))
-                if (auto d = detect::accept_code_a(det, family_, options_, channels, local)) {
-                    out.push_back(std::move(*d));
-                    ++local.passes[r.stats].found;
-                }
+                if (const ChromaFamily* f = family_of(families_, det, false))
+                    if (auto d = detect::accept_code_a(det, *f, options_, channels, local)) {
+                        out.push_back(std::move(*d));
+                        ++local.passes[r.stats].found;
+                    }
     }
 
     // Passes code_b and code_b_full_resolution: code B's quads, on a channel of their own.
@@ -200,10 +229,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
             for (const Ran& r : b_ran)
                 for (const apriltag_detection_t* det : r.found.all)
                     if (!seen(det))
-                        if (auto d = detect::accept_code_b(det, family_, options_, green, bgr, local)) {
-                            out.push_back(std::move(*d));
-                            ++local.passes[r.stats].found;
-                        }
+                        if (const ChromaFamily* f = family_of(families_, det, true))
+                            if (auto d = detect::accept_code_b(det, *f, options_, green, bgr, local)) {
+                                out.push_back(std::move(*d));
+                                ++local.passes[r.stats].found;
+                            }
         }
     }
 

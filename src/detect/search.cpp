@@ -10,9 +10,11 @@
 
 namespace chromatag::detect {
 
-Engine::Engine(const Family& f, const DetectorOptions& o, int threads)
-    : family(FamilyData::instance(f)), td(apriltag_detector_create()) {
-    apriltag_detector_add_family_bits(td, family.get(), o.max_hamming);
+Engine::Engine(const std::vector<const Family*>& fs, const DetectorOptions& o, int threads) : td(apriltag_detector_create()) {
+    for (const Family* f : fs) {
+        families.push_back(FamilyData::instance(*f));
+        apriltag_detector_add_family_bits(td, families.back().get(), o.max_hamming);
+    }
     td->nthreads = threads;
     td->quad_decimate = o.quad_decimate;
     td->quad_sigma = o.quad_sigma;
@@ -24,11 +26,11 @@ Engine::Engine(const Family& f, const DetectorOptions& o, int threads)
 
 Engine::~Engine() { apriltag_detector_destroy(td); }
 
-Engines make_engines(const Family& family, const DetectorOptions& options) {
+Engines make_engines(const std::vector<const Family*>& families, const DetectorOptions& options) {
     Engines engines;
-    engines.push_back(std::make_unique<Engine>(family, options, options.threads));
+    engines.push_back(std::make_unique<Engine>(families, options, options.threads));
     if (options.search_regions && options.threads > 1)
-        for (int i = 0; i < options.threads; ++i) engines.push_back(std::make_unique<Engine>(family, options, 1));
+        for (int i = 0; i < options.threads; ++i) engines.push_back(std::make_unique<Engine>(families, options, 1));
     return engines;
 }
 

@@ -16,12 +16,14 @@ namespace chromatag::detect {
 // frames and regions narrower than this are not searched (pixels a side).
 inline constexpr int kMinFrame = 16;
 
-// One libapriltag detector and the family copy it decodes with (each needs
-// its own: see FamilyData::instance).
+// One libapriltag detector and the family copies it decodes with (each
+// needs its own: see FamilyData::instance), one a family as
+// apriltag_detector_add_family takes them: one quad search, every family
+// decoded in each quad.
 struct Engine {
-    FamilyData::Instance family;
+    std::vector<FamilyData::Instance> families;
     apriltag_detector_t* td = nullptr;
-    Engine(const Family& f, const DetectorOptions& o, int threads);
+    Engine(const std::vector<const Family*>& fs, const DetectorOptions& o, int threads);
     Engine(const Engine&) = delete;
     Engine& operator=(const Engine&) = delete;
     ~Engine();  // the detector before the family it points into
@@ -32,7 +34,7 @@ struct Engine {
 // thread each (libapriltag's own threads cost more than they save on a
 // small region: measured, docs/benchmarks.md).
 using Engines = std::vector<std::unique_ptr<Engine>>;
-Engines make_engines(const Family& family, const DetectorOptions& options);
+Engines make_engines(const std::vector<const Family*>& families, const DetectorOptions& options);
 
 // libapriltag's result lists, freed with the object.
 struct Found {
