@@ -1,7 +1,7 @@
 # The benchmarks (README.md here says what each measures and how to run it):
 # chromatag-bench-gen, chromatag-bench-detect, chromatag-bench-robustness,
-# chromatag-bench-false and chromatag-bench-calibrate. Included from the top
-# level with add_subdirectory(bench).
+# chromatag-bench-false, chromatag-bench-calibrate and chromatag-bench-pose.
+# Included from the top level with add_subdirectory(bench).
 
 # chromatag-bench-gen: chromatag-gen's speed against a plain OpenCV aruco loop,
 # and its peak memory against the number of pages.
@@ -46,3 +46,10 @@ add_executable(chromatag-bench-calibrate calib_bench.cpp)
 target_link_libraries(chromatag-bench-calibrate PRIVATE chromatag-internal ${OpenCV_LIBS})
 target_include_directories(chromatag-bench-calibrate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(chromatag-bench-calibrate PRIVATE ${CHROMATAG_WARNINGS})
+
+# chromatag-bench-pose: per-tag pose accuracy of ChromaTag, AprilTag
+# (libapriltag's corners, and refitted) and ArUco on the same simulated views.
+add_executable(chromatag-bench-pose pose_bench.cpp)
+target_link_libraries(chromatag-bench-pose PRIVATE chromatag-internal ${OpenCV_LIBS})
+target_include_directories(chromatag-bench-pose SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_options(chromatag-bench-pose PRIVATE ${CHROMATAG_WARNINGS})
