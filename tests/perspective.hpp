@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -26,28 +27,39 @@ inline cv::Matx33d rotation_xyz(double rx_deg, double ry_deg, double rz_deg) {
     return Rz * Ry * Rx;
 }
 
-// 8-bit sRGB to linear light and back (IEC 61966-2-1).
+// 8-bit sRGB to linear light and back (IEC 61966-2-1), by tables.
 inline cv::Mat to_linear(const cv::Mat& srgb8) {
-    cv::Mat lut(1, 256, CV_32F), out;
-    for (int i = 0; i < 256; ++i) {
-        const double v = i / 255.0;
-        lut.at<float>(i) = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-    }
-    cv::Mat f;
-    srgb8.convertTo(f, CV_32F);
-    out.create(srgb8.size(), CV_32FC(srgb8.channels()));
-    const int n = static_cast<int>(srgb8.total()) * srgb8.channels();
-    const std::uint8_t* in = srgb8.isContinuous() ? srgb8.ptr<std::uint8_t>() : srgb8.clone().ptr<std::uint8_t>();
-    for (int i = 0; i < n; ++i) out.ptr<float>()[i] = lut.at<float>(in[i]);
+    static const std::vector<float> lut = [] {
+        std::vector<float> t(256);
+        for (int i = 0; i < 256; ++i) {
+            const double v = i / 255.0;
+            t[static_cast<std::size_t>(i)] = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+        }
+        return t;
+    }();
+    const cv::Mat in = srgb8.isContinuous() ? srgb8 : srgb8.clone();
+    cv::Mat out(in.size(), CV_32FC(in.channels()));
+    const std::size_t n = in.total() * static_cast<std::size_t>(in.channels());
+    for (std::size_t i = 0; i < n; ++i) out.ptr<float>()[i] = lut[in.ptr<std::uint8_t>()[i]];
     return out;
 }
 inline cv::Mat to_srgb8(const cv::Mat& linear) {
-    cv::Mat out(linear.size(), CV_8UC(linear.channels()));
-    const int n = static_cast<int>(linear.total()) * linear.channels();
-    for (int i = 0; i < n; ++i) {
-        const double v = std::clamp(static_cast<double>(linear.ptr<float>()[i]), 0.0, 1.0);
-        const double e = v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-        out.ptr<std::uint8_t>()[i] = static_cast<std::uint8_t>(std::lround(e * 255));
+    constexpr int kSteps = 1 << 16;  // a hundredth of a level or finer, even where the curve is steepest
+    static const std::vector<std::uint8_t> lut = [] {
+        std::vector<std::uint8_t> t(kSteps + 1);
+        for (int i = 0; i <= kSteps; ++i) {
+            const double v = static_cast<double>(i) / kSteps;
+            const double e = v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+            t[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(e * 255));
+        }
+        return t;
+    }();
+    const cv::Mat in = linear.isContinuous() ? linear : linear.clone();
+    cv::Mat out(in.size(), CV_8UC(in.channels()));
+    const std::size_t n = in.total() * static_cast<std::size_t>(in.channels());
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = std::clamp(in.ptr<float>()[i], 0.0f, 1.0f);
+        out.ptr<std::uint8_t>()[i] = lut[static_cast<std::size_t>(std::lround(v * kSteps))];
     }
     return out;
 }
@@ -67,11 +79,28 @@ inline PerspectiveScene render_perspective(const cv::Mat& print, double x0, doub
     // OpenCV's frame coordinates to those of the frame S times larger.
     const cv::Matx33d up(S, 0, (S - 1) / 2.0, 0, S, (S - 1) / 2.0, 0, 0, 1);
     const cv::Matx33d from_cv(1, 0, 0.5, 0, 1, 0.5, 0, 0, 1);
-    cv::Mat big, frame, back(1, 1, print.type(), background);
+    cv::Mat big, back(1, 1, print.type(), background);
     const cv::Scalar linear_background = cv::mean(to_linear(back));
-    cv::warpPerspective(to_linear(print), big, cv::Mat(up * H * from_cv), frame_size * S, cv::INTER_LINEAR,
-                        cv::BORDER_CONSTANT, linear_background);
-    cv::resize(big, frame, frame_size, 0, 0, cv::INTER_AREA);
+    // Only the print's bounding box is supersampled (and a ring for the blur);
+    // the rest of the frame is the background.
+    cv::Rect box;
+    {
+        std::vector<cv::Point2f> at;
+        for (const cv::Point2d c : {cv::Point2d(0, 0), {double(print.cols), 0}, {double(print.cols), double(print.rows)}, {0, double(print.rows)}}) {
+            const cv::Vec3d q = H * cv::Vec3d(c.x, c.y, 1);
+            at.emplace_back(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+        }
+        const int ring = 2 + static_cast<int>(std::ceil(4 * blur_px));
+        box = (cv::boundingRect(at) + cv::Size(2 * ring, 2 * ring) - cv::Point(ring, ring)) & cv::Rect(cv::Point(), frame_size);
+    }
+    cv::Mat frame(frame_size, CV_32FC(print.channels()), linear_background), part;
+    if (!box.empty()) {
+        const cv::Matx33d shift(1, 0, -box.x, 0, 1, -box.y, 0, 0, 1);
+        cv::warpPerspective(to_linear(print), big, cv::Mat(up * shift * H * from_cv), box.size() * S, cv::INTER_LINEAR,
+                            cv::BORDER_CONSTANT, linear_background);
+        cv::resize(big, part, box.size(), 0, 0, cv::INTER_AREA);
+        part.copyTo(frame(box));
+    }
     if (blur_px > 0) cv::GaussianBlur(frame, frame, {0, 0}, blur_px);
     PerspectiveScene s{to_srgb8(frame), {}};
     const double e = cells * px;
