@@ -92,6 +92,7 @@ struct Args {
     std::string family_name = "tag36h11", size_text;
     std::string board_path, camera_path, sizes_path;
     double fx = 0, fy = 0, cx = 0, cy = 0;
+    std::vector<double> distortion;  // with --fx --fy --cx --cy
     bool json = false, far = false, whole_frame = false, libapriltag_corners = false;
     std::vector<OptionSlot> slots = std::vector<OptionSlot>(detector_options().size());  // one a row of the table
     DetectorOptions options;
@@ -172,6 +173,10 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--fy", a.fy, "Focal length in y, pixels");
     app.add_option("--cx", a.cx, "Principal point x, pixels");
     app.add_option("--cy", a.cy, "Principal point y, pixels");
+    app.add_option("--distortion", a.distortion,
+                   "The lens's distortion with --fx --fy --cx --cy, OpenCV's coefficients k1,k2,p1,p2[,k3...] (4, 5, 8, 12\n"
+                   "or 14 of them): the refit and the poses go through it")
+        ->delimiter(',');
     app.add_option("--family", a.family_name,
                    "AprilTag family, or several separated by commas (tag36h11,tag25h9): one search, each quad\n"
                    "decoded against every family")
@@ -227,6 +232,8 @@ void configure(const CLI::App& app, Args& a) {
     if (a.whole_frame) o.search_regions = false;
     if (a.libapriltag_corners) o.refine_corners = false;
     const bool any_intrinsic = a.fx != 0 || a.fy != 0 || a.cx != 0 || a.cy != 0;
+    if (!a.distortion.empty() && !any_intrinsic)
+        throw std::invalid_argument("--distortion is the lens's, with --fx --fy --cx --cy (a camera file has its own)");
     if (any_intrinsic && !a.camera_path.empty())
         throw std::invalid_argument("give the camera as --camera or as --fx --fy --cx --cy, not both");
     const bool sized = !a.size_text.empty() || !a.sizes_path.empty();
@@ -240,7 +247,10 @@ void configure(const CLI::App& app, Args& a) {
             throw std::invalid_argument("a pose needs --size (or --tag-sizes) as well as --fx --fy --cx --cy");
         if (a.camera_path.empty() && !(a.fx > 0 && a.fy > 0 && a.cx > 0 && a.cy > 0))
             throw std::invalid_argument("a pose needs --fx, --fy, --cx and --cy, all positive");
-        if (a.camera_path.empty()) o.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
+        if (a.camera_path.empty()) {
+            o.camera = Camera::pinhole({a.fx, a.fy, a.cx, a.cy});
+            o.camera->distortion = a.distortion;
+        }
         if (!a.size_text.empty()) o.tag_size_m = parse_length_mm(a.size_text) / 1000;
     }
 }
