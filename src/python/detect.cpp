@@ -265,6 +265,8 @@ void bind_detect(py::module_& m) {
 
     static const std::string detector_doc =
         "Detector(family='tag36h11', **options)\n\n"
+        "family: one family, or several separated by commas or spaces ('tag36h11 tag25h9'): one search,\n"
+        "each quad decoded against every family; Detection.family says whose.\n"
         "Finds ChromaTags (mode 'chroma') or plain AprilTags (mode 'april') in frames.\n"
         "Options, by DetectorOptions' names:\n" +
         option_help() +
@@ -304,12 +306,32 @@ void bind_detect(py::module_& m) {
     py::class_<PyDetector>(m, "Detector", detector_doc.c_str())
         .def(py::init([](const std::string& family, const py::kwargs& kwargs) {
                  const DetectorOptions options = parse_options(kwargs);
+                 // One family, or several separated by commas or spaces (as pupil-apriltags' families).
+                 std::vector<const ChromaFamily*> families;
+                 std::string name;
+                 for (const char c : family + " ") {
+                     if (c != ',' && c != ' ') {
+                         name += c;
+                         continue;
+                     }
+                     if (!name.empty()) families.push_back(&ChromaFamily::get(name));
+                     name.clear();
+                 }
+                 if (families.empty()) throw py::value_error("family must name at least one family");
                  auto d = std::make_unique<PyDetector>();
-                 d->detector = std::make_unique<Detector>(ChromaFamily::get(family), options);
+                 d->detector = std::make_unique<Detector>(families, options);
                  return d;
              }),
              py::arg("family") = "tag36h11")
-        .def_property_readonly("family", [](const PyDetector& d) { return d.detector->family().name(); })
+        .def_property_readonly("family", [](const PyDetector& d) { return d.detector->family().name(); }, "the first family")
+        .def_property_readonly(
+            "families",
+            [](const PyDetector& d) {
+                std::vector<std::string> names;
+                for (const ChromaFamily* f : d.detector->families()) names.push_back(f->name());
+                return names;
+            },
+            "every family searched, in order")
         .def_property_readonly("options", [](const PyDetector& d) { return options_dict(d.detector->options()); },
                                "every option's value, defaults included, as a dict")
         .def_property_readonly(

@@ -472,3 +472,16 @@ def test_generate_type_errors():
         chromatag.generate(formats=3)
     with pytest.raises(TypeError, match="threads"):
         chromatag.generate(threads=1.5)
+
+
+def test_several_families_in_one_detector():
+    """'tag36h11 tag25h9' (or with a comma): one detector, both families' tags, each named."""
+    both = chromatag.Detector("tag36h11 tag25h9")
+    assert both.families == ["tag36h11", "tag25h9"] and both.family == "tag36h11"
+    assert chromatag.Detector("tag36h11,tag25h9").families == ["tag36h11", "tag25h9"]
+    with pytest.raises(ValueError, match="unknown family 'nope'"):
+        chromatag.Detector("tag36h11,nope")
+    with pytest.raises(ValueError, match="tag36h11 is given twice"):
+        chromatag.Detector("tag36h11 tag36h11")
+    with pytest.raises(ValueError, match="at least one family"):
+        chromatag.Detector(" , ")
