@@ -310,12 +310,16 @@ int main(int argc, char** argv) {
         // and its floor scaled like ChromaTag's.
         DetectorOptions afo;
         afo.mode = TagMode::april;
+        afo.refine_corners = false;  // libapriltag's corners, as below
         afo.min_white_black_diff = alike_floor;
         afo.quad_decimate = 1, afo.upsample = 2;
         systems.push_back(make("April far", afo, true));
     }
     DetectorOptions ao;
     ao.mode = TagMode::april;
+    // libapriltag's corners: april mode's refit is the toolkit's, extra work
+    // no libapriltag user has, and no search speeds up by it.
+    ao.refine_corners = false;
     ao.search_regions = false;
     ao.average_noisy = false;  // libapriltag as it comes
     find_detector_option("retry_undecoded")->set(ao, false);
