@@ -4,10 +4,10 @@
 // with libapriltag's object-space error.
 #include "detect/pose.hpp"
 
-#include <cmath>
 #include <algorithm>
-#include <vector>
+#include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 
