@@ -27,6 +27,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_camera.hpp"
 #include "chromatag/board.hpp"
 #include "chromatag/calibrate.hpp"
 #include "chromatag/detect.hpp"
@@ -39,16 +40,6 @@ using namespace chromatag;
 namespace fs = std::filesystem;
 
 namespace {
-
-// The camera to be recovered: 4:3, the principal point off the centre, fy
-// a little under fx, barrel distortion as a wide webcam lens has.
-Camera truth_camera() {
-    Camera c;
-    c.image_size = {1280, 960};
-    c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
-    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
-    return c;
-}
 
 constexpr int kViews = 20;
 constexpr double kDpi = 600;
@@ -511,7 +502,7 @@ int main(int argc, char** argv) {
     }
     const fs::path dir = tmpl;
     try {
-        const Camera truth = truth_camera();
+        const Camera truth = bench_camera();
         std::fprintf(stderr, "boards: writing and reading back the ChromaTag board, drawing the ChArUco board\n");
         // The ChArUco board's square length is fixed once the pixels are:
         // make it from a first guess, then again at the printed size.

@@ -29,6 +29,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_camera.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/palette.hpp"
 #include "chromatag/simulate.hpp"
@@ -37,16 +38,6 @@
 using namespace chromatag;
 
 namespace {
-
-// The calibration bench's camera: 4:3, the principal point off the centre,
-// fy a little under fx, barrel distortion as a wide webcam lens has.
-Camera bench_camera() {
-    Camera c;
-    c.image_size = {1280, 960};
-    c.matrix = cv::Matx33d(1120, 0, 652.4, 0, 1112, 471.8, 0, 0, 1);
-    c.distortion = {-0.21, 0.052, 0.0009, -0.0006, 0};
-    return c;
-}
 
 constexpr double kTagMm = 40;     // the size square's edge (where the black and white borders meet)
 constexpr int kPxPerCell = 60;    // print pixels a cell: tag36h11's 8 cells across the border make 40 mm, so 12 px a mm

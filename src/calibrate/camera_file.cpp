@@ -115,19 +115,8 @@ Camera parse_camera(const std::string& text, const std::string& where) {
     // camera fuzz target found `<?xml version=` at the end of the text).
     if (text.rfind("%YAML", 0) != 0)
         throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML, which starts with %YAML; XML and JSON camera files are not read)");
-    if (const std::string problem = io::filestorage_text_problem(text); !problem.empty())
-        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + problem + ")");
     cv::FileStorage fs;
-    try {
-        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML) || !fs.root().isMap())
-            throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML)");
-    } catch (const cv::Exception& e) {
-        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.err + ")");
-    } catch (const ReadError&) {
-        throw;
-    } catch (const std::exception& e) {  // OpenCV's parser lets std::length_error out on some broken text
-        throw ReadError(where + ": not a camera file (OpenCV FileStorage YAML: " + e.what() + ")");
-    }
+    io::open_filestorage_yaml(fs, text, where, "camera file", "OpenCV FileStorage YAML");
     const Fields f(fs.root(), where);
     Camera c;
     c.image_size.width = f.whole("image_width", 1, 1000000);

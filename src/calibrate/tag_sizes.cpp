@@ -33,19 +33,8 @@ void add_entry(const cv::FileNode& e, const std::string& where, const std::strin
 std::map<int, double> parse_tag_sizes(const std::string& text, const std::string& where) {
     // apriltag_ros's files are plain YAML; OpenCV's reader wants its header.
     const std::string yaml = text.rfind("%YAML", 0) == 0 ? text : "%YAML:1.0\n" + text;
-    if (const std::string problem = io::filestorage_text_problem(yaml); !problem.empty())
-        throw ReadError(where + ": not a tag size file (YAML as apriltag_ros's tags.yaml: " + problem + ")");
     cv::FileStorage fs;
-    try {
-        if (!fs.open(yaml, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML) || !fs.root().isMap())
-            throw ReadError(where + ": not a tag size file (YAML as apriltag_ros's tags.yaml)");
-    } catch (const cv::Exception& e) {
-        throw ReadError(where + ": not a tag size file (YAML: " + e.err + ")");
-    } catch (const ReadError&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw ReadError(where + ": not a tag size file (YAML: " + e.what() + ")");
-    }
+    io::open_filestorage_yaml(fs, yaml, where, "tag size file", "YAML as apriltag_ros's tags.yaml");
     std::map<int, double> sizes;
     const cv::FileNode standalone = fs["standalone_tags"], bundles = fs["tag_bundles"];
     if (standalone.empty() && bundles.empty())

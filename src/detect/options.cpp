@@ -140,6 +140,20 @@ const DetectorOption kOptions[] = {
      get_retries, set_retries},
 };
 
+// An enum's word in the table's list, and back.
+template <typename E, std::size_t N>
+const char* word_of(const std::array<E, N>& values, const char* const (&words)[N], E v) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (values[i] == v) return words[i];
+    return "?";
+}
+template <typename E, std::size_t N>
+std::optional<E> value_of(const std::array<E, N>& values, const char* const (&words)[N], std::string_view word) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (word == words[i]) return values[i];
+    return std::nullopt;
+}
+
 std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
@@ -148,31 +162,12 @@ std::string number_text(double v) {
 
 }  // namespace
 
-const char* to_string(ChromaChannel channel) {
-    for (std::size_t i = 0; i < kChannels.size(); ++i)
-        if (kChannels[i] == channel) return kChannelWords[i];
-    return "?";
-}
-
-std::optional<ChromaChannel> parse_chroma_channel(std::string_view word) {
-    for (std::size_t i = 0; i < kChannels.size(); ++i)
-        if (word == kChannelWords[i]) return kChannels[i];
-    return std::nullopt;
-}
-
+const char* to_string(ChromaChannel channel) { return word_of(kChannels, kChannelWords, channel); }
+std::optional<ChromaChannel> parse_chroma_channel(std::string_view word) { return value_of(kChannels, kChannelWords, word); }
 std::vector<std::string> chroma_channel_names() { return {std::begin(kChannelWords), std::end(kChannelWords)}; }
 
-const char* to_string(ToneCurve curve) {
-    for (std::size_t i = 0; i < kCurves.size(); ++i)
-        if (kCurves[i] == curve) return kCurveWords[i];
-    return "?";
-}
-
-std::optional<ToneCurve> parse_tone_curve(std::string_view word) {
-    for (std::size_t i = 0; i < kCurves.size(); ++i)
-        if (word == kCurveWords[i]) return kCurves[i];
-    return std::nullopt;
-}
+const char* to_string(ToneCurve curve) { return word_of(kCurves, kCurveWords, curve); }
+std::optional<ToneCurve> parse_tone_curve(std::string_view word) { return value_of(kCurves, kCurveWords, word); }
 
 std::span<const DetectorOption> detector_options() { return kOptions; }
 

@@ -4,6 +4,10 @@
 #include <cstddef>
 #include <string_view>
 
+#include <opencv2/core.hpp>
+
+#include "chromatag/io.hpp"
+
 namespace chromatag::io {
 namespace {
 
@@ -99,6 +103,22 @@ std::string yaml_problem(std::string_view text) {
 std::string filestorage_text_problem(const std::string& text) {
     if (text.rfind("%YAML", 0) != 0) return "no %YAML header";
     return yaml_problem(text);
+}
+
+void open_filestorage_yaml(cv::FileStorage& fs, const std::string& text, const std::string& where, const std::string& what,
+                           const std::string& format) {
+    const std::string not_a = where + ": not a " + what + " (" + format;
+    if (const std::string problem = filestorage_text_problem(text); !problem.empty()) throw ReadError(not_a + ": " + problem + ")");
+    try {
+        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML) || !fs.root().isMap())
+            throw ReadError(not_a + ")");
+    } catch (const cv::Exception& e) {
+        throw ReadError(not_a + ": " + e.err + ")");
+    } catch (const ReadError&) {
+        throw;
+    } catch (const std::exception& e) {  // OpenCV's parser lets std::length_error out on some broken text
+        throw ReadError(not_a + ": " + e.what() + ")");
+    }
 }
 
 }  // namespace chromatag::io

@@ -10,6 +10,8 @@
 // parser dereferences null on `<?xml version=`: the toolkit reads no XML.)
 #include <string>
 
+#include <opencv2/core/persistence.hpp>
+
 namespace chromatag::io {
 
 // The deepest nesting a FileStorage file of this toolkit's needs (a board
@@ -25,5 +27,11 @@ inline constexpr int kMaxFileStorageDepth = 32;
 // its colon and a space or the end (or a flow collection opening below a key
 // with no value on its line); and a dash starting a token only in a number. Otherwise what is wrong, for a ReadError.
 std::string filestorage_text_problem(const std::string& text);
+
+// `text` checked (filestorage_text_problem) and opened into `fs` by OpenCV's
+// YAML reader, its root a map. Throws ReadError "<where>: not a <what>
+// (<format>: why)", whatever the reader throws made one.
+void open_filestorage_yaml(cv::FileStorage& fs, const std::string& text, const std::string& where, const std::string& what,
+                           const std::string& format);
 
 }  // namespace chromatag::io
