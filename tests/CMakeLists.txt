@@ -18,6 +18,7 @@ add_executable(chromatag-tests
   test_regions.cpp
   test_verify.cpp
   test_soundness.cpp
+  test_gate.cpp
   test_manifest.cpp
   test_pose.cpp
   test_frames.cpp

@@ -3,6 +3,7 @@
 // libapriltag reads through a damaged border and a tag in wrong colours
 // can still decode.
 #include <cmath>
+#include <utility>
 
 #include "chromatag/units.hpp"
 #include "verify/page_check.hpp"
@@ -10,12 +11,8 @@
 namespace chromatag::verify {
 namespace {
 
-// Where in a cell its colour is read, as fractions of its edge: inside,
-// clear of the edges a renderer blends with the neighbours.
-constexpr double kSamples[] = {0.3, 0.5, 0.7};
-// Farther than this from every palette colour, a cell shows none of them.
+// Farther than this from every palette colour, a pixel shows none of them.
 constexpr double kMaxCellDeltaE = 30;
-
 double delta_e(const Lab& x, const Lab& y) { return std::sqrt((x.L - y.L) * (x.L - y.L) + (x.a - y.a) * (x.a - y.a) + (x.b - y.b) * (x.b - y.b)); }
 
 std::string bits_name(std::size_t bits, TagMode mode) {
@@ -35,29 +32,57 @@ int nearest_bits(const Lab& lab, const Manifest& m) {
 }  // namespace
 
 PagePixels::PagePixels(const OutputFile& file, std::size_t index, const cv::Mat& rendered, double rendered_ppm)
-    : file_(file), index_(index), rendered_(rendered), camera_(Profile::srgb()) {
-    ppm_ = file.native_ppm() > 0 ? file.native_ppm() : rendered_ppm;
+    : file_(file), index_(index), rendered_(rendered), native_(file.native_ppm() > 0), camera_(Profile::srgb()) {
+    ppm_ = native_ ? file.native_ppm() : rendered_ppm;
 }
 
-bool PagePixels::at(double x_mm, double y_mm, Lab& lab) {
-    const int x = static_cast<int>(std::floor(x_mm * ppm_)), y = static_cast<int>(std::floor(y_mm * ppm_));
-    cv::Vec3b bgr;
-    if (file_.native_ppm() > 0) {
-        if (!file_.native_pixel(index_, x, y, bgr)) return false;
-    } else {
-        if (x < 0 || y < 0 || x >= rendered_.cols || y >= rendered_.rows) return false;
-        bgr = rendered_.at<cv::Vec3b>(y, x);
-    }
+bool PagePixels::pixel(int x, int y, cv::Vec3b& bgr) const {
+    if (native_) return file_.native_pixel(index_, x, y, bgr);
+    if (x < 0 || y < 0 || x >= rendered_.cols || y >= rendered_.rows) return false;
+    bgr = rendered_.at<cv::Vec3b>(y, x);
+    return true;
+}
+
+const Lab& PagePixels::lab(const cv::Vec3b& bgr) {
     const std::uint32_t key = bgr[0] | bgr[1] << 8 | bgr[2] << 16;
     auto it = labs_.find(key);
     if (it == labs_.end()) {
         const double rgb[3] = {bgr[2] / 255.0, bgr[1] / 255.0, bgr[0] / 255.0};
         it = labs_.emplace(key, camera_.lab_of(rgb)).first;
     }
-    lab = it->second;
-    return true;
+    return it->second;
 }
 
+namespace {
+
+// The pixels [first, last] whose whole footprint lies `inset` pixels inside
+// the span [a, b] mm; a cell too small for any gets its middle pixel.
+std::pair<int, int> pixel_span(double a_mm, double b_mm, double ppm, double inset) {
+    const double a = a_mm * ppm + inset, b = b_mm * ppm - inset;
+    const int first = static_cast<int>(std::ceil(a - 1e-6)), last = static_cast<int>(std::floor(b + 1e-6)) - 1;
+    if (first <= last) return {first, last};
+    const int middle = static_cast<int>(std::floor((a + b) / 2));
+    return {middle, middle};
+}
+
+// One pixel of a cell that should show `want`: what is wrong with it
+// (empty if nothing), and its distance to the palette colour it shows.
+struct PixelVerdict {
+    std::string fault;
+    double delta_e = 0;
+};
+PixelVerdict judge(const Lab& lab, std::size_t want, std::size_t drawn, const Manifest& m) {
+    const int got = nearest_bits(lab, m);
+    if (got < 0) return {text::format("shows Lab (%.0f, %.0f, %.0f), no palette colour", lab.L, lab.a, lab.b)};
+    const auto bits = static_cast<std::size_t>(got);
+    if ((bits & drawn) != (want & drawn)) return {"is " + bits_name(bits, m.mode)};
+    return {{}, delta_e(lab, m.palette[bits])};
+}
+
+}  // namespace
+
+// Every pixel of every cell, not a few samples: a repaint that spares the
+// sample points, or only a cell's rim, would pass a sampler.
 CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Manifest& m, const ManifestTag& t) {
     CellCheck out;
     const CellGrid grid = compose(family, t.spec);
@@ -66,28 +91,41 @@ CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Mani
     // In AprilTag mode a cell is black or white: only its a-bit is drawn.
     const std::size_t drawn = m.mode == TagMode::april ? kBitA : kBitA | kBitB;
     std::array<Lab, 4> sum{};
-    std::array<int, 4> n{};
+    std::array<double, 4> n{};
     for (int y = 0; y < grid.width; ++y)
         for (int x = 0; x < grid.width; ++x) {
             const std::size_t want = grid.at(x, y);
+            const auto [px0, px1] = pixel_span(x0 + x * cell, x0 + (x + 1) * cell, pixels.ppm(), pixels.inset());
+            const auto [py0, py1] = pixel_span(y0 + y * cell, y0 + (y + 1) * cell, pixels.ppm(), pixels.inset());
             std::string wrong;
-            for (const double fy : kSamples)
-                for (const double fx : kSamples) {
-                    Lab lab;
-                    if (!pixels.at(x0 + (x + fx) * cell, y0 + (y + fy) * cell, lab)) {
+            int bad = 0;
+            cv::Point first_bad;
+            cv::Vec3b last;
+            bool seen = false;
+            PixelVerdict verdict;
+            for (int py = py0; py <= py1; ++py)
+                for (int px = px0; px <= px1; ++px) {
+                    cv::Vec3b bgr;
+                    if (!pixels.pixel(px, py, bgr)) {
                         wrong = "lies off the page";
                         continue;
                     }
-                    const int got = nearest_bits(lab, m);
-                    if (got < 0) wrong = text::format("shows Lab (%.0f, %.0f, %.0f), no palette colour", lab.L, lab.a, lab.b);
-                    else if ((static_cast<std::size_t>(got) & drawn) != (want & drawn))
-                        wrong = "is " + bits_name(static_cast<std::size_t>(got), m.mode);
+                    const Lab& lab = pixels.lab(bgr);
+                    if (!seen || bgr != last) verdict = judge(lab, want, drawn, m), last = bgr, seen = true;
                     sum[want].L += lab.L, sum[want].a += lab.a, sum[want].b += lab.b;
                     ++n[want];
+                    if (verdict.fault.empty()) {
+                        if (verdict.delta_e > out.worst_delta_e[want])
+                            out.worst_delta_e[want] = verdict.delta_e, out.worst_lab[want] = lab, out.worst_at[want] = {px, py};
+                        continue;
+                    }
+                    if (bad++ == 0) first_bad = {px, py}, wrong = verdict.fault;
                 }
             if (wrong.empty()) continue;
+            const int total = (px1 - px0 + 1) * (py1 - py0 + 1);
             if (++out.wrong <= 3)
                 out.wrong_cells.push_back("column " + std::to_string(x) + ", row " + std::to_string(y) + " " + wrong +
+                                          (bad > 0 ? text::format(" at pixel (%.0f, %.0f)", first_bad.x, first_bad.y) + text::format(", %.0f of its %.0f", bad, total) : "") +
                                           ", should be " + bits_name(want, m.mode));
         }
     for (std::size_t bits = 0; bits < 4 && m.mode != TagMode::april; ++bits)

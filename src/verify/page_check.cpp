@@ -80,14 +80,19 @@ void check_tag_cells(const Page& page, PagePixels& pixels, const Manifest& m, co
         r.problems.push_back(name + ": " + std::to_string(cells.wrong) + (cells.wrong == 1 ? " cell differs" : " cells differ") +
                              " from its code (" + list + (cells.wrong > 3 ? "; ..." : "") + ")");
     }
+    // A tint over the whole tag moves the mean; one over a cell's rim moves
+    // some pixels only. One line for each colour, the mean's if both.
     for (std::size_t bits = 0; bits < 4; ++bits) {
-        if (!(cells.delta_e[bits] > o.palette_tolerance)) continue;
-        const Lab& L = cells.measured[bits];
+        const bool mean_off = cells.delta_e[bits] > o.palette_tolerance, pixel_off = cells.worst_delta_e[bits] > o.palette_tolerance;
+        if (!mean_off && !pixel_off) continue;
+        const Lab& L = mean_off ? cells.measured[bits] : cells.worst_lab[bits];
         const Lab& t = m.palette[bits];
-        r.problems.push_back(name + format(": cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) +
-                             format(" measure Lab (%.1f, %.1f, %.1f)", L.L, L.a, L.b) +
+        const std::string what = mean_off ? " measure" : format(" hold a pixel at (%.0f, %.0f) of", cells.worst_at[bits].x, cells.worst_at[bits].y);
+        r.problems.push_back(name + format(": cells a%.0f b%.0f", static_cast<double>(bits & 1), static_cast<double>(bits >> 1)) + what +
+                             format(" Lab (%.1f, %.1f, %.1f)", L.L, L.a, L.b) +
                              format(" but the manifest's palette says (%.1f, %.1f, %.1f)", t.L, t.a, t.b) +
-                             format(": off by %.1f", cells.delta_e[bits]) + format(" (allowed %.1f)", o.palette_tolerance));
+                             format(": off by %.1f", mean_off ? cells.delta_e[bits] : cells.worst_delta_e[bits]) +
+                             format(" (allowed %.1f)", o.palette_tolerance));
     }
 }
 

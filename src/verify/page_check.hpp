@@ -24,19 +24,27 @@ struct PageOutcome {
     std::vector<std::string> problems;  // the page's own: strangers, a page with no tags
 };
 
-// A page's colours at points given in mm: the file's own pixels where it
+// A page's pixels as its cells are checked: the file's own pixels where it
 // has them (PNG, at its own resolution), else the page as rendered. Lab as
 // the camera sees sRGB, as the palette's targets were computed.
 class PagePixels {
 public:
     PagePixels(const OutputFile& file, std::size_t index, const cv::Mat& rendered, double rendered_ppm);
+    double ppm() const { return ppm_; }
+    // How far inside a cell's edge, in pixels, a pixel must lie to be pure:
+    // the file's own pixels are the cells' (cells are whole pixels), a
+    // rendered page blends a pixel across an edge and may sit up to half a
+    // pixel off the nominal grid.
+    double inset() const { return native_ ? 0 : 1; }
     // False off the page.
-    bool at(double x_mm, double y_mm, Lab& lab);
+    bool pixel(int x, int y, cv::Vec3b& bgr) const;
+    const Lab& lab(const cv::Vec3b& bgr);
 
 private:
     const OutputFile& file_;
     std::size_t index_;
     const cv::Mat& rendered_;
+    bool native_ = false;
     double ppm_ = 0;
     CameraView camera_;
     std::unordered_map<std::uint32_t, Lab> labs_;  // a page has few colours
@@ -44,10 +52,15 @@ private:
 
 // A tag's cells as the page shows them.
 struct CellCheck {
-    int wrong = 0;                           // cells not the colour the code gives them
+    int wrong = 0;                           // cells with a pixel not the colour the code gives them
     std::vector<std::string> wrong_cells;    // the first few, described
     std::array<Lab, 4> measured{};           // mean colour of the cells of each bits value
     std::array<double, 4> delta_e{-1, -1, -1, -1};  // its distance to the palette's target; -1: none measured
+    // Of the pixels showing the right colour, by cell bits: the farthest
+    // from its target, where it is and what it measures (-1: none).
+    std::array<double, 4> worst_delta_e{-1, -1, -1, -1};
+    std::array<cv::Point, 4> worst_at{};
+    std::array<Lab, 4> worst_lab{};
 };
 CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Manifest& m, const ManifestTag& t);
 
