@@ -125,6 +125,7 @@ set(CHROMATAG_SOURCES
   src/verify/open.cpp
   src/verify/png_file.cpp
   src/verify/svg_file.cpp
+  src/verify/svg_markup.cpp
   src/verify/pdf_file.cpp
   src/verify/page_check.cpp
   src/verify/cells.cpp

@@ -5,6 +5,8 @@
 
 #include "file_edits.hpp"  // first: it sets up qpdf's headers
 
+#include <zlib.h>
+
 #include "chromatag/units.hpp"
 #include "common/text.hpp"
 #include "verify/png_manifest.hpp"
@@ -135,7 +137,7 @@ TEST(Gate, RepaintedCellRimsFailInAnSvg) {
         const CellMm c = cell_mm(t, p.x, p.y);
         const auto& device = m.device[grid.at(p.x, p.y) ^ (kBitA | kBitB)];
         const double i = c.edge / 5, w = c.edge;
-        rims += text::format("<path fill-rule=\"evenodd\" fill=\"rgb(%.0f,%.0f,%.0f)\" ", device[0] * 255, device[1] * 255, device[2] * 255) +
+        rims += text::format("<path style=\"fill-rule:evenodd;fill:rgb(%.0f,%.0f,%.0f)\" ", device[0] * 255, device[1] * 255, device[2] * 255) +
                 text::format("d=\"M %.4f %.4f h %.4f", c.x, c.y, w) + text::format(" v %.4f h %.4f Z", w, -w) +
                 text::format(" M %.4f %.4f h %.4f", c.x + i, c.y + i, w - 2 * i) + text::format(" v %.4f h %.4f Z\"/>\n", w - 2 * i, -(w - 2 * i));
     }
@@ -167,4 +169,131 @@ TEST(Gate, TintedCellRimFailsOnItsPixels) {
     EXPECT_EQ(count(problems(r), "page 1 tag 0: cells"), 1u) << problems(r);
     EXPECT_EQ(count(problems(r), " hold a pixel at ("), 1u) << problems(r);
     for (std::size_t i = 1; i < 4; ++i) EXPECT_TRUE(r.tags[i].ok()) << problems(r);
+}
+
+namespace {
+
+// `png` with a chunk of `type` and `data` inserted after its PLTE.
+std::string with_chunk_after_plte(const std::string& png, const char* type, const std::string& data) {
+    const auto be32 = [](std::uint32_t v) {
+        return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+    };
+    const std::size_t plte = png.find("PLTE") - 4;
+    const auto length = static_cast<std::uint32_t>(static_cast<unsigned char>(png[plte]) << 24 | static_cast<unsigned char>(png[plte + 1]) << 16 |
+                                                   static_cast<unsigned char>(png[plte + 2]) << 8 | static_cast<unsigned char>(png[plte + 3]));
+    const std::size_t after = plte + 12 + length;
+    const std::string body = std::string(type) + data;
+    const auto crc = static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+    return png.substr(0, after) + be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc) + png.substr(after);
+}
+
+// An RGBA PNG of `bgr` with `alpha`, carrying the manifest, profile and dpi.
+void write_rgba_png(const std::filesystem::path& path, const cv::Mat& bgr, const cv::Mat& alpha, const std::string& manifest) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, f);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8, PNG_COLOR_TYPE_RGB_ALPHA,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    const auto ppm = static_cast<png_uint_32>(std::lround(300 / 0.0254));
+    png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
+    const std::vector<std::uint8_t> icc = Profile::srgb().icc();
+    png_set_iCCP(png, info, "icc", PNG_COMPRESSION_TYPE_BASE, icc.data(), static_cast<png_uint_32>(icc.size()));
+    png_text text{};
+    text.compression = PNG_TEXT_COMPRESSION_zTXt;
+    text.key = const_cast<char*>(kManifestKey);
+    std::string m = manifest;
+    text.text = m.data();
+    png_set_text(png, info, &text, 1);
+    png_set_compression_level(png, 1);
+    png_write_info(png, info);
+    cv::Mat rgba;
+    cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
+    std::vector<cv::Mat> planes;
+    cv::split(rgba, planes);
+    planes[3] = alpha;
+    cv::merge(planes, rgba);
+    for (int y = 0; y < rgba.rows; ++y) png_write_row(png, rgba.ptr(y));
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+}
+
+}  // namespace
+
+// A tRNS chunk making the palette's entry of one tag colour transparent: a
+// viewer shows paper there, a printer prints none, so the cells are white.
+TEST(Gate, TransparentPaletteEntriesFail) {
+    TempDir dir;
+    const auto bytes = render_png(sheet_at("0-3", 20), 0, 300);
+    const std::string png(bytes.begin(), bytes.end());
+    const std::size_t entries = static_cast<unsigned char>(png[png.find("PLTE") - 1]) / 3u;  // under 256 entries
+    ASSERT_GE(entries, 5u);
+    save(dir / "opaque.png", with_chunk_after_plte(png, "tRNS", std::string(entries, '\xff')));
+    EXPECT_TRUE(verify_file(dir / "opaque.png", options()).ok()) << problems(verify_file(dir / "opaque.png", options()));
+    // The palette's order is the generator's: find the entries by trying each.
+    int failed = 0;
+    for (int entry = 0; entry < 5; ++entry) {
+        std::string alpha(entries, '\xff');
+        alpha[static_cast<std::size_t>(entry)] = '\0';
+        save(dir / "t.png", with_chunk_after_plte(png, "tRNS", alpha));
+        const FileResult r = verify_file(dir / "t.png", options());
+        ASSERT_TRUE(r.readable()) << r.read_error;
+        failed += !r.ok();
+    }
+    EXPECT_EQ(failed, 4) << "the four tag colours, each made transparent (the paper's entry passes)";
+}
+
+// One tag's pixels at alpha 0 in an RGBA rewrite: that tag is gone; the
+// same file fully opaque passes.
+TEST(Gate, TransparentPixelsAreCompositedOverPaper) {
+    TempDir dir;
+    const Png png(dir);
+    const ManifestTag& t = png.manifest.pages[0][0];
+    cv::Mat alpha(png.pixels.size(), CV_8U, cv::Scalar(255));
+    write_rgba_png(dir / "opaque.png", png.pixels, alpha, png.stated);
+    const FileResult opaque = verify_file(dir / "opaque.png", options());
+    EXPECT_TRUE(opaque.ok()) << problems(opaque);
+    const CellMm first = cell_mm(t, 0, 0), last = cell_mm(t, 9, 9);
+    alpha(png.box(first.x, first.y, last.x + last.edge - first.x, last.y + last.edge - first.y)).setTo(0);
+    write_rgba_png(dir / "gone.png", png.pixels, alpha, png.stated);
+    const FileResult r = verify_file(dir / "gone.png", options());
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.tags[0].found, 0) << problems(r);
+    EXPECT_EQ(count(problems(r), "page 1 tag 0: not found"), 1u) << problems(r);
+    for (std::size_t i = 1; i < 4; ++i) EXPECT_TRUE(r.tags[i].ok()) << problems(r);
+}
+
+// What librsvg ignores or renders unlike a browser or a print driver, each
+// added to a good SVG: refused, naming it. The good SVG itself passes.
+TEST(Gate, SvgMarkupTheGeneratorNeverWritesIsRefused) {
+    TempDir dir;
+    const auto bytes = render_svg(sheet_at("0-3", 20), 0);
+    const std::string svg(bytes.begin(), bytes.end());
+    save(dir / "good.svg", svg);
+    EXPECT_TRUE(verify_file(dir / "good.svg", options()).ok());
+    const auto before_end = [&](const std::string& markup) { std::string s = svg; return s.insert(s.rfind("</svg>"), markup); };
+    const auto after_root = [&](const std::string& markup) { std::string s = svg; return s.insert(s.find('>', s.find("<svg")) + 1, markup); };
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {before_end("<style>@media all { path { fill: white !important } }</style>"), "an element <style>"},
+        {before_end("<foreignObject x=\"0\" y=\"0\" width=\"210\" height=\"297\"><div xmlns=\"http://www.w3.org/1999/xhtml\">x</div></foreignObject>"),
+         "an element <foreignObject>"},
+        {before_end("<script>document.querySelector('path').remove()</script>"), "an element <script>"},
+        {before_end("<use xlink:href=\"other.svg#tag\" x=\"0\" y=\"0\"/>"), "a reference outside the file: other.svg#tag"},
+        {before_end("<filter id=\"f\"><feTurbulence numOctaves=\"1000000\"/></filter>"), "an element <filter>"},
+        {before_end("<path style=\"fill:rgb(0%,0%,0%);filter:url(#f)\" d=\"M 0 0 h 1 v 1 Z\"/>"), "a style property 'filter'"},
+        {before_end("<path style=\"fill:white !important\" d=\"M 0 0 h 1 v 1 Z\"/>"), "a style value 'white !important' for fill"},
+        {before_end("<path fill=\"white\" d=\"M 0 0 h 1 v 1 Z\"/>"), "an attribute fill=\"...\" on <path>"},
+        {[&] { std::string s = after_root("<g opacity=\"0\">"); return s.insert(s.rfind("</svg>"), "</g>"); }(), "an attribute opacity=\"...\" on <g>"},
+        {"<?xml version=\"1.0\"?>\n<?xml-stylesheet href=\"print.css\"?>\n" + svg.substr(svg.find("<svg")), "markup the generator never writes (<?xml-stylesheet"},
+        {"<?xml version=\"1.0\"?>\n<!DOCTYPE svg [<!ENTITY x \"&#60;rect/&#62;\">]>\n" + svg.substr(svg.find("<svg")), "markup the generator never writes (<!DOCTYPE"},
+        {before_end("<g>tag 0 is 1</g>"), "text outside <metadata>"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const auto path = dir / ("bad" + std::to_string(i) + ".svg");
+        save(path, cases[i].first);
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.readable()) << cases[i].second;
+        EXPECT_NE(r.read_error.find(path.string() + ": refused: " + cases[i].second), std::string::npos) << r.read_error;
+    }
 }

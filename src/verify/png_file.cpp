@@ -2,6 +2,7 @@
 #include <lcms2.h>
 #include <png.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -27,6 +28,7 @@ struct DecodedPng {
     int width = 0, height = 0;
     bool indexed = false;             // palette indices, else RGB
     bool nibbles = false;             // indexed, two pixels a byte (what the generator writes)
+    bool alpha = false;               // RGB read with its alpha, until composited
     double px_per_mm = 0;             // from pHYs, 0 if absent
     std::vector<unsigned char> data;  // indices or RGB, row-major
     std::vector<cv::Vec3b> palette;   // RGB of each index
@@ -61,6 +63,13 @@ void take_chunks(png_structp png, png_infop info, DecodedPng* out) {
         out->px_per_mm = rx / 1000.0;
 }
 
+// Transparency composited over white paper, in the file's own values, as
+// a viewer shows it and a printer prints it (it lays no ink there): the
+// transparent parts of a tag are not the tag.
+void over_white(unsigned char* rgb, unsigned alpha) {
+    for (int c = 0; c < 3; ++c) rgb[c] = static_cast<unsigned char>((rgb[c] * alpha + 255 * (255 - alpha) + 127) / 255);
+}
+
 // Palette images stay indices (a quarter of the bytes); the rest RGB.
 void choose_layout(png_structp png, png_infop info, DecodedPng* out) {
     out->indexed = png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE;
@@ -72,18 +81,22 @@ void choose_layout(png_structp png, png_infop info, DecodedPng* out) {
         png_get_PLTE(png, info, &plte, &n);
         out->palette.assign(256, cv::Vec3b(0, 0, 0));
         for (int i = 0; i < n; ++i) out->palette[static_cast<std::size_t>(i)] = {plte[i].red, plte[i].green, plte[i].blue};
+        png_bytep trans = nullptr;
+        int n_trans = 0;
+        if (png_get_tRNS(png, info, &trans, &n_trans, nullptr))
+            for (int i = 0; i < std::min(n_trans, n); ++i) over_white(out->palette[static_cast<std::size_t>(i)].val, trans[i]);
     } else {
-        png_set_expand(png);
+        png_set_expand(png);  // a tRNS chunk becomes alpha too
         png_set_strip_16(png);
-        png_set_strip_alpha(png);
         png_set_gray_to_rgb(png);
+        out->alpha = (png_get_color_type(png, info) & PNG_COLOR_MASK_ALPHA) || png_get_valid(png, info, PNG_INFO_tRNS);
     }
     png_read_update_info(png, info);
 }
 
 void read_pixels(png_structp png, png_infop info, DecodedPng* out) {
     const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
-    const std::size_t row_bytes = out->nibbles ? (w + 1) / 2 : static_cast<std::size_t>(w) * (out->indexed ? 1 : 3);
+    const std::size_t row_bytes = out->nibbles ? (w + 1) / 2 : static_cast<std::size_t>(w) * (out->indexed ? 1 : out->alpha ? 4 : 3);
     if (png_get_rowbytes(png, info) != row_bytes) png_error(png, "unexpected pixel layout");
     out->width = static_cast<int>(w);
     out->height = static_cast<int>(h);
@@ -92,6 +105,16 @@ void read_pixels(png_structp png, png_infop info, DecodedPng* out) {
     png_set_check_for_invalid_index(png, 0);  // indices are checked against the palette below
     for (png_uint_32 y = 0; y < h; ++y) out->rows[y] = out->data.data() + static_cast<std::size_t>(y) * row_bytes;
     png_read_image(png, out->rows.data());
+    if (!out->alpha) return;
+    // RGBA to RGB in place, each pixel over white.
+    unsigned char* d = out->data.data();
+    for (std::size_t i = 0, n = static_cast<std::size_t>(w) * h; i < n; ++i) {
+        unsigned char* px = d + 4 * i;
+        over_white(px, px[3]);
+        std::memmove(d + 3 * i, px, 3);
+    }
+    out->data.resize(static_cast<std::size_t>(w) * h * 3);
+    out->alpha = false;
 }
 
 // The one libpng reading path: the header's chunks, and unless

@@ -21,6 +21,7 @@ public:
         const io::SvgDocument handle(
             rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg_.data()), svg_.size(), error.out()));
         if (!handle) throw ReadError(path.string() + ": not a readable SVG (" + error.message() + ")");
+        verify::check_svg_markup(svg_, path);  // well-formed XML, but only what the generator writes
         gboolean has_w = false, has_h = false, has_box = false;
         RsvgLength w{}, h{};
         RsvgRectangle box{};
