@@ -5,6 +5,8 @@
 
 #include "file_edits.hpp"  // first: it sets up qpdf's headers
 
+#include <qpdf/QPDFPageDocumentHelper.hh>
+#include <qpdf/QPDFPageObjectHelper.hh>
 #include <zlib.h>
 
 #include "chromatag/units.hpp"
@@ -295,5 +297,34 @@ TEST(Gate, SvgMarkupTheGeneratorNeverWritesIsRefused) {
         const FileResult r = verify_file(path, options());
         EXPECT_FALSE(r.readable()) << cases[i].second;
         EXPECT_NE(r.read_error.find(path.string() + ": refused: " + cases[i].second), std::string::npos) << r.read_error;
+    }
+}
+
+// Overprint turned on in a SWOP PDF, as a prepress tool might: Ghostscript
+// renders the page to RGB as if it were off, a RIP lays the inks over each
+// other. Refused, whether the graphics state is direct or an object of its own.
+TEST(Gate, PdfWithOverprintIsRefused) {
+    TempDir dir;
+    const Sheet s = layout_sheet(family(), parse_tag_specs("0-3", family()), palette("swop"), {});
+    save(dir / "good.pdf", render_pdf(s));
+    EXPECT_TRUE(verify_file(dir / "good.pdf", options()).ok());
+    for (const bool indirect : {false, true}) {
+        const auto path = dir / (indirect ? "indirect.pdf" : "direct.pdf");
+        std::filesystem::copy_file(dir / "good.pdf", path);
+        edit_pdf(path, [indirect](QPDF& pdf) {
+            QPDFPageObjectHelper page = QPDFPageDocumentHelper(pdf).getAllPages().at(0);
+            // /OP alone (stroking, and filling when /op is absent) in one, /op alone (filling) in the other.
+            QPDFObjectHandle gs = QPDFObjectHandle::parse(indirect ? "<< /Type /ExtGState /OP true /OPM 1 >>" : "<< /Type /ExtGState /op true /OPM 1 >>");
+            if (indirect) gs = pdf.makeIndirectObject(gs);
+            QPDFObjectHandle resources = page.getAttribute("/Resources", true);
+            if (!resources.hasKey("/ExtGState")) resources.replaceKey("/ExtGState", QPDFObjectHandle::newDictionary());
+            resources.getKey("/ExtGState").replaceKey("/GSop", gs);
+            page.addPageContents(QPDFObjectHandle::newStream(&pdf, "/GSop gs\n"), true);
+        });
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.readable()) << path;
+        EXPECT_EQ(r.read_error, path.string() + ": refused: it turns overprint on (" + (indirect ? "/OP" : "/op") +
+                                    " true), which the generator never does: "
+                                               "a RIP would lay its inks otherwise than this check renders them");
     }
 }

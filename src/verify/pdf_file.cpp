@@ -70,6 +70,29 @@ private:
         return turned ? cv::Size2d(size.height, size.width) : size;
     }
 
+    // "/OP" or "/op" if any dictionary of the file sets it true (graphics
+    // states, wherever they hang), else empty. Ghostscript renders to RGB
+    // without simulating overprint; a printer's RIP applies it.
+    static std::string overprint_key(QPDF& pdf) {
+        std::vector<QPDFObjectHandle> todo = pdf.getAllObjects();
+        std::size_t budget = 10'000'000;  // direct objects visited: a file's own size bounds it, this bounds the time
+        while (!todo.empty() && budget-- > 0) {
+            QPDFObjectHandle o = todo.back();
+            todo.pop_back();
+            if (o.isStream()) o = o.getDict();
+            if (o.isDictionary()) {
+                for (const char* key : {"/OP", "/op"})
+                    if (o.hasKey(key) && o.getKey(key).isBool() && o.getKey(key).getBoolValue()) return key;
+                for (const std::string& k : o.getKeys())
+                    if (QPDFObjectHandle v = o.getKey(k); !v.isIndirect() && (v.isDictionary() || v.isArray())) todo.push_back(v);
+            } else if (o.isArray()) {
+                for (int i = 0; i < o.getArrayNItems(); ++i)
+                    if (QPDFObjectHandle v = o.getArrayItem(i); !v.isIndirect() && (v.isDictionary() || v.isArray())) todo.push_back(v);
+            }
+        }
+        return {};
+    }
+
     // The manifest's text, and what the file itself declares: its number
     // of pages, page size and output intent's profile.
     std::string read_document(std::size_t* pages) {
@@ -83,6 +106,10 @@ private:
             for (QPDFPageObjectHelper& page : all) declared_.push_back(page_size_mm(page));
             // A file qpdf had to repair (truncated, damaged xref) is not what was written.
             if (pdf.anyWarnings()) throw ReadError(path.string() + ": damaged or truncated PDF");
+            if (const std::string key = overprint_key(pdf); !key.empty())
+                throw ReadError(path.string() + ": refused: it turns overprint on (" + key +
+                                " true), which the generator never does: a RIP would lay its inks otherwise than this "
+                                "check renders them");
             QPDFObjectHandle info = pdf.getTrailer().getKey("/Info");
             if (!info.isDictionary() || !info.getKey(kPdfManifestKey).isString())
                 throw ReadError(path.string() + ": no ChromaTag manifest (not written by chromatag-gen?)");
