@@ -328,3 +328,110 @@ TEST(Gate, PdfWithOverprintIsRefused) {
                                                "a RIP would lay its inks otherwise than this check renders them");
     }
 }
+
+namespace {
+
+// A run of tags 0-59 at 3 cm (three pages) in every format, and its results.
+struct RunFiles {
+    RunFiles(const TempDir& dir, const std::string& name, double margin_mm = 10, double dpi = 150) {
+        SheetOptions so;
+        so.margin_mm = margin_mm;
+        const Sheet s = layout_sheet(family(), parse_tag_specs("0-59", family()), palette(), so);
+        OutputOptions o;
+        o.dir = dir / name;
+        o.dpi = dpi;
+        o.manifest = dir / (name + ".json");
+        files = write_sheet(s, o);
+        std::erase(files, o.manifest);
+        manifest = read_run_manifest(o.manifest);
+        results = verify_files(files, options());
+    }
+    const FileResult& file(const std::string& name) const {
+        for (const FileResult& r : results)
+            if (r.path.filename() == name) return r;
+        throw std::logic_error("no file " + name);
+    }
+    std::vector<std::filesystem::path> files;
+    Manifest manifest;
+    std::vector<FileResult> results;
+};
+
+std::string joined(const std::vector<std::string>& lines) {
+    std::string s;
+    for (const std::string& l : lines) s += l + "\n";
+    return s;
+}
+
+}  // namespace
+
+// The same ids with other margins are another run: its files are foreign.
+TEST(Gate, ARunWithOtherMarginsIsAnotherSet) {
+    TempDir dir;
+    const RunFiles run(dir, "run"), other(dir, "other", 5);
+    ASSERT_TRUE(check_set(run.manifest, run.results).ok());
+    EXPECT_NE(other.manifest.set.id, run.manifest.set.id);
+    std::vector<FileResult> mixed = run.results;
+    mixed.push_back(other.file("sheet-p2.svg"));
+    const SetResult set = check_set(run.manifest, mixed);
+    ASSERT_EQ(set.problems.size(), 1u) << joined(set.problems);
+    EXPECT_EQ(set.problems[0], (dir / "other" / "sheet-p2.svg").string() + ": belongs to set " + other.manifest.set.id +
+                                   ", not this run's " + run.manifest.set.id);
+}
+
+// A file of the run whose manifest was edited to match its tampered
+// pixels (the file's own check then passes): a tag moved 2 mm, a tag 2%
+// larger, two tags swapped, the paper 2% larger. Each differs from the
+// run's own manifest, which --set holds it to. Half a pixel is a PNG's
+// due: its tags are snapped to its pixels.
+TEST(Gate, FilesAreHeldToTheRunsPlacesSizesAndPaper) {
+    TempDir dir;
+    const RunFiles run(dir, "run");
+    ASSERT_TRUE(check_set(run.manifest, run.results).ok());
+    const auto tampered = [&](const std::string& name, const std::function<void(Manifest&)>& edit) {
+        std::vector<FileResult> files;
+        for (const FileResult& r : run.results)
+            if (r.path.filename() != name) files.push_back(r);
+        FileResult f = run.file(name);
+        edit(f.manifest);
+        files.push_back(f);
+        return check_set(run.manifest, files).problems;
+    };
+    const std::string svg = (dir / "run" / "sheet-p1.svg").string(), png = (dir / "run" / "sheet-p1.png").string();
+    std::vector<std::string> p = tampered("sheet-p1.svg", [](Manifest& m) { m.pages[0][3].centre_x_mm += 2; });
+    ASSERT_EQ(p.size(), 1u) << joined(p);
+    EXPECT_EQ(p[0].rfind(svg + ": page 1 puts tag 3 at (", 0), 0u) << p[0];
+    EXPECT_NE(p[0].find(" (its centre differs)"), std::string::npos) << p[0];
+    p = tampered("sheet-p1.png", [](Manifest& m) { m.pages[0][3].size_mm *= 1.02; });
+    ASSERT_EQ(p.size(), 1u) << joined(p);
+    EXPECT_NE(p[0].find(png + ": page 1 puts tag 3 at "), std::string::npos) << p[0];
+    EXPECT_NE(p[0].find(" (its size differs)"), std::string::npos) << p[0];
+    p = tampered("sheet-p1.png", [](Manifest& m) { std::swap(m.pages[0][3].spec, m.pages[0][4].spec); });
+    ASSERT_EQ(p.size(), 1u) << joined(p);
+    EXPECT_EQ(p[0], png + ": page 1 does not carry the run's tags of that page");
+    p = tampered("sheet-p1.svg", [](Manifest& m) { std::swap(m.pages[0][3].centre_x_mm, m.pages[0][4].centre_x_mm); });
+    ASSERT_EQ(p.size(), 1u) << joined(p);
+    EXPECT_NE(p[0].find("(its centre differs)"), std::string::npos) << p[0];
+    p = tampered("sheet.pdf", [](Manifest& m) { m.paper_width_mm *= 1.02, m.paper_height_mm *= 1.02; });
+    ASSERT_EQ(p.size(), 1u) << joined(p);
+    EXPECT_EQ(p[0], (dir / "run" / "sheet.pdf").string() + ": its manifest's paper is not the run's");
+    // Within half a pixel is a snap, not a move; more is a move.
+    const double half_px = 0.5 * kMmPerInch / 150;
+    EXPECT_TRUE(tampered("sheet-p1.png", [&](Manifest& m) { m.pages[0][3].centre_x_mm = run.manifest.pages[0][3].centre_x_mm + 0.9 * half_px; }).empty());
+    EXPECT_EQ(tampered("sheet-p1.png", [&](Manifest& m) { m.pages[0][3].centre_x_mm = run.manifest.pages[0][3].centre_x_mm + 1.2 * half_px; }).size(), 1u);
+    EXPECT_EQ(tampered("sheet-p1.svg", [](Manifest& m) { m.pages[0][3].centre_x_mm += 0.001; }).size(), 1u);
+}
+
+// A PNG of the same run at another resolution: its cells are other pixels.
+TEST(Gate, APngAtAnotherResolutionIsNotTheRuns) {
+    TempDir dir;
+    const RunFiles run(dir, "run", 10, 150), finer(dir, "finer", 10, 300);
+    EXPECT_EQ(finer.manifest.set.id, run.manifest.set.id) << "the layout is the same";
+    EXPECT_EQ(run.manifest.png_dpi, 150);
+    std::vector<FileResult> files;
+    for (const FileResult& r : run.results)
+        if (r.path.filename() != "sheet-p2.png") files.push_back(r);
+    files.push_back(finer.file("sheet-p2.png"));
+    const SetResult set = check_set(run.manifest, files);
+    ASSERT_EQ(set.problems.size(), 1u) << joined(set.problems);
+    EXPECT_EQ(set.problems[0], (dir / "finer" / "sheet-p2.png").string() + ": is at 300.00 dpi, the run wrote its PNGs at 150.00");
+}

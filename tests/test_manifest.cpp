@@ -40,6 +40,22 @@ TEST(Manifest, RoundTripsWithItsSet) {
     EXPECT_EQ(parse_tag_specs(back.set.tags, ChromaFamily::get("tag36h11")).size(), 24u);
 }
 
+// What places a tag is the set's identity: margins, and so every place, as
+// much as the ids, the size and the paper.
+TEST(Manifest, SetIdsCoverWhatPlacesATag) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    const auto id = [&](const std::function<void(SheetOptions&)>& change) {
+        SheetOptions o;
+        change(o);
+        return manifest_of(layout_sheet(f, parse_tag_specs("0-9", f), palette(), o)).set.id;
+    };
+    const std::string base = id([](SheetOptions&) {});
+    EXPECT_EQ(id([](SheetOptions&) {}), base);
+    EXPECT_NE(id([](SheetOptions& o) { o.margin_mm = 5; }), base);
+    EXPECT_NE(id([](SheetOptions& o) { o.tag_size_mm = 29; }), base);
+    EXPECT_NE(id([](SheetOptions& o) { o.paper = paper_by_name("Letter"); }), base);
+}
+
 TEST(Manifest, IdListsAreCompactedAndParseBack) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     for (const char* ids : {"0-586", "12,40", "5:9,100-120,3", "7,8,10,11,11", "1:1,2:3,4-5"}) {
@@ -79,6 +95,9 @@ TEST(Manifest, EveryLyingFieldIsNamed) {
         {"manifest field family is not a string", [](json& j) { j["family"] = 36; }},
         {"manifest field paper is missing", [](json& j) { j.erase("paper"); }},
         {"manifest field formats[0] is not pdf, svg or png", [](json& j) { j["formats"] = {"tiff"}; }},
+        {"manifest field png_dpi is given, though the run wrote no PNG", [](json& j) { j["formats"] = {"pdf"}, j["png_dpi"] = 300; }},
+        {"manifest field png_dpi is 0, out of range (0, 100000]", [](json& j) { j["formats"] = {"png"}, j["png_dpi"] = 0; }},
+        {"manifest field png_dpi is not a number", [](json& j) { j["formats"] = {"png"}, j["png_dpi"] = "300"; }},
         {"not a ChromaTag manifest", [](json& j) { j["format"] = "other"; }},
         {"not a ChromaTag manifest", [](json& j) { j["format"] = 66665; }},  // found by the manifest fuzz target
         {"not a ChromaTag manifest", [](json& j) { j.erase("format"); }},

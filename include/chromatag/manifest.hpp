@@ -68,6 +68,7 @@ struct Manifest {
     std::vector<std::size_t> page_numbers;        // each page's number in the set, from 1
     ManifestSet set;                              // no id: a version 1 manifest, from before sets
     std::vector<std::string> formats;             // the run's own manifest (--manifest): what it wrote
+    double png_dpi = 0;                           // and the resolution of its PNGs, if it wrote any
     std::optional<BoardGeometry> board;           // a board's page: its tags are the board's, row by row
 };
 

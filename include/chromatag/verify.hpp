@@ -130,6 +130,7 @@ struct CHROMATAG_EXPORT FileResult {
     std::array<double, 4> palette_delta_e{-1, -1, -1, -1};  // the worst tag's, by bits value
     Manifest manifest;                   // what the file says it carries, when readable
     double dpi = 0;                      // what its pages were rendered at
+    double native_ppm = 0;               // its own pixels a millimetre (PNG), else 0
     double seconds = 0;
     bool readable() const { return read_error.empty(); }
     bool ok() const;
@@ -169,8 +170,10 @@ struct SetResult {
 CHROMATAG_EXPORT Manifest read_run_manifest(const std::filesystem::path& path);
 
 // Whether `files` are the whole run: every page of the run in every format
-// it wrote, each exactly once, with the run's tags; no file of another run
-// or of a format it did not write. A file's own checks are in its result.
+// it wrote, each exactly once, with the run's tags at the run's places and
+// sizes, on the run's paper, in its palette and profile, PNGs at its
+// resolution; no file of another run or of a format it did not write. A
+// file's own checks (its pixels against its own manifest) are in its result.
 CHROMATAG_EXPORT SetResult check_set(const Manifest& run, const std::vector<FileResult>& files);
 
 // A board description (board.hpp) checked against the board files it

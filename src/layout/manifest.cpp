@@ -27,8 +27,11 @@ std::string hex_hash(const std::string& text) {
     return out;
 }
 
-// The set of the whole sheet, the same whichever of its pages a file holds
-// and however a writer snaps them (positions are left out).
+// The set of the whole sheet, the same whichever of its pages a file holds.
+// Everything that places or draws a tag is in its identity: a run with
+// other margins, spacing, labels or footer is another set. Positions are
+// the layout's, before a PNG writer snaps them to its pixels (the PNGs'
+// resolution is in the run's manifest, png_dpi).
 ManifestSet set_of(const Sheet& sheet) {
     std::vector<TagSpec> specs;
     nlohmann::ordered_json run;
@@ -38,12 +41,17 @@ ManifestSet set_of(const Sheet& sheet) {
     run["tag_size_mm"] = sheet.tag_size_mm;
     run["paper"] = {sheet.paper.name, sheet.paper.width_mm, sheet.paper.height_mm};
     run["per_tag"] = sheet.per_tag;
+    run["label_pt"] = sheet.label_pt;
+    run["footer_mm"] = sheet.footer_mm;
     run["profile"] = sheet.palette.profile.md5();
     if (sheet.board) run["board"] = {sheet.board->cols, sheet.board->rows, sheet.board->spacing};
     for (const Swatch& s : sheet.palette.swatches) run["device"].push_back(s.device);
     for (const Page& page : sheet.pages) {
         run["page_tags"].push_back(page.tags.size());
-        for (const PlacedTag& t : page.tags) specs.push_back(t.spec);
+        for (const PlacedTag& t : page.tags) {
+            specs.push_back(t.spec);
+            run["places"].push_back({t.centre_x_mm(), t.centre_y_mm(), t.size_mm});
+        }
     }
     ManifestSet set;
     set.pages = sheet.pages.size();
@@ -111,6 +119,7 @@ std::string to_json(const Manifest& m) {
     j["palette"] = {{"swatches", swatches}, {"contrast_a", m.contrast_a}, {"contrast_b", m.contrast_b}};
     j["set"] = {{"id", m.set.id}, {"pages", m.set.pages}, {"tags", m.set.tags}};
     if (!m.formats.empty()) j["formats"] = m.formats;
+    if (m.png_dpi > 0) j["png_dpi"] = m.png_dpi;
     if (m.board)
         j["board"] = {{"cols", m.board->cols}, {"rows", m.board->rows}, {"spacing", m.board->spacing},
                       {"origin_mm", {m.board->origin_x_mm, m.board->origin_y_mm}}};

@@ -83,6 +83,10 @@ void read_set(const Fields& f, const json& j, Manifest& m) {
         if (std::find(m.formats.begin(), m.formats.end(), name) != m.formats.end()) f.fail(item("formats", i), "repeats " + name);
         m.formats.push_back(name);
     }
+    // Older runs' manifests have no png_dpi: their PNGs are then held to their own resolution.
+    if (!j.contains("png_dpi")) return;
+    if (std::find(m.formats.begin(), m.formats.end(), "png") == m.formats.end()) f.fail("png_dpi", "is given, though the run wrote no PNG");
+    m.png_dpi = f.number(j, "png_dpi", 1, 100000, true);
 }
 
 // Each page: its number in the set (rising, none twice) and its tags,

@@ -106,7 +106,10 @@ std::vector<std::uint8_t> render_png(const Sheet& sheet, std::size_t page, doubl
     const std::vector<render::Rgb> colours = render::raster_colours(render::rgb_inks(sheet.palette, own));
     const Profile profile = own ? sheet.palette.profile : Profile::srgb();
     const std::vector<std::uint8_t> icc = profile.icc();
-    std::string manifest = manifest_json(snapped, page, 1);
+    // Places as snapped, the set as laid out: the run's other files name it too.
+    Manifest stated = manifest_of(snapped, page, 1);
+    stated.set = manifest_of(sheet, page, 1).set;
+    std::string manifest = to_json(stated);
     std::vector<png_byte> row(static_cast<std::size_t>(img.width + 1) / 2);
     const std::string name = own ? profile.name() : "sRGB";
     const EncodeInput in{&img, &colours, dpi, name.c_str(), &icc, &manifest, row.data()};

@@ -110,6 +110,8 @@ std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputO
         for (const Format f : {Format::pdf, Format::svg, Format::png})
             if (std::find(options.formats.begin(), options.formats.end(), f) != options.formats.end())
                 run.formats.push_back(to_string(f));
+        if (std::find(options.formats.begin(), options.formats.end(), Format::png) != options.formats.end())
+            run.png_dpi = board_dpi > 0 ? board_dpi : options.dpi;
         const std::string m = to_json(run);
         return std::vector<std::uint8_t>(m.begin(), m.end());
     }());

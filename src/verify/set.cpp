@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <map>
 
+#include <cmath>
+
+#include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
+#include "common/text.hpp"
 #include "verify/files.hpp"
 
 namespace chromatag {
@@ -16,6 +20,60 @@ std::vector<TagSpec> specs_of(const std::vector<ManifestTag>& page) {
     std::vector<TagSpec> specs;
     for (const ManifestTag& t : page) specs.push_back(t.spec);
     return specs;
+}
+
+// The first field in which a file's manifest says something of the whole
+// run other than the run's own: its pixels are checked against what it
+// says, so what it says must be the run's. Empty if none.
+std::string run_field_differing(const Manifest& f, const Manifest& run) {
+    if (f.family != run.family) return "family";
+    if (f.mode != run.mode) return "mode";
+    if (f.tag_size_mm != run.tag_size_mm) return "tag_size_mm";
+    if (f.paper_name != run.paper_name || f.paper_width_mm != run.paper_width_mm || f.paper_height_mm != run.paper_height_mm)
+        return "paper";
+    if (f.per_tag != run.per_tag) return "per_tag";
+    if (f.profile_md5 != run.profile_md5 || f.profile_space != run.profile_space) return "profile";
+    for (std::size_t bits = 0; bits < 4; ++bits)
+        if (f.palette[bits].L != run.palette[bits].L || f.palette[bits].a != run.palette[bits].a ||
+            f.palette[bits].b != run.palette[bits].b || f.device[bits] != run.device[bits])
+            return "palette";
+    if (f.board.has_value() != run.board.has_value()) return "board";
+    if (f.board && (f.board->cols != run.board->cols || f.board->rows != run.board->rows || f.board->spacing != run.board->spacing))
+        return "board";
+    return {};
+}
+
+// Where a file puts a tag against where the run did. PDF and SVG keep the
+// run's numbers exactly; a PNG snaps each tag to its pixels: every cell
+// round(cell x ppm) pixels, the grid's corner on a pixel, so the centre
+// moves by at most half a pixel and nothing else is free.
+std::string place_differing(const ManifestTag& f, const ManifestTag& run, double cells, double png_ppm) {
+    const double tol = 1e-6;
+    if (png_ppm <= 0) {
+        if (std::abs(f.centre_x_mm - run.centre_x_mm) > tol || std::abs(f.centre_y_mm - run.centre_y_mm) > tol) return "centre";
+        if (std::abs(f.size_mm - run.size_mm) > tol) return "size";
+        return {};
+    }
+    const double want_cell = std::max(1.0, std::round(run.size_mm / cells * png_ppm)), cell = f.size_mm / cells * png_ppm;
+    if (std::abs(cell - want_cell) > 1e-4 * want_cell) return "size";
+    const double half_px = 0.5 / png_ppm + 1e-4;
+    if (std::abs(f.centre_x_mm - run.centre_x_mm) > half_px || std::abs(f.centre_y_mm - run.centre_y_mm) > half_px) return "centre";
+    return {};
+}
+
+std::string place_text(const ManifestTag& t) {
+    return text::format("(%.3f, %.3f) mm", t.centre_x_mm, t.centre_y_mm) + text::format(", %.3f mm", t.size_mm);
+}
+
+// A page of a file against the run's: the same tags, in order, each where
+// the run put it. Empty if so.
+std::string page_differing(const std::vector<ManifestTag>& f, const std::vector<ManifestTag>& run, double cells, double png_ppm) {
+    if (specs_of(f) != specs_of(run)) return "does not carry the run's tags of that page";
+    for (std::size_t k = 0; k < f.size(); ++k)
+        if (const std::string what = place_differing(f[k], run[k], cells, png_ppm); !what.empty())
+            return "puts tag " + to_string(f[k].spec) + " at " + place_text(f[k]) + " where the run put it at " + place_text(run[k]) +
+                   " (its " + what + " differs)";
+    return {};
 }
 
 }  // namespace
@@ -51,6 +109,7 @@ SetResult check_set(const Manifest& run, const std::vector<FileResult>& files) {
     r.formats = run.formats;
     for (const auto& page : run.pages) r.tags += page.size();
     std::map<std::pair<std::string, std::size_t>, int> seen;  // (format, page) -> files holding it
+    const double cells = ChromaFamily::get(run.family).width_at_border();  // read_run_manifest checked the family
     for (const FileResult& f : files) {
         if (!f.readable()) {
             r.problems.push_back(f.path.string() + ": unreadable, so its pages are not counted");
@@ -67,6 +126,16 @@ SetResult check_set(const Manifest& run, const std::vector<FileResult>& files) {
             r.problems.push_back(f.path.string() + ": is " + format + ", a format the run did not write");
             continue;
         }
+        // A file of this set that states the run otherwise is there, but wrong:
+        // its pages count as present, and the difference is its problem.
+        std::string wrong;
+        if (const std::string field = run_field_differing(m, run); !field.empty()) wrong = ": its manifest's " + field + " is not the run's";
+        const bool png = f.kind == FileKind::png;
+        // pHYs holds whole pixels a metre: the run's resolution within that rounding.
+        if (wrong.empty() && png && run.png_dpi > 0 && std::abs(f.native_ppm * kMmPerInch - run.png_dpi) > 0.0127 + 1e-9)
+            wrong = text::format(": is at %.2f dpi, the run wrote its PNGs at %.2f", f.native_ppm * kMmPerInch, run.png_dpi);
+        if (!wrong.empty()) r.problems.push_back(f.path.string() + wrong);
+        const double png_ppm = !png ? 0 : run.png_dpi > 0 ? run.png_dpi / kMmPerInch : f.native_ppm;
         for (std::size_t i = 0; i < m.pages.size(); ++i) {
             const std::size_t number = m.page_numbers[i];
             if (number > run.pages.size()) {
@@ -74,8 +143,9 @@ SetResult check_set(const Manifest& run, const std::vector<FileResult>& files) {
                 continue;
             }
             ++seen[{format, number}];
-            if (specs_of(m.pages[i]) != specs_of(run.pages[number - 1]))
-                r.problems.push_back(f.path.string() + ": page " + std::to_string(number) + " does not carry the run's tags of that page");
+            if (!wrong.empty()) continue;
+            if (const std::string what = page_differing(m.pages[i], run.pages[number - 1], cells, png_ppm); !what.empty())
+                r.problems.push_back(f.path.string() + ": page " + std::to_string(number) + " " + what);
         }
     }
     for (const std::string& format : run.formats)

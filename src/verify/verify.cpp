@@ -106,6 +106,7 @@ std::unique_ptr<OutputFile> open_file(const std::filesystem::path& path, const V
     }
     result.manifest = file->manifest();
     result.dpi = file->dpi();
+    result.native_ppm = file->native_ppm();
     return file;
 }
 

@@ -337,9 +337,11 @@ def test_generate_writes_what_the_program_writes(sheets, tmp_path):
     run("CHROMATAG_GEN", "--ids", "12,40", "--out", tmp_path / "cli", "--manifest", tmp_path / "cli.json", "-q")
     from_program = json.loads((tmp_path / "cli.json").read_text())
     assert from_program.pop("formats") == ["pdf", "svg", "png"]
+    assert from_program.pop("png_dpi") == 600
     assert manifest == from_program
     run_manifest = json.loads((folder / "run.json").read_text())
     run_manifest.pop("formats")
+    run_manifest.pop("png_dpi")
     assert manifest == run_manifest
 
 
