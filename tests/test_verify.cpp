@@ -41,6 +41,23 @@ TEST(Verify, GoodFilesPassEveryCheck) {
     }
 }
 
+// A 300 dpi PNG checked at 250, 120 and 100 dpi: whole factors and not
+// (the page is then boxed by the largest whole factor under the scale and
+// resized), with the same verdict and places.
+TEST(Verify, PngsAtAnyCheckResolution) {
+    TempDir dir;
+    save(dir / "s.png", render_png(sheet_of("12,40,5:9,100-104"), 0, 300));
+    for (const double dpi : {250.0, 120.0, 100.0}) {
+        VerifyOptions o = options();
+        o.dpi = dpi;
+        const FileResult r = verify_file(dir / "s.png", o);
+        EXPECT_TRUE(r.ok()) << dpi << "\n" << problems(r);
+        EXPECT_EQ(r.dpi, dpi);
+        ASSERT_EQ(r.tags.size(), 8u);
+        for (const TagResult& t : r.tags) EXPECT_LT(t.centre_error_mm, 0.1) << dpi;
+    }
+}
+
 TEST(Verify, AprilSheetsToo) {
     TempDir dir;
     const ChromaFamily& f = ChromaFamily::get("tag36h11");

@@ -186,59 +186,61 @@ inline int index_at(const DecodedPng& png, const unsigned char* row, int x) {
     return png.nibbles ? (x & 1 ? row[x >> 1] & 0x0f : row[x >> 1] >> 4) : row[x];
 }
 
-// An indexed page straight to RGB at the target size: box-averaging k x k
-// indices through the palette when the scale is a whole factor k (the usual
-// 600 to 150 dpi), else the full image and an area resize.
-cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
+// An indexed page straight to RGB, box-averaging k x k indices through the
+// palette into `out_size`, each box clamped to the image.
+cv::Mat box_to_rgb(const DecodedPng& png, int k, cv::Size out_size) {
     const std::size_t row_bytes = png.nibbles ? static_cast<std::size_t>(png.width + 1) / 2 : static_cast<std::size_t>(png.width);
+    cv::Mat out(out_size, CV_8UC3);
+    const int area = k * k;
+    std::vector<cv::Vec3i> acc(static_cast<std::size_t>(out_size.width));
+    // Two pixels a byte and an even factor: sum whole bytes at once.
+    std::array<cv::Vec3i, 256> pair{};
+    for (int byte = 0; byte < 256; ++byte) {
+        const cv::Vec3b &hi = png.palette[static_cast<std::size_t>(byte >> 4)], &lo = png.palette[static_cast<std::size_t>(byte & 15)];
+        pair[static_cast<std::size_t>(byte)] = cv::Vec3i(hi[0] + lo[0], hi[1] + lo[1], hi[2] + lo[2]);
+    }
+    const bool by_bytes = png.nibbles && k % 2 == 0 && static_cast<std::size_t>(out_size.width * k / 2) <= row_bytes;
+    for (int oy = 0; oy < out_size.height; ++oy) {
+        std::fill(acc.begin(), acc.end(), cv::Vec3i(0, 0, 0));
+        for (int dy = 0; by_bytes && dy < k; ++dy) {
+            const int sy = std::min(oy * k + dy, png.height - 1);
+            const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+            for (int ox = 0; ox < out_size.width; ++ox)
+                for (int j = 0; j < k / 2; ++j) acc[static_cast<std::size_t>(ox)] += pair[row[ox * k / 2 + j]];
+        }
+        for (int dy = 0; !by_bytes && dy < k; ++dy) {
+            const int sy = std::min(oy * k + dy, png.height - 1);
+            const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
+            for (int ox = 0; ox < out_size.width; ++ox)
+                for (int dx = 0; dx < k; ++dx) {
+                    const cv::Vec3b& c = png.palette[static_cast<std::size_t>(index_at(png, row, std::min(ox * k + dx, png.width - 1)))];
+                    acc[static_cast<std::size_t>(ox)] += cv::Vec3i(c[0], c[1], c[2]);
+                }
+        }
+        auto* dst = out.ptr<cv::Vec3b>(oy);
+        for (int ox = 0; ox < out_size.width; ++ox) {
+            const cv::Vec3i& a = acc[static_cast<std::size_t>(ox)];
+            dst[ox] = {static_cast<uchar>((a[0] + area / 2) / area), static_cast<uchar>((a[1] + area / 2) / area),
+                       static_cast<uchar>((a[2] + area / 2) / area)};
+        }
+    }
+    return out;
+}
+
+// An indexed page to RGB at the target size: boxes of k x k indices when
+// the scale is a whole factor k (the usual 600 to 150 dpi), else boxes of
+// the largest whole factor under it, then an area resize. Never the whole
+// image in RGB: that is three bytes a pixel where the indices take one or
+// half.
+cv::Mat indexed_to_rgb(const DecodedPng& png, cv::Size want) {
     // A whole factor, give or take the rounding of the page to pixels.
     const int k = static_cast<int>(std::lround(static_cast<double>(png.width) / want.width));
-    if (k >= 1 && std::abs(png.width - want.width * k) < k && std::abs(png.height - want.height * k) < k) {
-        cv::Mat out(want, CV_8UC3);
-        const int area = k * k;
-        std::vector<cv::Vec3i> acc(static_cast<std::size_t>(want.width));
-        // Two pixels a byte and an even factor: sum whole bytes at once.
-        std::array<cv::Vec3i, 256> pair{};
-        for (int byte = 0; byte < 256; ++byte) {
-            const cv::Vec3b &hi = png.palette[static_cast<std::size_t>(byte >> 4)], &lo = png.palette[static_cast<std::size_t>(byte & 15)];
-            pair[static_cast<std::size_t>(byte)] = cv::Vec3i(hi[0] + lo[0], hi[1] + lo[1], hi[2] + lo[2]);
-        }
-        const bool by_bytes = png.nibbles && k % 2 == 0 && static_cast<std::size_t>(want.width * k / 2) <= row_bytes;
-        for (int oy = 0; oy < want.height; ++oy) {
-            std::fill(acc.begin(), acc.end(), cv::Vec3i(0, 0, 0));
-            for (int dy = 0; by_bytes && dy < k; ++dy) {
-                const int sy = std::min(oy * k + dy, png.height - 1);
-                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
-                for (int ox = 0; ox < want.width; ++ox)
-                    for (int j = 0; j < k / 2; ++j) acc[static_cast<std::size_t>(ox)] += pair[row[ox * k / 2 + j]];
-            }
-            for (int dy = 0; !by_bytes && dy < k; ++dy) {
-                const int sy = std::min(oy * k + dy, png.height - 1);
-                const unsigned char* row = png.data.data() + static_cast<std::size_t>(sy) * row_bytes;
-                for (int ox = 0; ox < want.width; ++ox)
-                    for (int dx = 0; dx < k; ++dx) {
-                        const cv::Vec3b& c = png.palette[static_cast<std::size_t>(index_at(png, row, std::min(ox * k + dx, png.width - 1)))];
-                        acc[static_cast<std::size_t>(ox)] += cv::Vec3i(c[0], c[1], c[2]);
-                    }
-            }
-            auto* dst = out.ptr<cv::Vec3b>(oy);
-            for (int ox = 0; ox < want.width; ++ox) {
-                const cv::Vec3i& a = acc[static_cast<std::size_t>(ox)];
-                dst[ox] = {static_cast<uchar>((a[0] + area / 2) / area), static_cast<uchar>((a[1] + area / 2) / area),
-                           static_cast<uchar>((a[2] + area / 2) / area)};
-            }
-        }
-        return out;
-    }
-    cv::Mat full(png.height, png.width, CV_8UC3);
-    for (int y = 0; y < png.height; ++y) {
-        const unsigned char* row = png.data.data() + static_cast<std::size_t>(y) * row_bytes;
-        auto* dst = full.ptr<cv::Vec3b>(y);
-        for (int x = 0; x < png.width; ++x) dst[x] = png.palette[static_cast<std::size_t>(index_at(png, row, x))];
-    }
-    if (full.size() == want) return full;
+    if (k >= 1 && std::abs(png.width - want.width * k) < k && std::abs(png.height - want.height * k) < k) return box_to_rgb(png, k, want);
+    const int under = std::max(1, std::min(png.width / want.width, png.height / want.height));
+    const cv::Mat reduced = box_to_rgb(png, under, {std::max(1, png.width / under), std::max(1, png.height / under)});
+    if (reduced.size() == want) return reduced;
     cv::Mat out;
-    cv::resize(full, out, want, 0, 0, cv::INTER_AREA);
+    cv::resize(reduced, out, want, 0, 0, cv::INTER_AREA);
     return out;
 }
 
