@@ -70,6 +70,12 @@ run() {
 rc_is() { [ "$RC" -eq "$1" ]; }
 rc_nonzero() { [ "$RC" -ne 0 ]; }
 stdout_has() { grep -Eq -- "$1" "$TMP/stdout"; }
+# The number after the word $1 on stdout is within the fraction $3 of $2.
+stdout_near() {
+    local got
+    got=$(grep -Eo -- "(^|[^a-z_])$1 -?[0-9.]+" "$TMP/stdout" | head -1 | grep -Eo -- '-?[0-9.]+$') || return 1
+    awk -v g="$got" -v w="$2" -v f="$3" 'BEGIN { d = g / w - 1; exit !(d <= f && d >= -f) }'
+}
 stderr_has() { grep -Eq -- "$1" "$TMP/stderr"; }
 stderr_has_fixed() { grep -Fq -- "$1" "$TMP/stderr"; }
 # A folder that is absent, or empty (hidden files included).
@@ -625,8 +631,8 @@ run "$VIEWS_TOOL" "$SCENE"
 check "the board views are written" test -f "$SCENE/views/view-13.png"
 run "$CAL" --board "$SCENE/board.json" "$SCENE/views" -o "$SCENE/camera.yml"
 check "calibrate exits 0" rc_is 0
-check "calibrate prints the RMS error and the intrinsics" \
-    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\): RMS reprojection error 0\.[0-2][0-9]* px" && stdout_has "fx 8(19|20|21)\.[0-9]+  fy 82[345]\."'
+check "calibrate prints the RMS error and the intrinsics, fx and fy within 0.2%" \
+    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\): RMS reprojection error 0\.[0-2][0-9]* px" && stdout_has "fx [0-9.]+  fy [0-9.]+" && stdout_near fx 820 0.002 && stdout_near fy 824 0.002'
 check "calibrate says it wrote the camera file" stdout_has "wrote .*camera.yml"
 check "the camera file is OpenCV's calibration YAML" \
     eval 'starts_with_bytes "$SCENE/camera.yml" "%YAML:1.0" && file_has "$SCENE/camera.yml" "camera_matrix: !!opencv-matrix" && file_has "$SCENE/camera.yml" "nr_of_frames: 14" && ! file_has "$SCENE/camera.yml" calibration_time'
@@ -657,7 +663,7 @@ check "calibrate without -o writes nothing" exactly_files "$SCENE" board.json bo
 run "$CAL" --board "$SCENE/board.json" "$SCENE/views.avi"
 check "calibrate from a Motion JPEG video of the views exits 0" rc_is 0
 check "calibrate from the video uses its 14 frames and recovers fx within 0.5%" \
-    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\)" && stdout_has "fx 8(1[6-9]|2[0-4])\.[0-9]+"'
+    eval 'stdout_has "calibrated on 14 of 14 frames \(960x720\)" && stdout_near fx 820 0.005'
 
 run "$DET" --board "$SCENE/board.json" --camera "$SCENE/camera.yml" "$SCENE/views/view-05.png"
 check "detect --board --camera exits 0" rc_is 0

@@ -5,10 +5,15 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "chromatag/io.hpp"
 #include "chromatag/render.hpp"
+#include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
 #include "temp_dir.hpp"
 
@@ -48,7 +53,36 @@ TEST(Annotate, WritesEachPageIntoTheFolder) {
     const auto results = verify_files({sheet}, annotating(dir / "ann" / "new"));
     ASSERT_EQ(results.size(), 1u);
     EXPECT_TRUE(results[0].ok());
-    EXPECT_GT(std::filesystem::file_size(picture_of(dir / "ann" / "new", sheet)), 1000u);
+    // The page at the resolution it was checked at, each tag outlined in
+    // green through its four corners (where the manifest puts them), the
+    // first of them marked by a blue dot.
+    const cv::Mat picture = cv::imread(picture_of(dir / "ann" / "new", sheet).string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(picture.empty());
+    const double ppm = results[0].dpi / kMmPerInch;
+    EXPECT_EQ(picture.cols, static_cast<int>(std::lround(210 * ppm)));
+    EXPECT_EQ(picture.rows, static_cast<int>(std::lround(297 * ppm)));
+    ASSERT_EQ(results[0].tags.size(), 2u);
+    for (const TagResult& t : results[0].tags) {
+        const double half = t.expected.size_mm / 2;
+        for (const auto& [sx, sy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+            const cv::Point corner(static_cast<int>(std::lround((t.expected.centre_x_mm + sx * half) * ppm)),
+                                   static_cast<int>(std::lround((t.expected.centre_y_mm + sy * half) * ppm)));
+            const cv::Mat around = picture(cv::Rect(corner - cv::Point(3, 3), cv::Size(7, 7)));
+            cv::Mat green, blue;
+            cv::inRange(around, cv::Scalar(0, 130, 0), cv::Scalar(60, 190, 60), green);
+            cv::inRange(around, cv::Scalar(200, 0, 0), cv::Scalar(255, 60, 60), blue);
+            EXPECT_GT(cv::countNonZero(green) + cv::countNonZero(blue), 0) << "no outline at tag " << to_string(t.expected.spec) << "'s corner " << corner;
+        }
+    }
+    // And nowhere else far from a tag: the outline is the detections'.
+    cv::Mat green;
+    cv::inRange(picture, cv::Scalar(0, 130, 0), cv::Scalar(60, 190, 60), green);
+    for (const TagResult& t : results[0].tags) {
+        const double reach = (t.expected.size_mm / 2 + 2) * ppm;
+        green(cv::Rect(cv::Point(static_cast<int>(t.expected.centre_x_mm * ppm - reach), static_cast<int>(t.expected.centre_y_mm * ppm - reach)),
+                       cv::Size(static_cast<int>(2 * reach), static_cast<int>(2 * reach)))).setTo(0);
+    }
+    EXPECT_EQ(cv::countNonZero(green), 0);
     // A picture of an earlier run is replaced, without a temporary left.
     verify_files({sheet}, annotating(dir / "ann" / "new"));
     std::size_t entries = 0;

@@ -141,8 +141,31 @@ TEST(Calibrate, RecoversTheCamera) {
     EXPECT_LT(std::abs(ecx), 0.005);
     EXPECT_LT(std::abs(ecy), 0.005);
     EXPECT_LE(c.rms_px, 0.3);
+    // Every coefficient, and what they do together: each pixel where the
+    // views saw the board, taken to its ray by the true camera and back by
+    // the calibrated one, lands within 0.4 px (k1, k2 and k3 trade off;
+    // the mapping is what a user gets; outside what was seen it is an
+    // extrapolation, and off by 2 px in the frame's corners).
     ASSERT_EQ(c.camera.distortion.size(), 5u);
-    EXPECT_NEAR(c.camera.distortion[0], camera().distortion[0], 0.02);
+    const double tolerance[5] = {0.005, 0.02, 3e-4, 3e-4, 0.05};  // k1 k2 p1 p2 k3
+    for (std::size_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(c.camera.distortion[i], camera().distortion[i], tolerance[i]) << "coefficient " << i;
+    std::vector<cv::Point2f> seen, hull;
+    for (const BoardView& v : vs) seen.insert(seen.end(), v.image_points.begin(), v.image_points.end());
+    cv::convexHull(seen, hull);
+    std::vector<cv::Point2d> pixels, rays, through;
+    for (int y = 0; y <= camera().image_size.height; y += 20)
+        for (int x = 0; x <= camera().image_size.width; x += 20)
+            if (cv::pointPolygonTest(hull, cv::Point2f(static_cast<float>(x), static_cast<float>(y)), false) >= 0) pixels.emplace_back(x, y);
+    ASSERT_GT(pixels.size(), 500u) << "the views cover most of the frame";
+    cv::undistortPoints(pixels, rays, cv::Mat(camera().matrix), camera().distortion);
+    std::vector<cv::Point3d> rays3;
+    for (const cv::Point2d& r : rays) rays3.emplace_back(r.x, r.y, 1);
+    cv::projectPoints(rays3, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(c.camera.matrix), c.camera.distortion, through);
+    double worst = 0;
+    for (std::size_t i = 0; i < pixels.size(); ++i) worst = std::max(worst, cv::norm(through[i] - pixels[i]));
+    std::printf("  worst pixel of %zu where the board was seen, through the calibrated camera: %.3f px\n", pixels.size(), worst);
+    EXPECT_LT(worst, 0.4);  // 0.31 measured: fx and fy 0.04% low are 0.2 px at the frame's edge
     EXPECT_EQ(c.camera.image_size, camera().image_size);
     // Each view's pose is the board's as placed.
     for (std::size_t i = 0; i < vs.size(); ++i) {

@@ -2,6 +2,8 @@
 
 #include <apriltag/apriltag.h>
 
+#include <map>
+
 #include "chromatag/family.hpp"
 #include "tags/family_data.hpp"
 
@@ -12,11 +14,16 @@ TEST(Family, EveryLibapriltagFamilyByName) {
                                                "tag36h11",      "tagCircle21h7",  "tagCircle49h12",
                                                "tagCustom48h12", "tagStandard41h12", "tagStandard52h13"};
     EXPECT_EQ(Family::names(), expected);
+    // Codes in each family, as libapriltag's tagXXX.c lists them.
+    const std::map<std::string, std::size_t> codes = {
+        {"tag16h5", 30},          {"tag25h9", 35},           {"tag36h10", 2320},          {"tag36h11", 587},
+        {"tagCircle21h7", 38},    {"tagCircle49h12", 65535}, {"tagCustom48h12", 42211},   {"tagStandard41h12", 2115},
+        {"tagStandard52h13", 48714}};
     for (const std::string& name : expected) {
         const Family& f = Family::get(name);
         EXPECT_EQ(f.name(), name);
         EXPECT_EQ(std::string(chromatag::FamilyData::raw(f)->name), name);  // libapriltag's own struct
-        EXPECT_GT(f.size(), 0u);
+        EXPECT_EQ(f.size(), codes.at(name)) << name;
         EXPECT_EQ(f.render(0).width, f.total_width());
     }
 }

@@ -5,6 +5,7 @@
 #include <png.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -301,7 +302,20 @@ TEST(Sheets, FooterHasAScaleBarPatchesAndNotes) {
     for (const auto& t : scene.texts) all += t.text + "\n";
     EXPECT_NE(all.find("print at 100%"), std::string::npos);
     EXPECT_NE(all.find("Profile swop"), std::string::npos);
-    EXPECT_NE(all.find("L72"), std::string::npos) << all;  // a Lab target of the palette
+    // Each patch's label: its bits and its Lab target, every axis, as numbers.
+    int labelled = 0;
+    for (const auto& t : scene.texts) {
+        int a_bit = -1, b_bit = -1;
+        double L = 0, a = 0, b = 0;
+        if (std::sscanf(t.text.c_str(), "a%d b%d  L%lf a%lf b%lf", &a_bit, &b_bit, &L, &a, &b) != 5) continue;
+        ASSERT_TRUE((a_bit == 0 || a_bit == 1) && (b_bit == 0 || b_bit == 1)) << t.text;
+        const Lab& want = s.palette.swatches[static_cast<std::size_t>(a_bit | b_bit << 1)].lab;
+        EXPECT_NEAR(L, want.L, 0.5) << t.text;
+        EXPECT_NEAR(a, want.a, 0.5) << t.text;
+        EXPECT_NEAR(b, want.b, 0.5) << t.text;
+        ++labelled;
+    }
+    EXPECT_EQ(labelled, 4) << all;
     // Nothing on the page overlaps the footer band.
     const double footer_top = s.paper.height_mm - s.margin_mm - s.footer_mm;
     for (const PlacedTag& t : s.pages[0].tags) EXPECT_LT(t.y_mm + t.cells.width * t.cell_mm + 4, footer_top);

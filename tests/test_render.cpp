@@ -1,6 +1,7 @@
 // The three writers: same model, exact geometry, self-describing, deterministic.
 #include <gtest/gtest.h>
 
+#include <lcms2.h>
 #include <png.h>
 
 #include <fstream>
@@ -66,7 +67,14 @@ TEST(Render, PngRecordsResolutionProfileAndManifest) {
     png_bytep profile = nullptr;
     png_uint_32 profile_len = 0;
     EXPECT_TRUE(png_get_iCCP(png, info, &name, &compression, &profile, &profile_len));
-    EXPECT_GT(profile_len, 100u);
+    // The profile's own bytes, which Little CMS reads as an RGB display profile.
+    const std::vector<std::uint8_t> want = s.palette.profile.icc();
+    EXPECT_EQ(std::vector<std::uint8_t>(profile, profile + profile_len), want);
+    cmsHPROFILE read = cmsOpenProfileFromMem(profile, profile_len);
+    ASSERT_NE(read, nullptr);
+    EXPECT_EQ(cmsGetColorSpace(read), cmsSigRgbData);
+    EXPECT_EQ(cmsGetDeviceClass(read), cmsSigDisplayClass);
+    cmsCloseProfile(read);
     EXPECT_EQ(png_get_image_width(png, info), 2480u);  // 210 mm at 300 dpi
     EXPECT_EQ(png_get_image_height(png, info), 3508u);
     png_destroy_read_struct(&png, &info, nullptr);
