@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <cstdio>
 #include <optional>
 #include <set>
@@ -327,11 +329,18 @@ TEST(Simulate, RejectsWhatItCannotSimulate) {
     EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
 }
 
-// Measures, does not judge: how many captures of each preset tag 12:40
-// survives (decoded with both ids), printed for a glance at robustness.
+// How many captures of each preset tag 12:40 survives (decoded with both
+// ids, corners within 1.5 px), against a floor for each: every capture but
+// the two smallest of distance (13 and 10 px) and two of hard (24 px with
+// blur and JPEG 70; 20 px with Bayer and JPEG 80), which are beyond the
+// detector today. Seeded, so the same every run; a preset added must be
+// given its floor here.
 TEST(Simulate, SurvivalPerPreset) {
+    const std::map<std::string, int> lost_at_most = {{"clean", 0}, {"illuminants", 0}, {"exposure", 0}, {"tilt", 0},
+                                                      {"distance", 2}, {"blur", 0}, {"noise", 0}, {"bayer", 0},
+                                                      {"jpeg", 0}, {"phone", 0}, {"hard", 2}, {"default", 0}};
     std::printf("ChromaTag tag36h11 12:40, sRGB palette, seed 1: captures decoded per preset\n");
-    int clean = 0;
+    std::set<std::string> seen;
     for (const SimPreset& preset : simulation_presets()) {
         int ok = 0;
         std::string lost;
@@ -343,14 +352,13 @@ TEST(Simulate, SurvivalPerPreset) {
             else
                 lost += (lost.empty() ? "  lost: " : ", ") + preset.captures[i].name;
         }
-        if (preset.name == "clean") clean = ok;
-        // What CI runs on every tag must hold for this one.
-        if (preset.name == "default") {
-            EXPECT_EQ(ok, static_cast<int>(preset.captures.size())) << lost;
-        }
         std::printf("  %-12s %2d/%-2zu%s\n", preset.name.c_str(), ok, preset.captures.size(), lost.c_str());
+        const auto floor = lost_at_most.find(preset.name);
+        ASSERT_NE(floor, lost_at_most.end()) << "preset " << preset.name << " has no floor";
+        seen.insert(preset.name);
+        EXPECT_GE(ok, static_cast<int>(preset.captures.size()) - floor->second) << preset.name << lost;
     }
-    EXPECT_EQ(clean, 1);
+    EXPECT_EQ(seen.size(), lost_at_most.size()) << "a floor for a preset that is gone";
 }
 
 // Roll and shift move the image of the tag, and the corners returned with it.
