@@ -523,13 +523,16 @@ BIG="$TMP/big"
 mkdir -p "$TMP/vtmp"
 TMPDIR="$TMP/vtmp" "$VER" --dpi 600 "$BIG/sheet.pdf" >/dev/null 2>&1 &
 vpid=$!
-sleep 0.6
+# Signalled once a Ghostscript of its own runs (its temporary folder names it), not after a guess of how long that takes.
+gs_seen=no
+for _ in $(seq 600); do pgrep -f "$TMP/vtmp/" >/dev/null && { gs_seen=yes; break; }; sleep 0.05; done
 kill -TERM "$vpid" 2>/dev/null
 wait "$vpid"
 RC=$?
-sleep 0.5
 LAST_CMD="chromatag-verify --dpi 600 on 1174 tags, terminated"
+check "verify terminated: was signalled while its Ghostscript ran" test "$gs_seen" = yes
 check "verify terminated: exits 143" rc_is 143
+for _ in $(seq 200); do pgrep -f "$TMP/vtmp/" >/dev/null || break; sleep 0.05; done
 # Its own temporary folder names its Ghostscripts (others may be running).
 check "verify terminated: leaves no Ghostscript running" eval '! pgrep -f "$TMP/vtmp/" >/dev/null'
 check "verify terminated: leaves no temporary folder" absent_or_empty "$TMP/vtmp"
@@ -538,14 +541,16 @@ check "verify terminated: leaves no temporary folder" absent_or_empty "$TMP/vtmp
 mkdir -p "$TMP/vkill"
 TMPDIR="$TMP/vkill" "$VER" --dpi 600 "$BIG/sheet.pdf" >/dev/null 2>&1 &
 vpid=$!
-for _ in $(seq 50); do pgrep -f "$TMP/vkill/" >/dev/null && break; sleep 0.1; done
-sleep 0.3
+gs_seen=no
+for _ in $(seq 600); do pgrep -f "$TMP/vkill/" >/dev/null && { gs_seen=yes; break; }; sleep 0.05; done
 kill -KILL "$vpid" 2>/dev/null
 wait "$vpid" 2>/dev/null
 RC=$?
 LAST_CMD="chromatag-verify --dpi 600 on 1174 tags, killed"
+check "verify killed: was killed while its Ghostscript ran" test "$gs_seen" = yes
 check "verify killed: exits 137" rc_is 137
-for _ in $(seq 20); do pgrep -f "$TMP/vkill/" >/dev/null || break; sleep 0.1; done
+# The kernel ends them at once; a loaded machine may take a moment to show it.
+for _ in $(seq 200); do pgrep -f "$TMP/vkill/" >/dev/null || break; sleep 0.05; done
 survivors=$(pgrep -f "$TMP/vkill/" | tr '\n' ' ')
 check "verify killed: leaves no Ghostscript running" test -z "$survivors"
 for p in $survivors; do kill -KILL "$p" 2>/dev/null; done

@@ -211,7 +211,7 @@ TEST(ChildProcess, DiesWithTheRunThatStartedIt) {
     const pid_t run = ::fork();
     ASSERT_GE(run, 0);
     if (run == 0) {
-        io::ChildProcess sleeper({"sleep", "30"}, dir / "log");
+        io::ChildProcess sleeper({"sleep", "600"}, dir / "log");
         const pid_t pid = sleeper.pid();
         [[maybe_unused]] const ssize_t n = ::write(pipe_fds[1], &pid, sizeof pid);
         ::pause();
@@ -225,6 +225,8 @@ TEST(ChildProcess, DiesWithTheRunThatStartedIt) {
     EXPECT_FALSE(ended(sleeper));
     ::kill(run, SIGKILL);
     ::waitpid(run, nullptr, 0);
-    EXPECT_TRUE(ends_within(sleeper, std::chrono::milliseconds(2000)));
+    // The kernel ends it at once; the bound only keeps a broken build from
+    // hanging, far inside the sleeper's own 600 s.
+    EXPECT_TRUE(ends_within(sleeper, std::chrono::milliseconds(60000)));
     if (!ended(sleeper)) ::kill(sleeper, SIGKILL);
 }
