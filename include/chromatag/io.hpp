@@ -3,6 +3,7 @@
 // file; what cannot be written is an OutputError. (How files are written,
 // whole or not at all, is the tools' support: tool_support.hpp.)
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -32,7 +33,12 @@ private:
 
 // The whole text of an input file (`what` names it in messages: "board
 // description"). Throws ReadError "<path>: no such file", "<path>: is a
-// folder, not a <what>" or "<path>: cannot read the <what>".
+// folder, not a <what>", "<path>: is a FIFO, not a regular file" (or a
+// device, a socket: never opened), "<path>: N bytes, too large for a
+// <what>" past kMaxInputTextBytes, or "<path>: cannot read the <what>".
+// 16 MB: a board of 100x100 tags takes about 3 MB; camera and tag size
+// files a few KB.
+inline constexpr std::uintmax_t kMaxInputTextBytes = 16u << 20;
 CHROMATAG_EXPORT std::string read_input_text(const std::filesystem::path& path, const std::string& what);
 
 // A file that cannot be written. The reason says which remedy applies, for
@@ -53,7 +59,8 @@ private:
 };
 
 // A base name for output files must be a plain file name: not empty, no
-// folder in it, no leading dot (hidden, or a way up the tree), and short
+// folder in it, no leading dot (hidden, or a way up the tree), no control
+// character (a newline, an escape), and short
 // enough that page numbers and extensions still fit a file name (at most
 // kMaxOutputName bytes). Throws std::invalid_argument quoting the name.
 inline constexpr std::size_t kMaxOutputName = 200;

@@ -154,6 +154,10 @@ std::shared_ptr<std::vector<std::uint8_t>> read_icc_bytes(const std::string& pat
     }
     if (fs::is_directory(st)) fail("is a directory, not an ICC file");
     if (!fs::is_regular_file(st)) fail("is not a regular file");
+    // Read whole: a printer's profile with its tables takes a few MB.
+    constexpr std::uintmax_t kMaxIccBytes = 64u << 20;
+    if (const std::uintmax_t size = fs::file_size(path, ec); !ec && size > kMaxIccBytes)
+        fail(std::to_string(size) + " bytes, too large for an ICC profile (at most 64 MB)");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(std::string("cannot be read (") + std::strerror(errno) + ")");
     auto bytes = std::make_shared<std::vector<std::uint8_t>>(std::istreambuf_iterator<char>(in),

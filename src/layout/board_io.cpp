@@ -220,9 +220,17 @@ std::string board_yaml(const Board& b) {
 
 Board parse_board(const std::string& text, const std::string& where) {
     if (text.rfind("%YAML", 0) == 0) return board_of_json(yaml_as_json(text, where), where);
+    // A board nests 5 deep; far deeper text is refused as it is read (a
+    // file of brackets took gigabytes before it failed).
+    constexpr int kMaxDepth = 32;
+    const auto shallow = [&](int depth, json::parse_event_t, json&) {
+        if (depth > kMaxDepth)
+            throw ReadError(where + ": not a ChromaTag board description (nested more than " + std::to_string(kMaxDepth) + " deep)");
+        return true;
+    };
     json j;
     try {
-        j = json::parse(text);
+        j = json::parse(text, shallow);
     } catch (const json::exception&) {
         throw ReadError(where + ": not a ChromaTag board description (neither JSON nor FileStorage YAML)");
     }

@@ -7,6 +7,7 @@
 #include "chromatag/board.hpp"
 #include "chromatag/verify.hpp"
 #include "common/text.hpp"
+#include "io/input_file.hpp"
 
 namespace chromatag {
 namespace {
@@ -69,6 +70,7 @@ bool same_tags(const Board& board, const Manifest& m) {
 bool is_board_description(const std::filesystem::path& path) {
     const std::string ext = text::lower(path.extension().string());
     if (ext != ".json" && ext != ".yml" && ext != ".yaml") return false;
+    if (!io::special_file(path).empty()) return false;  // a FIFO would block the read: the file's reader refuses it
     std::ifstream in(path, std::ios::binary);
     std::string head(512, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));

@@ -5,6 +5,7 @@
 
 #include "chromatag/units.hpp"
 #include "common/text.hpp"
+#include "io/input_file.hpp"
 #include "verify/readers.hpp"
 
 namespace chromatag {
@@ -50,6 +51,7 @@ Manifest single_page_manifest(const std::string& json, const std::filesystem::pa
 std::unique_ptr<OutputFile> OutputFile::open(const std::filesystem::path& path, double dpi) {
     if (!check_dpi_in_range(dpi)) throw ReadError(path.string() + ": DPI " + std::to_string(dpi) + " out of range (" + check_dpi_range() + ")");
     std::error_code ec;
+    if (const std::string kind = io::special_file(path); !kind.empty()) throw ReadError(path.string() + ": is " + kind + ", not a regular file");
     if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(path.string() + ": no such file");
     const std::string ext = text::lower_extension(path);
     if (ext == ".png") return verify::open_png(path, dpi);

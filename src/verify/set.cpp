@@ -4,6 +4,7 @@
 #include <map>
 
 #include "chromatag/verify.hpp"
+#include "io/input_file.hpp"
 #include "verify/files.hpp"
 
 namespace chromatag {
@@ -23,6 +24,7 @@ std::vector<TagSpec> specs_of(const std::vector<ManifestTag>& page) {
 Manifest read_run_manifest(const std::filesystem::path& path) {
     const std::string where = path.string();
     std::error_code ec;
+    if (const std::string kind = io::special_file(path); !kind.empty()) throw ReadError(where + ": is " + kind + ", not a regular file");
     if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(where + ": no such file");
     if (std::filesystem::file_size(path, ec) > kMaxManifestBytes) throw ReadError(where + ": too large for a manifest");
     const Manifest m = parse_manifest(verify::read_all(path), where);
