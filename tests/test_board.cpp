@@ -284,6 +284,13 @@ TEST(Board, YamlTheParserCannotTakeIsAReadError) {
         {"%YAML:1.0\n---\nformat: chromatag-board\n  %YAML:1.0\n", "b.yml: not a FileStorage YAML board description (line 4: not a \"key: value\" line)"},
         {"%YAML:1.0\n---\nids_a: " + std::string(100000, '[') + "\n", "b.yml: not a FileStorage YAML board description (nested more than 32 deep)"},
         {"%YAML:1.0\n---\na:\n" + std::string(200, ' ') + "b: 1\n", "b.yml: not a FileStorage YAML board description (line 4: nested more than 32 deep)"},
+        // A double quote in single quotes once hid this nesting from the count.
+        {"%YAML:1.0\n---\nids_a: [ '\"', " + std::string(100000, '[') + std::string(100000, ']') + ", '\"' ]\n",
+         "b.yml: not a FileStorage YAML board description (nested more than 32 deep)"},
+        // JSON too: 30 MB of brackets took gigabytes before it failed.
+        {std::string(1000000, '['), "b.yml: not a ChromaTag board description (nested more than 32 deep)"},
+        {"{\"format\": \"chromatag-board\", \"x\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+         "b.yml: not a ChromaTag board description (nested more than 32 deep)"},
     };
     for (const auto& [text, message] : bad) {
         try {

@@ -75,15 +75,25 @@ std::string yaml_problem(std::string_view text) {
         // Outside strings, a dash that starts a token starts a number, and
         // FileStorage writes a string on one line: the parser loops on
         // dashes in most other places, and on a quote left open. Its
-        // recursion is bounded by the depth.
-        bool quoted = false;
+        // recursion is bounded by the depth. Strings are read as the parser
+        // reads them: opened by a quote that starts a token, '...' with ''
+        // for a quote, "..." with backslash escapes. No bracket may stand in
+        // one, so that a quote read otherwise than the parser reads it can
+        // never hide nesting from the count.
+        char quoted = 0;
         for (std::size_t i = 0; i < rest.size(); ++i) {
             const char c = rest[i];
-            if (quoted) {
+            const bool token_start = i == 0 || std::string_view(" \t[{,:").find(rest[i - 1]) != std::string_view::npos;
+            if (quoted && (c == '[' || c == '{' || c == ']' || c == '}')) {
+                return at + "a bracket or brace in a quoted string";
+            } else if (quoted == '"') {
                 if (c == '\\') ++i;
-                else if (c == '"') quoted = false;
-            } else if (c == '"') {
-                quoted = true;
+                else if (c == '"') quoted = 0;
+            } else if (quoted == '\'') {
+                if (c == '\'' && i + 1 < rest.size() && rest[i + 1] == '\'') ++i;
+                else if (c == '\'') quoted = 0;
+            } else if ((c == '"' || c == '\'') && token_start) {
+                quoted = c;
             } else if (c == '[' || c == '{') {
                 if (++depth > kMaxFileStorageDepth) return too_deep();
             } else if (c == ']' || c == '}') {
