@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -11,10 +12,18 @@
 
 namespace chromatag {
 
+// The most pixels an image read as a frame may have (its header is read
+// first): 100 million, a 12000x8000 frame and more.
+inline constexpr double kMaxFramePixels = 1e8;
+
 class CHROMATAG_EXPORT FrameSource {
 public:
-    // Throws std::runtime_error naming the path when it is none of these.
+    // Throws std::runtime_error naming the path when it is none of these, is
+    // not a regular file (a FIFO, a device), is an image of more than
+    // kMaxFramePixels or a playlist naming anything but regular files.
     static std::unique_ptr<FrameSource> open(const std::filesystem::path& path, bool grey = false);
+    // The images a folder is read as, in name order (its regular files named as images).
+    static std::vector<std::filesystem::path> folder_images(const std::filesystem::path& dir);
     virtual ~FrameSource() = default;
     // The next frame, or false at the end. `name` says which (file, or frame number).
     // Throws std::runtime_error naming a frame that cannot be read.
