@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -153,6 +154,28 @@ TEST(Pose, FrontalTagFacesTheCamera) {
     ASSERT_EQ(sized.size(), 1u);
     ASSERT_TRUE(sized[0].pose);
     EXPECT_NEAR(sized[0].pose->t[2], 1.0, 0.01);
+}
+
+// Every camera check_camera takes, out to the ends of its ranges, gives a
+// pose or says why not: a principal point a million pixels off the frame
+// once made OpenCV throw out of a worker thread, which ended the process.
+TEST(Pose, EveryAcceptedCameraGivesAPoseOrAReason) {
+    const std::array<cv::Point2d, 4> corners{{{409.5, 257.5}, {585.5, 257.5}, {585.5, 81.5}, {409.5, 81.5}}};
+    std::vector<Camera> cameras;
+    for (const CameraIntrinsics& k : {CameraIntrinsics{900, 900, 999999, 360}, CameraIntrinsics{1, 1, 1e-300, 1e-300},
+                                      CameraIntrinsics{1e6, 1e6, 1e6, 1e6}, CameraIntrinsics{1, 1e6, 1e6, 1e-300}})
+        cameras.push_back(Camera::pinhole(k));
+    for (const std::size_t n : {4u, 5u, 8u, 12u, 14u})
+        for (const double d : {1e6, -1e6}) {
+            Camera c = Camera::pinhole({900, 900, 640, 360});
+            c.distortion.assign(n, d);
+            cameras.push_back(c);
+        }
+    for (const Camera& c : cameras) {
+        ASSERT_NO_THROW(check_camera(c));
+        const detect::PoseResult p = detect::tag_pose(corners, c, 0.03);
+        EXPECT_TRUE(p.pose.has_value() != !p.why_not.empty()) << c.matrix(0, 2) << " " << c.distortion.size();
+    }
 }
 
 TEST(Pose, RefusesBadIntrinsics) {

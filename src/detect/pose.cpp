@@ -72,19 +72,23 @@ PoseResult tag_pose(const std::array<cv::Point2d, 4>& corners, const Camera& cam
         turn = cross;
     }
     std::vector<cv::Point2d> rays;  // normalised, the distortion taken off
-    cv::undistortPoints(image, rays, camera.matrix, camera.distortion);
     std::vector<cv::Mat> rvecs, tvecs;
-    try {
-        cv::solvePnPGeneric(object, image, camera.matrix, camera.distortion, rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE);
-    } catch (const cv::Exception&) {
-        return {std::nullopt, "the pose could not be solved"};
-    }
     std::vector<PoseSolution> found;
-    for (std::size_t i = 0; i < rvecs.size(); ++i) {
+    // OpenCV asserts on what a far-off camera makes of the corners (a
+    // principal point a million pixels away): an exception out of a worker
+    // thread ended the process.
+    try {
+        cv::undistortPoints(image, rays, camera.matrix, camera.distortion);
+        cv::solvePnPGeneric(object, image, camera.matrix, camera.distortion, rvecs, tvecs, false, cv::SOLVEPNP_IPPE_SQUARE);
         // IPPE solves the homography of the four corners, which has two
         // degrees of freedom more than a pose; Levenberg-Marquardt then fits
         // the pose itself to them (the least squares of the pixel error).
-        cv::solvePnPRefineLM(object, image, camera.matrix, camera.distortion, rvecs[i], tvecs[i]);
+        for (std::size_t i = 0; i < rvecs.size(); ++i)
+            cv::solvePnPRefineLM(object, image, camera.matrix, camera.distortion, rvecs[i], tvecs[i]);
+    } catch (const cv::Exception&) {
+        return {std::nullopt, "the pose could not be solved"};
+    }
+    for (std::size_t i = 0; i < rvecs.size(); ++i) {
         PoseSolution s;
         cv::Rodrigues(rvecs[i], s.R);
         s.t = cv::Vec3d(tvecs[i]);
