@@ -190,6 +190,23 @@ TEST(Calibrate, TooFewUsableViews) {
     EXPECT_THROW(calibrate_camera({full, full, full, full}, {960, 720}, o), std::invalid_argument);
 }
 
+// Three copies of one frame gave fx 2.7e7, a camera file detection then
+// refused: views that cannot give a camera are refused, nothing returned.
+TEST(Calibrate, RefusesViewsThatCannotGiveACamera) {
+    const Placement& p = scene::calibration_placements().front();
+    const BoardView v = match_board(board(), detect(views().render(p.R, p.t, views().picture())));
+    ASSERT_GE(v.tag_count(), 4);
+    CalibrationOptions o;
+    o.min_views = 3;
+    try {
+        calibrate_camera({v, v, v}, camera().image_size, o);
+        ADD_FAILURE() << "calibrated on three copies of one view";
+    } catch (const DegenerateCalibration& e) {
+        EXPECT_STREQ(e.what(), "the 3 usable frames show the board in one place (their corners lie within 1 px of the "
+                               "first's): calibration needs views from several angles");
+    }
+}
+
 TEST(Calibrate, ABoardOfAnotherFamilyIsRefused) {
     const Board b = make_board(ChromaFamily::get("tag25h9"), {2, 2}, 0.03, 0.5, ids(0, 4));
     try {
@@ -291,6 +308,13 @@ TEST(CameraFile, NestingTheParserCannotTakeIsAReadError) {
         {"%YAML:1.0\n---\na: [ 1, -x ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a dash that starts no number)"},
         {"%YAML:1.0\n---\na: \x08\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a control character)"},
         {"%YAML:1.0\n---\na: \"b\\\" c\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a quoted string not closed on its line)"},
+        // Nesting between a double quote in single quotes and another: read
+        // as one double-quoted string, it overflowed the parser's stack.
+        {"%YAML:1.0\n---\nimage_width: [ '\"', " + deep + ", '\"' ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
+        {"%YAML:1.0\n---\nimage_width: [ 'it''s \"', " + deep + ", '\"' ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
+        {"%YAML:1.0\n---\nimage_width: [ \"\\\"'\", " + deep + ", \"'\" ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: nested more than 32 deep)"},
+        {"%YAML:1.0\n---\na: '[[['\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a bracket or brace in a quoted string)"},
+        {"%YAML:1.0\n---\na: [ \"]]\", [ 1 ] ]\n", "c.yml: not a camera file (OpenCV FileStorage YAML: line 3: a bracket or brace in a quoted string)"},
     };
     // Indented runs of dashes, on which the parser loops for ever (the camera fuzz target).
     for (const char* name : {"regress-filestorage-hang-dashes.yml", "regress-filestorage-hang.yml", "regress-filestorage-hang-open-quote.yml",

@@ -98,9 +98,18 @@ private:
     int usable_, total_, needed_;
 };
 
+// Views that cannot give a camera: all one view again, or a calibration
+// whose camera check_camera refuses or whose principal point lies outside
+// the frame (what chromatag-detect could not use).
+class CHROMATAG_EXPORT DegenerateCalibration : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
 // cv::calibrateCamera on the views with at least min_tags tags. Throws
 // CalibrationError ("N usable frames of M, calibration needs K") when too
-// few are; std::invalid_argument for options out of range or an empty size.
+// few are; DegenerateCalibration when the views cannot give a camera;
+// std::invalid_argument for options out of range or an empty size.
 CHROMATAG_EXPORT Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image_size,
                              const CalibrationOptions& options = {});
 

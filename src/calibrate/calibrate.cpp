@@ -7,8 +7,25 @@
 #include <opencv2/calib3d.hpp>
 
 #include "chromatag/calibrate.hpp"
+#include "common/text.hpp"
 
 namespace chromatag {
+namespace {
+
+constexpr double kSameViewPx = 1;
+
+// Whether every view is the first again: the same tags, every corner within
+// kSameViewPx of its place there.
+bool same_view(const std::vector<std::vector<cv::Point2f>>& image, const std::vector<std::vector<cv::Point3f>>& object) {
+    for (std::size_t i = 1; i < image.size(); ++i) {
+        if (object[i] != object[0]) return false;
+        for (std::size_t k = 0; k < image[i].size(); ++k)
+            if (cv::norm(image[i][k] - image[0][k]) > kSameViewPx) return false;
+    }
+    return true;
+}
+
+}  // namespace
 
 int Calibration::used_views() const {
     int n = 0;
@@ -48,6 +65,12 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
                                    " of the board's tags), calibration needs " + std::to_string(options.min_views),
                                usable, total, options.min_views);
 
+    if (same_view(image_points, object_points))
+        throw DegenerateCalibration("the " + std::to_string(usable) +
+                                    " usable frames show the board in one place (their corners lie within " +
+                                    text::format("%g", kSameViewPx) +
+                                    " px of the first's): calibration needs views from several angles");
+
     cv::Mat K = cv::Mat::eye(3, 3, CV_64F), dist;  // CALIB_FIX_ASPECT_RATIO takes its ratio from K
     std::vector<cv::Mat> rvecs, tvecs;
     cv::Mat std_intrinsics, std_extrinsics, per_view;
@@ -65,6 +88,20 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
                                                                              : 5;
     c.camera.distortion.assign(dist.ptr<double>(), dist.ptr<double>() + std::min(model, dist.total()));
     c.camera.image_size = image_size;
+    // Views too alike give a camera no detection could use (fx 2.7e7 from
+    // three copies of a frame): refused rather than written.
+    const auto& M = c.camera.matrix;
+    std::string problem;
+    try {
+        check_camera(c.camera);
+    } catch (const std::invalid_argument& e) {
+        problem = e.what();
+    }
+    if (problem.empty() && !(M(0, 2) < image_size.width && M(1, 2) < image_size.height))
+        problem = text::format("its principal point (%g, %g) lies outside the frame", M(0, 2), M(1, 2));
+    if (!problem.empty())
+        throw DegenerateCalibration("the calibration is degenerate: " + problem +
+                                    "; the frames need more varied views of the board (angles, distances, places in the frame)");
     per_view.convertTo(per_view, CV_64F);
     for (std::size_t k = 0; k < used.size(); ++k) {
         CalibrationView& v = c.views[used[k]];
