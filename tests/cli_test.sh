@@ -249,6 +249,36 @@ LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, interrupted"
 check "gen interrupted: exits 130" rc_is 130
 check "gen interrupted: says so" stderr_has "interrupted"
 check "gen interrupted: leaves no file" absent_or_empty "$INT"
+# SIGHUP (the terminal gone) and SIGQUIT clean up as SIGINT does (and no
+# core file for SIGQUIT's: this script's own limit).
+ulimit -c 0
+for sig in HUP QUIT; do
+    "$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
+    pid=$!
+    for _ in $(seq 200); do [ -d "$INT" ] && break; sleep 0.05; done
+    sleep 0.2
+    kill -"$sig" "$pid" 2>/dev/null
+    wait "$pid"
+    RC=$?
+    LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, SIG$sig"
+    check "gen on SIG$sig: exits 128 + SIG$sig" rc_is $((128 + $(kill -l "$sig")))
+    check "gen on SIG$sig: leaves no file" absent_or_empty "$INT"
+done
+# Killed outright, it leaves one staging folder (and no file in place); the
+# next run into that folder removes it.
+KILLED="$TMP/killed"
+"$GEN" --ids all --dpi 1200 --format png --out "$KILLED" -q >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 400); do [ -n "$(ls -A "$KILLED"/.chromatag-staging-*/ 2>/dev/null | grep -v chromatag.lock)" ] && break; sleep 0.05; done
+kill -KILL "$pid" 2>/dev/null
+wait "$pid"
+RC=$?
+LAST_CMD="chromatag-gen --ids all --dpi 1200, killed while staging"
+check "gen killed: exits 137" rc_is 137
+check "gen killed: leaves one hidden staging folder, nothing else" eval '[ "$(ls -A "$KILLED" | grep -c "^\.chromatag-staging-......$")" -eq 1 ] && [ "$(ls -A "$KILLED" | wc -l)" -eq 1 ]'
+run "$GEN" --ids 12 --format svg --out "$KILLED" -q
+check "gen after a killed run exits 0" rc_is 0
+check "gen after a killed run removes its staging folder" exactly_files "$KILLED" sheet.svg
 
 # --- chromatag-detect on the generated sheet ---------------------------------------
 SHEET="$OUT1/sheet.png"
@@ -471,6 +501,17 @@ if [ -n "$ICC_SRC" ]; then
     check "gen --profile at a path that is not UTF-8 exits 0" rc_is 0
     run "$VER" "$TMP/badicc/sheet.svg"
     check "verify: that sheet passes" stdout_has "^PASS "
+    # An output onto the run's own profile is refused, --force or not, however the path is spelt.
+    ICC_COPY="$TMP/my.icc"
+    cp "$ICC_SRC" "$ICC_COPY"
+    ln -s "$ICC_COPY" "$TMP/my-link.icc"
+    for onto in "$ICC_COPY" "$TMP/./my.icc" "$TMP/my-link.icc"; do
+        run "$GEN" --ids 12 --format svg --profile "$ICC_COPY" --out "$TMP/onto-icc" --manifest "$onto" --force -q
+        check "gen --manifest onto its own --profile ($onto) exits 4" rc_is 4
+        check "gen --manifest onto its own --profile says so" stderr_has_fixed "$onto is one of the run's inputs ($ICC_COPY): it is never written over"
+    done
+    check "gen --manifest onto its own --profile leaves the profile as it was" cmp -s "$ICC_SRC" "$ICC_COPY"
+    check "gen --manifest onto its own --profile writes no sheet" absent_or_empty "$TMP/onto-icc"
 else
     fail "no ghostscript esrgb.icc (package libgs-common) for the non-UTF-8 profile path check"
 fi

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -54,6 +55,14 @@ bool ends_within(pid_t pid, std::chrono::milliseconds limit) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return ended(pid);
+}
+
+// The names in `dir`, sorted.
+std::vector<std::string> names_in(const std::filesystem::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
 }
 
 }  // namespace
@@ -110,6 +119,86 @@ TEST(AtomicFileSet, CommitLooksAgainBeforeReplacing) {
     EXPECT_EQ(output_error([&] { files.commit(); }), OutputError::Reason::not_regular);
     EXPECT_FALSE(std::filesystem::exists(dir / "a.txt"));
     EXPECT_TRUE(fifo_at(dir / "b.txt"));
+}
+
+// A set stages in one hidden folder of the output folder, and a run killed
+// while staging leaves that one folder, which the next set there removes.
+TEST(AtomicFileSet, AKilledRunsStagingFolderIsRemovedByTheNext) {
+    TempDir dir;
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        auto* files = new AtomicFileSet(false);  // never destroyed: the run dies
+        for (int i = 0; i < 12; ++i) files->add(dir / ("sheet-p" + std::to_string(i) + ".png"), std::string("page"));
+        ::_exit(0);
+    }
+    ::waitpid(child, nullptr, 0);
+    const std::vector<std::string> left = names_in(dir.path());
+    ASSERT_EQ(left.size(), 1u);
+    EXPECT_EQ(left[0].rfind(".chromatag-staging-", 0), 0u) << left[0];
+    AtomicFileSet files(false);
+    files.add(dir / "a.txt", std::string("new"));
+    files.commit();
+    EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"a.txt"});
+}
+
+// An output that is one of the run's inputs is refused, with force too, by
+// whatever path names it.
+TEST(AtomicFileSet, NeverWritesOverAnInput) {
+    TempDir dir;
+    std::ofstream(dir / "my.icc") << "profile";
+    std::filesystem::create_symlink(dir / "my.icc", dir / "link.icc");
+    for (const bool force : {false, true})
+        for (const std::filesystem::path& out : {dir / "my.icc", dir / "link.icc", dir.path() / "." / "my.icc"}) {
+            AtomicFileSet files(force);
+            files.protect(dir / "my.icc");
+            std::string what;
+            output_error([&] { files.add(out, std::string("manifest")); }, &what);
+            EXPECT_NE(what.find(out.string() + " is one of the run's inputs (" + (dir / "my.icc").string() + ")"), std::string::npos)
+                << what;
+        }
+    std::string kept;
+    std::getline(std::ifstream(dir / "my.icc"), kept);
+    EXPECT_EQ(kept, "profile");
+    AtomicFileSet files(true);
+    files.protect(dir / "my.icc");
+    files.add(dir / "other.json", std::string("{}"));  // any other file is written
+    EXPECT_EQ(files.commit().size(), 1u);
+}
+
+TEST(OutputName, RefusesControlCharacters) {
+    for (const std::string& name : {std::string("a\nb"), std::string("a\x1b[31m"), std::string("tab\there"), std::string("del\x7f")}) {
+        try {
+            check_output_name(name);
+            ADD_FAILURE() << "accepted a control character";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("bad output name: a control character (0x"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_NO_THROW(check_output_name("sheet é"));
+}
+
+// Inputs read whole: a FIFO or a device is refused before it is opened (it
+// would block, or never end), and a file past the cap before it is read.
+TEST(InputText, RefusesFifosDevicesAndHugeFiles) {
+    TempDir dir;
+    ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+    std::filesystem::create_symlink(dir / "fifo", dir / "link-to-fifo");
+    const auto error = [](const std::filesystem::path& p) {
+        try {
+            read_input_text(p, "board description");
+        } catch (const ReadError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(error(dir / "fifo"), (dir / "fifo").string() + ": is a FIFO, not a regular file");
+    EXPECT_EQ(error(dir / "link-to-fifo"), (dir / "link-to-fifo").string() + ": is a FIFO, not a regular file");
+    EXPECT_EQ(error("/dev/zero"), "/dev/zero: is a device, not a regular file");
+    std::ofstream(dir / "huge.json").close();
+    std::filesystem::resize_file(dir / "huge.json", kMaxInputTextBytes + 1);  // sparse: nothing is written
+    EXPECT_EQ(error(dir / "huge.json"), (dir / "huge.json").string() + ": " + std::to_string(kMaxInputTextBytes + 1) +
+                                            " bytes, too large for a board description (at most 16 MB)");
 }
 
 TEST(TempFolder, HoldsItsLockWhileItLives) {

@@ -44,6 +44,7 @@ struct OutputOptions {
     bool force = false;                 // replace existing files
     std::filesystem::path manifest;     // also write the whole manifest here, as JSON
     int threads = 0;                    // files rendered side by side; 0: one a core
+    std::vector<std::filesystem::path> inputs;  // files the run read (an ICC profile): never written over
 };
 
 // What write_sheet tells its caller as it goes: warnings, and progress

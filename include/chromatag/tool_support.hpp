@@ -5,13 +5,18 @@
 // is exported for chromatag-gen, -verify and -calibrate, which link the
 // shared library as any user does.
 //
-// Files appear whole or not at all: each is written to a temporary name in
-// its folder and renamed into place only when every file of the set is
-// ready. A run cancelled by a signal leaves neither files nor temporaries
-// behind.
+// Files appear whole or not at all: each is written into a hidden staging
+// folder in its folder (.chromatag-staging-XXXXXX, one a set and folder)
+// and renamed into place only when every file of the set is ready. A run
+// cancelled by a signal leaves neither files nor temporaries behind; one
+// killed outright (SIGKILL) leaves its staging folder, which the next set
+// staging in that folder removes (its lock, held while the run lived, is
+// free: io/temp_folder.hpp).
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <set>
 #include <span>
 #include <string>
@@ -22,10 +27,13 @@
 #include "chromatag/io.hpp"
 
 namespace chromatag {
+namespace io {
+class TempFolder;
+}
 
 class CHROMATAG_EXPORT AtomicFileSet {
 public:
-    explicit AtomicFileSet(bool force) : force_(force) {}
+    explicit AtomicFileSet(bool force);
     ~AtomicFileSet();  // removes whatever was not committed
     AtomicFileSet(const AtomicFileSet&) = delete;
     AtomicFileSet& operator=(const AtomicFileSet&) = delete;
@@ -35,6 +43,10 @@ public:
     // is anything but a regular file (a FIFO, a symbolic link, a folder, a
     // device: with force too, since replacing one is never what was meant).
     void reserve(const std::filesystem::path& path);
+    // A file the run reads: reserve() and add() refuse to write over it,
+    // with force too, whatever path names it (a link, another spelling:
+    // std::filesystem::equivalent).
+    void protect(const std::filesystem::path& input) { inputs_.push_back(input); }
     // Stages one file (reserving it if need be); throws OutputError when it
     // cannot be written.
     void add(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
@@ -49,8 +61,11 @@ private:
     struct Staged {
         std::filesystem::path temp, final;
     };
+    void check_not_input(const std::filesystem::path& path) const;
     bool force_;
     std::vector<Staged> staged_;
+    std::vector<std::filesystem::path> inputs_;
+    std::map<std::filesystem::path, std::unique_ptr<io::TempFolder>> staging_folders_;  // by the folder they are in
     std::set<std::filesystem::path> claimed_;  // canonical forms of the final paths
     std::set<std::filesystem::path> written_;  // of those, the ones staged
 };
@@ -62,8 +77,8 @@ private:
 CHROMATAG_EXPORT void request_cancel() noexcept;
 CHROMATAG_EXPORT bool cancel_requested() noexcept;
 
-// What SIGINT and SIGTERM do to a program: made once, in main, before any
-// thread starts. A thread of its own takes the signals (every other thread
+// What SIGINT, SIGTERM, SIGHUP and SIGQUIT do to a program: made once, in
+// main, before any thread starts. A thread of its own takes the signals (every other thread
 // blocks them). When it ends the program it stops the helper programs,
 // removes the temporary folders and staged files the library made, and
 // lets the signal end the program as it would have (the shell sees 128 +

@@ -51,7 +51,7 @@ void add_options(CLI::App& app, Args& a) {
                "without --force). Nothing is written unless the calibration succeeds.");
     app.add_option("inputs", a.inputs, "Images, folders of images (in name order) or video files")->required();
     app.add_option("--board", a.board_path, "Board description (chromatag-gen --board's JSON or YAML)")->required();
-    app.add_option("-o,--out", a.out_path, "Write the camera file here (OpenCV calibration YAML)");
+    app.add_option("-o,--out", a.out_path, "Write the camera file here (OpenCV calibration YAML)")->check(cli::non_empty_path());
     app.add_flag("-f,--force", a.force, "Replace an existing camera file");
     app.add_option("--family", a.family_name, "AprilTag family; the board's must be the same")->capture_default_str();
     app.add_option("--min-tags", a.calibration.min_tags, "Board tags a frame needs to be used")
@@ -217,6 +217,13 @@ int run(const Args& a) {
     }
     // The output claimed before the long part: an existing file is refused up front.
     AtomicFileSet out(a.force);
+    out.protect(a.board_path);
+    for (const std::string& input : a.inputs) {
+        out.protect(input);
+        std::error_code ec;
+        if (std::filesystem::is_directory(input, ec))
+            for (const std::filesystem::path& image : FrameSource::folder_images(input)) out.protect(image);
+    }
     if (!a.out_path.empty()) out.reserve(a.out_path);
 
     CalibrationOptions options = a.calibration;
@@ -241,6 +248,8 @@ int run(const Args& a) {
             c = calibrate_camera(views, size.area() > 0 ? size : cv::Size(1, 1), options);
         } catch (const CalibrationError& e) {
             throw Refusal{e.what() + std::string(" (--min-frames, --min-tags)"), cli::kUsage};
+        } catch (const DegenerateCalibration& e) {
+            throw Refusal{e.what(), cli::kInput};
         }
     }
     if (!a.out_path.empty()) {

@@ -16,7 +16,11 @@ enum Exit : int {
     kInternal = 70,
 };
 
-// Parses the command line. Returns -1 to go on, else the code to exit with
+// A path option's check: an empty path is refused (it would name no file,
+// and what was asked for would silently not be written).
+CLI::Validator non_empty_path();
+
+// Parses the command line. Every number is taken as decimal text only. Returns -1 to go on, else the code to exit with
 // (help and version printed: 0; a bad command line reported: kUsage).
 int parse(CLI::App& app, int argc, char** argv, const std::string& program);
 

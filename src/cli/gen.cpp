@@ -117,7 +117,8 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--first-id", a.first_id, "Board: the first tag's code (on both axes); the others follow, row by row")
         ->capture_default_str();
     app.add_flag("--per-tag", a.per_tag, "One file per tag, named by family and ids, instead of sheets");
-    app.add_option("--manifest", a.manifest_path, "Also write the manifest (what the files carry) to this JSON file");
+    app.add_option("--manifest", a.manifest_path, "Also write the manifest (what the files carry) to this JSON file")
+        ->check(cli::non_empty_path());
     app.add_option("--threads", a.threads, "Rendering threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
     app.add_option("-o,--out", a.out_dir, "Output folder (created if missing)")->capture_default_str();
     app.add_option("--name", a.basename, "Base name of the output files")->capture_default_str();
@@ -162,6 +163,7 @@ void report_palette(const Args& a, const SheetRequest& r) {
     check_output_folder(a.out_dir);
     ensure_directory(a.out_dir);
     AtomicFileSet files(a.force);
+    files.protect(a.profile_name);
     files.add(std::filesystem::path(a.out_dir) / (a.basename + "-palette.png"),
               render_palette_chart(c.palette, sample_gamut(c.profile, r.gamut)));
     const auto written = files.commit();
@@ -184,6 +186,7 @@ OutputOptions output_options(const Args& a) {
     oo.force = a.force;
     oo.manifest = a.manifest_path;
     oo.threads = a.threads;
+    oo.inputs = {a.profile_name};  // the ICC file, when --profile names one
     oo.formats.clear();
     for (const std::string& f : a.formats)
         oo.formats.push_back(f == "pdf" ? Format::pdf : f == "svg" ? Format::svg : Format::png);

@@ -136,7 +136,8 @@ void add_options(CLI::App& app, Request& r) {
         ->check(CLI::Validator([](std::string& s) { return s.find('-') == std::string::npos ? std::string() : std::string("a seed is 0 or more"); },
                                "SEED"))
         ->capture_default_str();
-    app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder");
+    app.add_option("--annotate", o.annotate, "Write each rendered page with its detections drawn into this folder")
+        ->check(cli::non_empty_path());
     app.add_option("--max-hamming", o.max_hamming, "Bits a file may need corrected")->check(CLI::Range(0, 3))->capture_default_str();
     app.add_option("--threads", o.threads, "Threads (0: one a core)")->check(CLI::Range(0, 64))->capture_default_str();
     app.add_flag("--json", r.json, "JSON report on stdout");

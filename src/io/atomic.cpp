@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <cstring>
 
-#include "io/tracking.hpp"
+#include "io/temp_folder.hpp"
 
 namespace chromatag {
 namespace {
+
+constexpr const char* kStagingPrefix = ".chromatag-staging";
 
 std::string why() { return std::strerror(errno); }
 
@@ -50,6 +52,14 @@ void check_regular(const std::filesystem::path& path) {
 void check_output_name(std::string_view name) {
     if (name.empty() || name.find('/') != std::string_view::npos || name.front() == '.')
         throw std::invalid_argument("bad output name '" + std::string(name) + "' (a plain file name, without folders)");
+    // A newline or an escape in a file name breaks every listing and script that shows it.
+    for (std::size_t i = 0; i < name.size(); ++i)
+        if (const auto c = static_cast<unsigned char>(name[i]); c < 0x20 || c == 0x7f) {
+            char code[8];
+            std::snprintf(code, sizeof code, "0x%02x", c);
+            throw std::invalid_argument("bad output name: a control character (" + std::string(code) + ") at byte " +
+                                        std::to_string(i + 1) + " (a plain file name, without control characters)");
+        }
     if (name.size() > kMaxOutputName)
         throw std::invalid_argument("output name '" + std::string(name.substr(0, 40)) + "...' is " + std::to_string(name.size()) +
                                     " bytes long; at most " + std::to_string(kMaxOutputName) +
@@ -68,18 +78,24 @@ void ensure_directory(const std::filesystem::path& dir) {
     if (::access(dir.c_str(), W_OK) != 0) throw OutputError("output folder " + dir.string() + " is not writable: " + why());
 }
 
-AtomicFileSet::~AtomicFileSet() {
-    for (const Staged& s : staged_) {
-        ::unlink(s.temp.c_str());
-        io::forget_temporary(s.temp);
-    }
-}
+AtomicFileSet::AtomicFileSet(bool force) : force_(force) {}
+
+// The staging folders go with what is left in them (uncommitted files).
+AtomicFileSet::~AtomicFileSet() = default;
 
 void AtomicFileSet::add(const std::filesystem::path& path, const std::string& text) {
     add(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 }
 
+void AtomicFileSet::check_not_input(const std::filesystem::path& path) const {
+    std::error_code ec;
+    for (const std::filesystem::path& input : inputs_)
+        if (std::filesystem::exists(path, ec) && std::filesystem::equivalent(path, input, ec))
+            throw OutputError(path.string() + " is one of the run's inputs (" + input.string() + "): it is never written over");
+}
+
 void AtomicFileSet::reserve(const std::filesystem::path& path) {
+    check_not_input(path);
     std::error_code ec;
     const std::filesystem::path key = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
     if (!claimed_.insert(ec ? path : key).second) throw OutputError("two outputs would be written to " + path.string());
@@ -94,16 +110,24 @@ void AtomicFileSet::add(const std::filesystem::path& path, std::span<const std::
     const std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
     const std::filesystem::path& key = ec ? path : canonical;
     if (!claimed_.count(key)) reserve(path);
+    check_not_input(path);  // again: protect() may have come after reserve()
     if (!written_.insert(key).second) throw OutputError("two outputs would be written to " + path.string());
-    std::string name = path.filename().string();
-    name.insert(0, 1, '.');  // hidden while incomplete
-    name.append(".XXXXXX");
-    std::string temp = (path.parent_path() / name).string();
-    int fd = ::mkstemp(temp.data());
+    // One staging folder a set and folder: a killed run leaves one thing,
+    // which the next run removes. In the file's own folder, so that the
+    // rename into place stays on one file system.
+    const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+    std::unique_ptr<io::TempFolder>& staging = staging_folders_[dir];
+    if (!staging) {
+        auto folder = std::make_unique<io::TempFolder>();
+        if (!folder->create(kStagingPrefix, dir))
+            throw OutputError("cannot create a file in " + path.parent_path().string() + ": " + why());
+        staging = std::move(folder);
+    }
+    const std::filesystem::path temp = *staging / ("." + path.filename().string());  // never its lock file's name
+    int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0600);
     if (fd < 0) throw OutputError("cannot create a file in " + path.parent_path().string() + ": " + why());
     staged_.push_back({temp, path});
     try {
-        io::track_temporary(temp);
         write_all(fd, bytes, path);
         // No fsync: the rename makes a file appear whole; durability across
         // a power cut is not worth a disk flush per tag file.
@@ -131,10 +155,10 @@ std::vector<std::filesystem::path> AtomicFileSet::commit() {
                 for (const auto& placed : done) ::unlink(placed.c_str());
             throw OutputError(problem + (force_ || done.empty() ? "" : " (nothing was written)"));
         }
-        io::forget_temporary(s.temp);
         done.push_back(s.final);
     }
     staged_.clear();
+    staging_folders_.clear();
     return done;
 }
 

@@ -1,9 +1,11 @@
-// Cancelling a run, and what SIGINT and SIGTERM do to the programs.
+// Cancelling a run, and what SIGINT, SIGTERM, SIGHUP (the terminal gone)
+// and SIGQUIT do to the programs.
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <iterator>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -29,13 +31,15 @@ std::set<std::filesystem::path> temporaries;
 std::atomic<bool> guarded{false};
 pthread_t watcher_thread;
 sigset_t mask_before;  // of the thread that made the guard
-struct sigaction int_before, term_before;
+// SIGQUIT would dump core, and SIGHUP end the run: either left the
+// temporaries behind, so they cancel as SIGINT does.
+constexpr int kCancelSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+struct sigaction before[std::size(kCancelSignals)];
 
 sigset_t cancel_signals() {
     sigset_t set;
     sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
+    for (const int sig : kCancelSignals) sigaddset(&set, sig);
     return set;
 }
 
@@ -135,8 +139,7 @@ CancelGuard::CancelGuard(Policy policy) : policy_(policy) {
     action.sa_handler = hand_on;
     action.sa_flags = SA_RESTART;
     sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &int_before);
-    sigaction(SIGTERM, &action, &term_before);
+    for (std::size_t i = 0; i < std::size(kCancelSignals); ++i) sigaction(kCancelSignals[i], &action, &before[i]);
 }
 
 CancelGuard::~CancelGuard() {
@@ -144,8 +147,7 @@ CancelGuard::~CancelGuard() {
     // Wakes its sigwait, unless it is ending the program: that it finishes.
     if (policy_ == Policy::unwind || !signal_) pthread_kill(watcher_.native_handle(), SIGTERM);
     watcher_.join();
-    sigaction(SIGINT, &int_before, nullptr);
-    sigaction(SIGTERM, &term_before, nullptr);
+    for (std::size_t i = 0; i < std::size(kCancelSignals); ++i) sigaction(kCancelSignals[i], &before[i], nullptr);
     pthread_sigmask(SIG_SETMASK, &mask_before, nullptr);
     guarded = false;
 }

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <mutex>
 #include <set>
 
@@ -45,7 +46,7 @@ bool remove_if_stale(const std::filesystem::path& dir) {
     return removed;
 }
 
-// Once a process for each prefix: a sweep reads the whole temporary folder.
+// Once a process for each prefix and folder: a sweep reads the whole folder.
 bool first_for(const std::string& prefix) {
     static std::mutex mutex;
     static std::set<std::string> swept;
@@ -66,15 +67,16 @@ std::size_t remove_stale_temp_folders(const std::filesystem::path& parent, const
     return removed;
 }
 
-bool TempFolder::create(const std::string& prefix) {
-    const std::filesystem::path parent = std::filesystem::temp_directory_path();
-    if (first_for(prefix)) remove_stale_temp_folders(parent, prefix);
+bool TempFolder::create(const std::string& prefix, const std::filesystem::path& parent) {
+    if (first_for(std::filesystem::absolute(parent).string() + "\n" + prefix)) remove_stale_temp_folders(parent, prefix);
     std::string name = (parent / (prefix + "-XXXXXX")).string();
     if (!::mkdtemp(name.data())) return false;
     lock_ = lock_folder(name);
     if (lock_ < 0) {
+        const int error = errno;
         std::error_code ec;
         std::filesystem::remove_all(name, ec);
+        errno = error;
         return false;
     }
     path_ = name;

@@ -1,6 +1,7 @@
 #pragma once
 // A folder of its own under the system's temporary folder ($TMPDIR), for
-// what a helper program writes. Removed with everything in it when this
+// what a helper program writes, or in an output folder, for the files a set
+// stages there (AtomicFileSet). Removed with everything in it when this
 // goes, or by CancelGuard if it ends the program first; and, should the run
 // die without either (SIGKILL, a crash), by the next run that makes one.
 #include <cstddef>
@@ -22,9 +23,10 @@ public:
     TempFolder(const TempFolder&) = delete;
     TempFolder& operator=(const TempFolder&) = delete;
 
-    // Makes PREFIX-XXXXXX, locked; false if it cannot. The first call for a
-    // prefix in a process first removes that prefix's stale folders.
-    bool create(const std::string& prefix);
+    // Makes PARENT/PREFIX-XXXXXX, locked; false if it cannot (errno says
+    // why). The first call for a prefix and parent in a process first
+    // removes that prefix's stale folders there.
+    bool create(const std::string& prefix, const std::filesystem::path& parent = std::filesystem::temp_directory_path());
     const std::filesystem::path& path() const { return path_; }
     std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 

@@ -69,6 +69,7 @@ std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::ve
         if (r.manifest) oo.manifest = *r.manifest;
         oo.threads = r.threads;
         oo.formats = r.formats;
+        oo.inputs = {r.sheet.profile};
         std::mutex mutex;
         WriteHooks hooks;
         hooks.warn = [&](const std::string& m) {
@@ -87,13 +88,24 @@ std::vector<std::filesystem::path> write(const Request& r, Sheet& sheet, std::ve
     }
 }
 
-py::dict generate(const std::optional<std::string>& ids, const std::string& family, const std::string& size, const std::string& paper,
+// ids left out (the default, an Ellipsis) is '12,40' for a sheet and a
+// board's codes from first_id; None is refused, not read as left out.
+std::optional<std::string> ids_of(py::handle ids) {
+    if (ids.is(py::ellipsis())) return std::nullopt;
+    if (!py::isinstance<py::str>(ids))
+        throw py::type_error("ids must be a string such as '12,40' (leave it out for the default), not " +
+                             py::repr(ids).cast<std::string>());
+    return ids.cast<std::string>();
+}
+
+py::dict generate(py::handle ids_arg, const std::string& family, const std::string& size, const std::string& paper,
                   const std::string& margin, const std::string& orientation, const std::string& profile,
                   py::handle ink_limit, const std::string& mode, bool per_tag, bool allow_copies,
                   const std::optional<std::filesystem::path>& manifest, py::handle threads, const std::filesystem::path& out,
                   const std::optional<std::string>& name, py::handle formats, py::handle dpi, bool force,
                   const std::optional<std::string>& board, py::handle spacing, py::handle first_id) {
     // What chromatag-gen's parser refuses before anything runs.
+    const std::optional<std::string> ids = ids_of(ids_arg);
     Request r;
     if (board) {
         r.sheet.board = *board;
@@ -144,21 +156,21 @@ py::dict generate(const std::optional<std::string>& ids, const std::string& fami
 }  // namespace
 
 void bind_generate(py::module_& m) {
-    m.def("generate", &generate, py::arg("ids") = py::none(), py::kw_only(), py::arg("family") = "tag36h11",
+    m.def("generate", &generate, py::arg("ids") = py::ellipsis(), py::kw_only(), py::arg("family") = "tag36h11",
           py::arg("size") = "3cm", py::arg("paper") = "A4", py::arg("margin") = "10mm", py::arg("orientation") = "portrait",
           py::arg("profile") = "srgb", py::arg("ink_limit") = "300%", py::arg("mode") = "chroma", py::arg("per_tag") = false,
           py::arg("allow_copies") = false, py::arg("manifest") = py::none(), py::arg("threads") = 0,
           py::arg("out") = "chromatag-out", py::arg("name") = py::none(),
           py::arg("formats") = py::make_tuple("pdf", "svg", "png"), py::arg("dpi") = 600, py::arg("force") = false,
           py::arg("board") = py::none(), py::arg("spacing") = py::none(), py::arg("first_id") = py::none(),
-          "generate(ids=None, *, family='tag36h11', size='3cm', paper='A4', margin='10mm',\n"
+          "generate(ids='12,40', *, family='tag36h11', size='3cm', paper='A4', margin='10mm',\n"
           "         orientation='portrait', profile='srgb', ink_limit='300%', mode='chroma', per_tag=False,\n"
           "         allow_copies=False, manifest=None, threads=0, out='chromatag-out', name=None,\n"
           "         formats=('pdf', 'svg', 'png'), dpi=600, force=False, board=None, spacing=None,\n"
           "         first_id=None) -> dict\n\n"
           "Writes sheets as chromatag-gen does, with its options' names and defaults (formats: a\n"
-          "sequence or a comma list, 'pdf,svg'; out: the output folder; ids None is '12,40' for a sheet,\n"
-          "and for a board (board='4x6', spacing None: 0.3) the codes from first_id (0) on; name\n"
+          "sequence or a comma list, 'pdf,svg'; out: the output folder; ids left out is '12,40' for a\n"
+          "sheet (None is refused: TypeError), and for a board (board='4x6', spacing None: 0.3) the codes from first_id (0) on; name\n"
           "None is 'sheet', or 'board', whose description NAME.json and NAME.yml is written too).\n"
           "Either every file appears or none does. Returns the manifest the files carry (every page) as a dict, with one key added:\n"
           "'files', the paths written. Bad arguments raise ValueError (TypeError for a wrong type)\n"

@@ -77,6 +77,7 @@ std::vector<Job> plan(const Sheet& sheet, const OutputOptions& o, double& board_
 std::vector<std::filesystem::path> write_files(const Sheet& sheet, const OutputOptions& options,
                                                const WriteHooks& hooks) {
     AtomicFileSet files(options.force);
+    for (const std::filesystem::path& input : options.inputs) files.protect(input);
     double board_dpi = 0;  // a board's PNG: the resolution its cells are whole pixels at (render_png)
     const std::vector<Job> jobs = plan(sheet, options, board_dpi);
     // Every path claimed before anything is rendered: a clash or an existing

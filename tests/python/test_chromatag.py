@@ -84,6 +84,24 @@ def test_frames_reads_as_the_program(sample, sample_report):
         chromatag.frames(SAMPLE.parent / "no-such-file.png")
 
 
+def test_frames_refuses_what_would_block_or_swamp_it(tmp_path):
+    os.mkfifo(tmp_path / "fifo.png")
+    with pytest.raises(RuntimeError, match="fifo.png: is a FIFO, not a regular file$"):
+        chromatag.frames(tmp_path / "fifo.png")
+    with pytest.raises(RuntimeError, match="^/dev/zero: is a device, not a regular file$"):
+        chromatag.frames("/dev/zero")
+    (tmp_path / "huge.png").write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\x0dIHDR" + (100000).to_bytes(4, "big") * 2 + b"\x08\x02\x00\x00\x00")
+    with pytest.raises(RuntimeError, match="huge.png: an image of 100000x100000 pixels, more than the 100 million"):
+        chromatag.frames(tmp_path / "huge.png")
+
+
+# A principal point a million pixels off the frame, within the documented
+# range, once aborted the interpreter in the pose code.
+def test_a_far_principal_point_gives_detections_not_an_abort(sample):
+    found = chromatag.Detector(camera=(900, 900, 999999, 360), tag_size_m=0.03).detect(sample)
+    assert [(d.a.id, d.b.id) for d in by_id(found)] == [(12, 12), (40, 40)]
+
+
 def test_module_lists_what_the_library_knows():
     assert {"tag36h11", "tag16h5"} <= set(chromatag.families())
     assert "srgb" in chromatag.profiles()
@@ -414,6 +432,14 @@ def test_generate_bad_input_raises_and_writes_nothing(tmp_path, arguments, text)
     out = tmp_path / "out"
     with pytest.raises(ValueError, match=text):
         chromatag.generate(**({"out": out, "manifest": tmp_path / "run.json"} | arguments))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_generate_ids_none_is_refused_not_the_default(tmp_path):
+    with pytest.raises(TypeError, match=r"ids must be a string such as '12,40' \(leave it out for the default\), not None"):
+        chromatag.generate(ids=None, out=tmp_path / "out")
+    with pytest.raises(TypeError, match="not 12"):
+        chromatag.generate(ids=12, out=tmp_path / "out")
     assert list(tmp_path.iterdir()) == []
 
 
