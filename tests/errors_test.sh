@@ -125,6 +125,8 @@ printf 'not a profile at all, but long enough to pass a size test...............
 MISSING_ICC=$FX/missing.icc
 FIFO=$FX/fifo
 mkfifo "$FIFO"
+FIFO_JSON=$FX/fifo.json
+mkfifo "$FIFO_JSON"
 LINK_TARGET=$FX/link-target.json
 printf '{}\n' >"$LINK_TARGET"
 LINK=$FX/link.json
@@ -150,11 +152,33 @@ SCENE=$FX/scene
 BOARD=$SCENE/board.json BOARD_25H9=$SCENE/board-tag25h9.json BOARD_BAD=$SCENE/board-bad.json
 VIEWS=$SCENE/views VIEW_PNG=$SCENE/views/view-00.png
 sed 's/"tag_size": [0-9.e+-]*/"tag_size": -1/' "$BOARD" >"$BOARD_BAD"
+# Inputs that once crashed, blocked or swamped a reader: a PNG whose header
+# says 100000x100000, a board of a million brackets, one of 17 MB (sparse), a
+# camera file whose nesting hid between quotes, an HLS playlist whose
+# segment is a FIFO.
+HUGE_PNG=$FX/huge.png DEEP_JSON=$FX/deep.json BIG_JSON=$FX/big.json DEEP_YAML=$FX/deep.yml
+PLAYLIST_DIR=$FX/playlist PLAYLIST=$FX/playlist/list.m3u8
+python3 - "$HUGE_PNG" "$DEEP_JSON" "$DEEP_YAML" <<'PY'
+import struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack('>I', len(data)) + kind + data + struct.pack('>I', zlib.crc32(kind + data) & 0xffffffff)
+open(sys.argv[1], 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 100000, 100000, 8, 2, 0, 0, 0))
+                              + chunk(b'IDAT', zlib.compress(b'\x00' * 1000)) + chunk(b'IEND', b''))
+open(sys.argv[2], 'w').write('[' * 1000000)
+deep = '[' * 100000 + ']' * 100000
+open(sys.argv[3], 'w').write("%YAML:1.0\n---\nimage_width: [ '\"', " + deep + ", '\"' ]\n")
+PY
+truncate -s 17M "$BIG_JSON"
+BIG_ICC=$FX/big.icc
+truncate -s 65M "$BIG_ICC"
+mkdir -p "$PLAYLIST_DIR"
+mkfifo "$PLAYLIST_DIR/seg.ts"
+printf '#EXTM3U\n#EXT-X-TARGETDURATION:10\n#EXTINF:10.0,\nseg.ts\n#EXT-X-ENDLIST\n' >"$PLAYLIST"
 FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING BOARD_DIR BOARD_JSON BOARD_PNG MISSING_JSON LIE_BOARD FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
           LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST SCENE BOARD BOARD_25H9 BOARD_BAD VIEWS VIEW_PNG
-          SIZES_OK SIZES_TWICE SIZES_ZERO CAMERA_3K)
+          SIZES_OK SIZES_TWICE SIZES_ZERO CAMERA_3K HUGE_PNG DEEP_JSON BIG_JSON DEEP_YAML PLAYLIST_DIR PLAYLIST FIFO_JSON BIG_ICC)
 
 # What the fixtures are: names, kinds, modes, sizes, link targets, and
 # inodes and modification times (a file replaced or written to changes them).
