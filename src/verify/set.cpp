@@ -1,13 +1,13 @@
 // A run's files against the run's own manifest: every page there, once,
 // in every format, so a deleted or doubled file cannot pass unnoticed.
 #include <algorithm>
-#include <map>
-
 #include <cmath>
+#include <map>
 
 #include "chromatag/units.hpp"
 #include "chromatag/verify.hpp"
 #include "common/text.hpp"
+#include "io/input_file.hpp"
 #include "verify/files.hpp"
 
 namespace chromatag {
@@ -81,6 +81,7 @@ std::string page_differing(const std::vector<ManifestTag>& f, const std::vector<
 Manifest read_run_manifest(const std::filesystem::path& path) {
     const std::string where = path.string();
     std::error_code ec;
+    if (const std::string kind = io::special_file(path); !kind.empty()) throw ReadError(where + ": is " + kind + ", not a regular file");
     if (!std::filesystem::is_regular_file(path, ec)) throw ReadError(where + ": no such file");
     if (std::filesystem::file_size(path, ec) > kMaxManifestBytes) throw ReadError(where + ": too large for a manifest");
     const Manifest m = parse_manifest(verify::read_all(path), where);
