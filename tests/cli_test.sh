@@ -244,14 +244,17 @@ INT="$TMP/interrupted"
 # Four copies of the family at 1200 dpi: several seconds of work on any machine.
 "$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
 pid=$!
-# The output folder is made once the program handles signals (a background
-# job starts with SIGINT ignored until then): interrupt it after that.
-for _ in $(seq 200); do [ -d "$INT" ] && break; sleep 0.05; done
-sleep 0.2
+# Signalled once a file is staged in the output folder's staging folder
+# (the program handles signals by then; a background job starts with
+# SIGINT ignored until it does): what is tested is that staged files go.
+staging() { [ -n "$(ls -A "$1"/.chromatag-staging-*/ 2>/dev/null | grep -v chromatag.lock)" ]; }
+wait_staging() { for _ in $(seq 600); do staging "$1" && return 0; sleep 0.05; done; return 1; }
+wait_staging "$INT" && staged=yes || staged=no
 kill -INT "$pid" 2>/dev/null
 wait "$pid"
 RC=$?
 LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, interrupted"
+check "gen interrupted: was interrupted with a file staged" test "$staged" = yes
 check "gen interrupted: exits 130" rc_is 130
 check "gen interrupted: says so" stderr_has "interrupted"
 check "gen interrupted: leaves no file" absent_or_empty "$INT"
@@ -261,12 +264,12 @@ ulimit -c 0
 for sig in HUP QUIT; do
     "$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
     pid=$!
-    for _ in $(seq 200); do [ -d "$INT" ] && break; sleep 0.05; done
-    sleep 0.2
+    wait_staging "$INT" && staged=yes || staged=no
     kill -"$sig" "$pid" 2>/dev/null
     wait "$pid"
     RC=$?
     LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, SIG$sig"
+    check "gen on SIG$sig: was signalled with a file staged" test "$staged" = yes
     check "gen on SIG$sig: exits 128 + SIG$sig" rc_is $((128 + $(kill -l "$sig")))
     check "gen on SIG$sig: leaves no file" absent_or_empty "$INT"
 done
@@ -275,11 +278,12 @@ done
 KILLED="$TMP/killed"
 "$GEN" --ids all --dpi 1200 --format png --out "$KILLED" -q >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 400); do [ -n "$(ls -A "$KILLED"/.chromatag-staging-*/ 2>/dev/null | grep -v chromatag.lock)" ] && break; sleep 0.05; done
+wait_staging "$KILLED" && staged=yes || staged=no
 kill -KILL "$pid" 2>/dev/null
 wait "$pid"
 RC=$?
 LAST_CMD="chromatag-gen --ids all --dpi 1200, killed while staging"
+check "gen killed: was killed with a file staged" test "$staged" = yes
 check "gen killed: exits 137" rc_is 137
 check "gen killed: leaves one hidden staging folder, nothing else" eval '[ "$(ls -A "$KILLED" | grep -c "^\.chromatag-staging-......$")" -eq 1 ] && [ "$(ls -A "$KILLED" | wc -l)" -eq 1 ]'
 run "$GEN" --ids 12 --format svg --out "$KILLED" -q
