@@ -52,6 +52,9 @@ LIE_BOARD=$FX/lie-board.json
 sed 's/"col":0,/"col":7,/' "$BOARD_JSON" >"$LIE_BOARD"
 FILE=$FX/file.txt
 printf 'a plain text file\n' >"$FILE"
+# The sheet's SVG with a CSS rule a browser applies and librsvg does not.
+STYLED_SVG=$FX/styled.svg
+sed 's|</svg>|<style>@media all { path { fill: white !important } }</style></svg>|' "$SHEET_SVG" >"$STYLED_SVG"
 # Tag size files as apriltag_ros's tags.yaml, and a camera file with three distortion coefficients.
 SIZES_OK=$FX/sizes.yaml SIZES_TWICE=$FX/sizes-twice.yaml SIZES_ZERO=$FX/sizes-zero.yaml CAMERA_3K=$FX/camera-3k.yml
 printf 'standalone_tags:\n  [\n    {id: 12, size: 0.03},\n    {id: 40, size: 0.05}\n  ]\n' >"$SIZES_OK"
@@ -174,7 +177,7 @@ truncate -s 65M "$BIG_ICC"
 mkdir -p "$PLAYLIST_DIR"
 mkfifo "$PLAYLIST_DIR/seg.ts"
 printf '#EXTM3U\n#EXT-X-TARGETDURATION:10\n#EXTINF:10.0,\nseg.ts\n#EXT-X-ENDLIST\n' >"$PLAYLIST"
-FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG MISSING BOARD_DIR BOARD_JSON BOARD_PNG MISSING_JSON LIE_BOARD FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
+FIXTURES=(SHEET_DIR SHEET_PDF SHEET_SVG SHEET_PNG STYLED_SVG MISSING BOARD_DIR BOARD_JSON BOARD_PNG MISSING_JSON LIE_BOARD FILE TEXT_PNG EMPTY_PNG TRUNC_PNG TRUNC_PDF TRUNC_SVG
           UNREADABLE_PNG EMPTY_DIR READ_ONLY JUNK_AVI PLAIN_PNG PLAIN_SVG PLAIN_PDF NOT_ICC MISSING_ICC FIFO
           LINK_TARGET LINK DANGLING ODD_OUT ANNOTATE_FIFO LONG LIE LIE_FRACTION LIE_HUGE LIE_CODE LIE_MODE
           LIE_VERSION LIE_SPACE LIE_MD5 LIE_SIZE LIE_PAPER FILE_MANIFEST SCENE BOARD BOARD_25H9 BOARD_BAD VIEWS VIEW_PNG
