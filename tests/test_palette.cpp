@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include <lcms2.h>
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/palette.hpp"
@@ -42,13 +43,44 @@ double exhaustive_best(const std::vector<Lab>& labs) {
     return best;
 }
 
+// Lab(D65) an sRGB camera records for device values, by another route than
+// CameraView's: Little CMS from the profile's own ICC bytes to sRGB
+// (relative colorimetric), clipped, then OpenCV's sRGB to Lab.
+std::vector<Lab> camera_lab(const Profile& device, const std::vector<double>& values) {
+    const std::vector<std::uint8_t> icc = device.icc();
+    cmsHPROFILE in = cmsOpenProfileFromMem(icc.data(), static_cast<cmsUInt32Number>(icc.size()));
+    cmsHPROFILE srgb = cmsCreate_sRGBProfile();
+    const int n = device.channels();
+    const cmsUInt32Number format = n == 4 ? TYPE_CMYK_DBL : n == 1 ? TYPE_GRAY_DBL : TYPE_RGB_DBL;
+    cmsHTRANSFORM t = cmsCreateTransform(in, format, srgb, TYPE_RGB_DBL, INTENT_RELATIVE_COLORIMETRIC, cmsFLAGS_NOCACHE);
+    std::vector<double> scaled = values;
+    if (n == 4)
+        for (double& v : scaled) v *= 100;  // Little CMS's ink amounts are per cent
+    const std::size_t count = values.size() / static_cast<std::size_t>(n);
+    cv::Mat rgb(1, static_cast<int>(count), CV_64FC3);
+    cmsDoTransform(t, scaled.data(), rgb.ptr<double>(), static_cast<cmsUInt32Number>(count));
+    cmsDeleteTransform(t);
+    cmsCloseProfile(srgb);
+    cmsCloseProfile(in);
+    cv::Mat rgb32, lab;
+    cv::min(cv::max(rgb, 0.0), 1.0, rgb);  // the camera clips
+    rgb.convertTo(rgb32, CV_32FC3);
+    cv::cvtColor(rgb32, lab, cv::COLOR_RGB2Lab);
+    std::vector<Lab> out(count);
+    for (std::size_t i = 0; i < count; ++i) {
+        const cv::Vec3f v = lab.at<cv::Vec3f>(0, static_cast<int>(i));
+        out[i] = {v[0], v[1], v[2]};
+    }
+    return out;
+}
+
 double exhaustive_best(int levels) {
     std::vector<double> device;
     for (int r = 0; r < levels; ++r)
         for (int g = 0; g < levels; ++g)
             for (int b = 0; b < levels; ++b)
                 for (int c : {r, g, b}) device.push_back(static_cast<double>(c) / (levels - 1));
-    return exhaustive_best(CameraView(Profile::srgb()).lab(device));
+    return exhaustive_best(camera_lab(Profile::srgb(), device));
 }
 
 // Every CMYK colour of a grid (26 levels of C, M and Y, 6 of K) within the
@@ -62,7 +94,7 @@ double exhaustive_best_cmyk(const Profile& press, double ink_limit) {
                     const double v[4] = {c / 25.0, m / 25.0, y / 25.0, k / 5.0};
                     if (v[0] + v[1] + v[2] + v[3] <= ink_limit + 1e-9) device.insert(device.end(), v, v + 4);
                 }
-    return exhaustive_best(CameraView(press).lab(device));
+    return exhaustive_best(camera_lab(press, device));
 }
 
 Contrast opencv_contrast(const Palette& p) {
@@ -85,6 +117,21 @@ Contrast opencv_contrast(const Palette& p) {
 }
 
 }  // namespace
+
+// The palette's Lab targets are what the camera records, by the other
+// route too: each swatch's device values, through Little CMS and OpenCV.
+TEST(Palette, TargetsAreWhatAnSrgbCameraRecords) {
+    for (const char* name : {"srgb", "swop", "adobergb"}) {
+        const Profile profile = Profile::load(name);
+        const Palette p = choose_palette(profile);
+        for (const Swatch& w : p.swatches) {
+            const Lab want = camera_lab(profile, w.device).front();
+            EXPECT_NEAR(w.lab.L, want.L, 0.5) << name;
+            EXPECT_NEAR(w.lab.a, want.a, 0.5) << name;
+            EXPECT_NEAR(w.lab.b, want.b, 0.5) << name;
+        }
+    }
+}
 
 TEST(Palette, SeedPaletteMatchesTheMeasuredFigures) {
     // ../shared notes: a* 92.6, b* 77.8 on an sRGB screen (OpenCV's Lab).
