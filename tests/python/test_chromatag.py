@@ -363,6 +363,29 @@ def test_generate_writes_what_the_program_writes(sheets, tmp_path):
     assert manifest == run_manifest
 
 
+def test_detect_finds_what_the_sheet_carries(tmp_path):
+    """The module against the sheet's own truth, not against the programs:
+    every tag of the manifest, by its ids, each size-square corner where the
+    manifest puts it (OpenCV's convention: pixel i's centre at i). Cells of
+    3.175 mm at 400 dpi are 50 pixels exactly, so the PNG keeps every size;
+    a tag's place moves by at most half a pixel to sit on whole pixels."""
+    manifest = chromatag.generate("12,40,5:9,300", size="25.4mm", formats=("png",), dpi=400, out=tmp_path)
+    _, frame = next(chromatag.frames(tmp_path / "sheet.png"))
+    ppm = 400 / 25.4
+    assert frame.shape[:2] == (round(297 * ppm), round(210 * ppm))
+    found = chromatag.Detector().detect(frame)
+    tags = [t for page in manifest["pages"] for t in page["tags"]]
+    assert sorted((d.a.id, d.b.id) for d in found) == sorted((t["a"], t["b"]) for t in tags) == [(5, 9), (12, 12), (40, 40), (300, 300)]
+    for t in tags:
+        d = next(d for d in found if (d.a.id, d.b.id) == (t["a"], t["b"]))
+        (cx, cy), half = t["centre_mm"], t["size_mm"] / 2
+        want = [((cx + sx * half) * ppm - 0.5, (cy + sy * half) * ppm - 0.5) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        corners = np.asarray(d.corners)
+        for w in want:
+            assert np.min(np.hypot(*(corners - w).T)) < 0.6, (t, w, corners)
+        assert np.hypot(d.centre[0] - (cx * ppm - 0.5), d.centre[1] - (cy * ppm - 0.5)) < 0.6
+
+
 def test_verify_reports_as_the_program(sheets):
     folder, manifest = sheets
     files = [str(folder / "out" / n) for n in ("sheet.pdf", "sheet.svg", "sheet.png")]
