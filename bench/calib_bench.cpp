@@ -139,13 +139,17 @@ Solved calibrate_chromatag(const std::vector<std::vector<Detection>>& detections
 }
 
 // ChArUco as its documentation has it: markers with the default
-// parameters, then the chessboard corners interpolated between them and
-// refined (interpolateCornersCharuco runs cornerSubPix on them).
+// parameters, a second look for the board's markers missed
+// (refineDetectedMarkers, the analogue of ChromaTag's second look), then
+// the chessboard corners interpolated between them and refined
+// (interpolateCornersCharuco runs cornerSubPix on them).
 ViewPoints charuco_points(const cv::Mat& frame, const cv::Ptr<cv::aruco::CharucoBoard>& board, const cv::Point3d& board_in_print) {
     ViewPoints v;
-    std::vector<std::vector<cv::Point2f>> markers;
+    std::vector<std::vector<cv::Point2f>> markers, rejected;
     std::vector<int> ids;
-    cv::aruco::detectMarkers(frame, board->dictionary, markers, ids);
+    const cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
+    cv::aruco::detectMarkers(frame, board->dictionary, markers, ids, parameters, rejected);
+    cv::aruco::refineDetectedMarkers(frame, board, markers, ids, rejected);
     if (ids.empty()) return v;
     cv::aruco::interpolateCornersCharuco(markers, ids, frame, board, v.charuco, v.ids);
     for (std::size_t i = 0; i < v.ids.size(); ++i) {
@@ -170,7 +174,9 @@ Solved calibrate_charuco(const std::vector<ViewPoints>& views, const cv::Ptr<cv:
     }
     try {
         cv::Mat k, d;
-        c.rms = cv::aruco::calibrateCameraCharuco(corners, ids, board, size, k, d);
+        // The same termination criteria as chromatag-calibrate's (src/calibrate/calibrate.cpp).
+        c.rms = cv::aruco::calibrateCameraCharuco(corners, ids, board, size, k, d, cv::noArray(), cv::noArray(), 0,
+                                                  chromatag::kCalibrationCriteria);
         c.matrix = cv::Matx33d(k);
         c.distortion.assign(d.begin<double>(), d.end<double>());
         c.ok = true;

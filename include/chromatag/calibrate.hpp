@@ -63,6 +63,10 @@ CHROMATAG_EXPORT std::optional<BoardPose> estimate_board_pose(const BoardView& v
 // distortion coefficients and four intrinsics with room for error.
 inline constexpr int kMinCalibrationTags = 4;
 inline constexpr int kMinCalibrationViews = 4;
+// When cv::calibrateCamera stops: 100 iterations or a step of 1e-12
+// (OpenCV's default is 30 or DBL_EPSILON; more iterations let the
+// distortion settle).
+inline const cv::TermCriteria kCalibrationCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
 struct CalibrationOptions {
     int min_tags = kMinCalibrationTags;    // at least 1
     int min_views = kMinCalibrationViews;  // at least 3

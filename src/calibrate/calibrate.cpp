@@ -74,9 +74,8 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
     cv::Mat K = cv::Mat::eye(3, 3, CV_64F), dist;  // CALIB_FIX_ASPECT_RATIO takes its ratio from K
     std::vector<cv::Mat> rvecs, tvecs;
     cv::Mat std_intrinsics, std_extrinsics, per_view;
-    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12);
     c.rms_px = cv::calibrateCamera(object_points, image_points, image_size, K, dist, rvecs, tvecs, std_intrinsics,
-                                   std_extrinsics, per_view, options.flags, criteria);
+                                   std_extrinsics, per_view, options.flags, kCalibrationCriteria);
     if (!std::isfinite(c.rms_px)) throw std::runtime_error("calibration did not converge");
     K.convertTo(K, CV_64F);
     dist.convertTo(dist, CV_64F);
