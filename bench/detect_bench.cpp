@@ -25,6 +25,7 @@
 #include "detect/channels.hpp"
 
 #include "scenes.hpp"
+#include "tuning.hpp"
 
 using namespace chromatag;
 using chromatag::detect::a_channel;
@@ -288,19 +289,7 @@ int main(int argc, char** argv) {
         lo.channel = ChromaChannel::opponent_and_lightness;  // chromatag-detect --channel opponent+lightness
         systems.push_back(make("Chroma +L", lo, false));
     }
-    // Tuned alike: the floor that is the same share of the black-and-white
-    // print's 255 levels as ChromaTag's floor is of its palette's gap on the
-    // opponent channel.
-    cv::Mat swatches(1, 4, CV_8UC3);
-    for (int bits = 0; bits < 4; ++bits) {
-        const auto& c = colour.swatches[static_cast<std::size_t>(bits)].srgb;
-        swatches.at<cv::Vec3b>(0, bits) = cv::Vec3b(static_cast<uchar>(std::lround(c[2] * 255)), static_cast<uchar>(std::lround(c[1] * 255)),
-                                                    static_cast<uchar>(std::lround(c[0] * 255)));
-    }
-    const cv::Mat levels = opponent_channel(swatches);
-    const int gap = std::min(levels.at<uchar>(0, kBitA), levels.at<uchar>(0, kBitA | kBitB)) -
-                    std::max(levels.at<uchar>(0, 0), levels.at<uchar>(0, kBitB));
-    const int alike_floor = static_cast<int>(std::lround(255.0 * min_diff / gap));
+    const int gap = bench::opponent_gap(colour), alike_floor = bench::april_floor_alike(colour, min_diff);
     if (far) {
         DetectorOptions fo = co;
         fo.channel = ChromaChannel::opponent;

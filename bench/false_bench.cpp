@@ -23,9 +23,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "chromatag/detect.hpp"
+#include "chromatag/palette.hpp"
 #include "chromatag/simulate.hpp"
 
 #include "scenes.hpp"
+#include "tuning.hpp"
 
 using namespace chromatag;
 namespace fs = std::filesystem;
@@ -35,7 +37,7 @@ namespace {
 // A row of the table: the photographs as they are, or one preset.
 struct Row {
     std::string name;
-    int frames = 0, chroma = 0, a_only = 0, april = 0;
+    int frames = 0, chroma = 0, a_only = 0, april = 0, april_alike = 0;
 };
 
 // One frame to make of each photograph: as it is (no capture), or a
@@ -54,7 +56,7 @@ CameraSettings camera_of(const Capture& c) {
 }
 
 struct Found {
-    std::vector<Detection> chroma, april;
+    std::vector<Detection> chroma, april, april_alike;
 };
 
 bool parse_sizes(std::string list, std::vector<cv::Size>& sizes) {
@@ -111,29 +113,33 @@ int main(int argc, char** argv) {
     DetectorOptions ao;
     ao.mode = TagMode::april;
     ao.max_hamming = 2;
-    Detector chroma(family, co), april(family, ao);
+    // And tuned alike, as chromatag-bench-detect tunes it: the floor that is
+    // the same share of 255 as ChromaTag's default floor of its palette's gap.
+    DetectorOptions alike = ao;
+    alike.min_white_black_diff = bench::april_floor_alike(choose_palette(Profile::srgb()), 30);
+    Detector chroma(family, co), april(family, ao), april_alike(family, alike);
 
-    std::vector<Row> rows = {{"as is", 0, 0, 0, 0}};
+    std::vector<Row> rows = {{"as is", 0, 0, 0, 0, 0}};
     std::vector<Job> jobs = {{0, nullptr}};
     if (!quick)
         for (const SimPreset& p : simulation_presets()) {
             if (p.name == "distance" || p.name == "default") continue;  // geometry only, or repeats
-            rows.push_back({p.name, 0, 0, 0, 0});
+            rows.push_back({p.name, 0, 0, 0, 0, 0});
             for (const Capture& c : p.captures) jobs.push_back({rows.size() - 1, &c});
         }
 
     std::printf("chromatag-bench-false: %zu photographs from %s without tags, %s; tag36h11, max_hamming 2.\n"
                 "ChromaTag: the detector's defaults%s on the BGR frame (tags with code A alone count too);\n"
-                "AprilTag: april mode on the grey frame. Every detection is false.\n\n",
+                "AprilTag: april mode on the grey frame, at its default floor and tuned alike (floor %d). Every detection is false.\n\n",
                 photos.size(), data.c_str(),
                 quick ? "as they are" : "as they are and through every capture of the presets but distance and default",
-                lightness ? " but the channel, opponent+lightness" : once ? " but --no-retry-undecoded" : "");
+                lightness ? " but the channel, opponent+lightness" : once ? " but --no-retry-undecoded" : "", *alike.min_white_black_diff);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> found;
     std::vector<Row> totals;
     int detected = 0;  // frames made and detected, not reused
     for (cv::Size size : sizes) {
-        Row total{std::to_string(size.width) + "x" + std::to_string(size.height), 0, 0, 0, 0};
+        Row total{std::to_string(size.width) + "x" + std::to_string(size.height), 0, 0, 0, 0, 0};
         for (std::size_t p = 0; p < photos.size(); ++p) {
             const cv::Mat photo = cv::imread(photos[p].string(), cv::IMREAD_COLOR);
             if (photo.empty()) continue;
@@ -149,7 +155,7 @@ int main(int argc, char** argv) {
                     const cv::Mat frame = job.capture ? simulate_camera(scene, *job.capture, 1000 * p + j) : scene;
                     cv::Mat grey;
                     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
-                    out = {chroma.detect(frame), april.detect(grey)};
+                    out = {chroma.detect(frame), april.detect(grey), april_alike.detect(grey)};
                     ++detected;
                     if (job.capture && job.capture->noise == 0) seen[camera_of(*job.capture)] = out;
                 }
@@ -172,22 +178,30 @@ int main(int argc, char** argv) {
                     std::snprintf(line, sizeof line, "id %d, hamming %d", d.a.id, d.a.hamming);
                     found.push_back("AprilTag | " + where + " | " + line);
                 }
+                for (const Detection& d : out.april_alike) {
+                    ++row.april_alike, ++total.april_alike;
+                    std::snprintf(line, sizeof line, "id %d, hamming %d", d.a.id, d.a.hamming);
+                    found.push_back("AprilTag tuned alike | " + where + " | " + line);
+                }
             }
         }
         totals.push_back(total);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    std::printf("| preset | frames | ChromaTag false | of them code A only | AprilTag false |\n| --- | --- | --- | --- | --- |\n");
-    Row all{"total", 0, 0, 0, 0};
+    std::printf("| preset | frames | ChromaTag false | of them code A only | AprilTag false, tuned alike (floor %d) | AprilTag false, default floor |\n"
+                "| --- | --- | --- | --- | --- | --- |\n", *alike.min_white_black_diff);
+    Row all{"total", 0, 0, 0, 0, 0};
+    const auto print = [](const std::string& name, const Row& r) {
+        std::printf("| %s | %d | %d | %d | %d | %d |\n", name.c_str(), r.frames, r.chroma, r.a_only, r.april_alike, r.april);
+    };
     for (const Row& r : rows) {
-        std::printf("| %s | %d | %d | %d | %d |\n", r.name.c_str(), r.frames, r.chroma, r.a_only, r.april);
-        all.frames += r.frames, all.chroma += r.chroma, all.a_only += r.a_only, all.april += r.april;
+        print(r.name, r);
+        all.frames += r.frames, all.chroma += r.chroma, all.a_only += r.a_only, all.april += r.april, all.april_alike += r.april_alike;
     }
     if (totals.size() > 1)
-        for (const Row& r : totals)
-            std::printf("| total %s | %d | %d | %d | %d |\n", r.name.c_str(), r.frames, r.chroma, r.a_only, r.april);
-    std::printf("| **total** | %d | %d | %d | %d |\n", all.frames, all.chroma, all.a_only, all.april);
+        for (const Row& r : totals) print("total " + r.name, r);
+    print("**total**", all);
     std::printf("\n%zu false detections%s\n", found.size(), found.empty() ? "." : " (system | photo, frame, preset / capture | ids):");
     for (const std::string& f : found) std::printf("- %s\n", f.c_str());
     std::printf("\n%d frames, %d of them made and detected (the rest repeat a noiseless camera already run on the same\n"
