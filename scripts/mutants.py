@@ -102,7 +102,8 @@ def run(list_path, scratch, jobs, ids):
     src, build = pathlib.Path(scratch) / "src", pathlib.Path(scratch) / "build"
     logs = pathlib.Path(scratch) / "logs"
     logs.mkdir(exist_ok=True)
-    union = "|".join(f"({m['tests']})" for m in mutants)
+    # One alternation, no groups: CMake's regular expressions take at most 9.
+    union = "|".join(sorted({word for m in mutants for word in m["tests"].split("|")}))
     print(f"mutants: the unmutated copy against the tests of {len(mutants)} mutants")
     if not ctest(build, union, jobs, logs / "baseline.log"):
         sys.exit(f"mutants: the unmutated copy fails its tests (see {logs / 'baseline.log'}): fix that first")
