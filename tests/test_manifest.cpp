@@ -149,3 +149,16 @@ TEST(Manifest, CodesOutsideTheFamilyAreNamed) {
         EXPECT_NE(std::string(e.what()).find("manifest field set.tags is not an id list of tag36h11"), std::string::npos) << e.what();
     }
 }
+
+// Text nested far deeper than a manifest is refused as it is read, not
+// parsed into gigabytes first.
+TEST(Manifest, DeepNestingIsRefusedAsItIsRead) {
+    const std::string deep(100000, '[');
+    try {
+        parse_manifest(deep, "m.json");
+        ADD_FAILURE() << "100000 brackets read";
+    } catch (const ReadError& e) {
+        EXPECT_EQ(std::string(e.what()), "m.json: not a ChromaTag manifest (nested more than 16 deep)");
+    }
+    EXPECT_EQ(error_of(good()), "") << "the good manifest nests less";
+}

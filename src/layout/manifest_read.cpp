@@ -170,9 +170,16 @@ Manifest read(const Fields& f, const json& j) {
 }  // namespace
 
 Manifest parse_manifest(const std::string& text, const std::string& where) {
+    // A manifest nests 5 deep; far deeper text is refused as it is read (30 MB
+    // of brackets took 2.3 GB before the parser failed).
+    constexpr int kMaxDepth = 16;
+    const auto shallow = [&](int depth, json::parse_event_t, json&) {
+        if (depth > kMaxDepth) throw ReadError(where + ": not a ChromaTag manifest (nested more than " + std::to_string(kMaxDepth) + " deep)");
+        return true;
+    };
     json j;
     try {
-        j = json::parse(text);
+        j = json::parse(text, shallow);
     } catch (const json::exception& e) {
         throw ReadError(where + ": malformed ChromaTag manifest (" + e.what() + ")");
     }

@@ -13,8 +13,8 @@
 namespace chromatag {
 namespace {
 
-// 587 tags take 60 KB; a run's manifest is never near this.
-constexpr std::uintmax_t kMaxManifestBytes = 256u << 20;
+// 587 tags take 60 KB, all 65535 of tagCircle49h12 7 MB; a run's manifest is never near this.
+constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;
 
 std::vector<TagSpec> specs_of(const std::vector<ManifestTag>& page) {
     std::vector<TagSpec> specs;
