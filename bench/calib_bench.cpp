@@ -139,17 +139,18 @@ Solved calibrate_chromatag(const std::vector<std::vector<Detection>>& detections
 }
 
 // ChArUco as its documentation has it: markers with the default
-// parameters, a second look for the board's markers missed
-// (refineDetectedMarkers, the analogue of ChromaTag's second look), then
-// the chessboard corners interpolated between them and refined
-// (interpolateCornersCharuco runs cornerSubPix on them).
-ViewPoints charuco_points(const cv::Mat& frame, const cv::Ptr<cv::aruco::CharucoBoard>& board, const cv::Point3d& board_in_print) {
+// parameters, then the chessboard corners interpolated between them and
+// refined (interpolateCornersCharuco runs cornerSubPix on them). With
+// `refine`, a second look for the board's markers missed first
+// (refineDetectedMarkers, the analogue of ChromaTag's second look).
+ViewPoints charuco_points(const cv::Mat& frame, const cv::Ptr<cv::aruco::CharucoBoard>& board, const cv::Point3d& board_in_print,
+                          bool refine) {
     ViewPoints v;
     std::vector<std::vector<cv::Point2f>> markers, rejected;
     std::vector<int> ids;
     const cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
     cv::aruco::detectMarkers(frame, board->dictionary, markers, ids, parameters, rejected);
-    cv::aruco::refineDetectedMarkers(frame, board, markers, ids, rejected);
+    if (refine) cv::aruco::refineDetectedMarkers(frame, board, markers, ids, rejected);
     if (ids.empty()) return v;
     cv::aruco::interpolateCornersCharuco(markers, ids, frame, board, v.charuco, v.ids);
     for (std::size_t i = 0; i < v.ids.size(); ++i) {
@@ -312,7 +313,8 @@ struct RunResult {
     // off (interpolateCornersCharuco returns them +0.5 px in x and y).
     // chroma: two rounds, as chromatag-calibrate (the second's corners
     // straightened through the first's camera); chroma_once: the first alone.
-    SystemRun chroma, chroma_once, charuco, charuco_fixed;
+    // charuco_refined: with refineDetectedMarkers, half pixel off too.
+    SystemRun chroma, chroma_once, charuco, charuco_fixed, charuco_refined;
 };
 
 RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::vector<ViewPose>& poses, const ViewRenderer& renderer,
@@ -320,7 +322,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
     RunResult r;
     r.setting = s.name, r.occluded = occluded;
     r.chroma.name = "ChromaTag", r.chroma_once.name = "ChromaTag, one round", r.charuco.name = "ChArUco",
-    r.charuco_fixed.name = "ChArUco, half pixel off";
+    r.charuco_fixed.name = "ChArUco, half pixel off", r.charuco_refined.name = "ChArUco + refineDetectedMarkers, half pixel off";
     cv::Mat chroma_print = prints.chroma, charuco_print = prints.charuco;
     if (occluded) {
         chroma_print = prints.chroma.clone(), charuco_print = prints.charuco.clone();
@@ -343,14 +345,16 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
         r.chroma.detections.push_back(detector.detect(a));
         r.chroma.views.push_back(chromatag_points(r.chroma.detections.back(), prints.board, prints.chroma_origin));
         frames.push_back(a);
-        r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin));
+        r.charuco.views.push_back(charuco_points(b, charuco, prints.charuco_origin, false));
+        r.charuco_refined.views.push_back(charuco_points(b, charuco, prints.charuco_origin, true));
     }
     std::fprintf(stderr, "\n");
     r.charuco_fixed.views = r.charuco.views;
-    for (ViewPoints& v : r.charuco_fixed.views) {
-        for (cv::Point2f& p : v.charuco) p -= cv::Point2f(0.5f, 0.5f);
-        for (cv::Point2f& p : v.image) p -= cv::Point2f(0.5f, 0.5f);
-    }
+    for (SystemRun* c : {&r.charuco_fixed, &r.charuco_refined})
+        for (ViewPoints& v : c->views) {
+            for (cv::Point2f& p : v.charuco) p -= cv::Point2f(0.5f, 0.5f);
+            for (cv::Point2f& p : v.image) p -= cv::Point2f(0.5f, 0.5f);
+        }
     const Camera& cam = renderer.camera();
     r.chroma.corners = corner_truth(r.chroma.views, poses, cam, true);
     // As chromatag-calibrate does: a first calibration, then the frames
@@ -385,7 +389,7 @@ RunResult run(const Setting& s, bool occluded, const Prints& prints, const std::
     }
     r.chroma.first[kViews] = r.chroma.all;
     r.chroma_once.first[kViews] = r.chroma_once.all;
-    for (SystemRun* c : {&r.charuco, &r.charuco_fixed}) {
+    for (SystemRun* c : {&r.charuco, &r.charuco_fixed, &r.charuco_refined}) {
         c->corners = corner_truth(c->views, poses, cam, false);
         c->all = calibrate_charuco(c->views, charuco, size);
         for (int n : {5, 10, 15}) c->first[n] = calibrate_charuco({c->views.begin(), c->views.begin() + n}, charuco, size);
@@ -419,7 +423,7 @@ void print_run(const RunResult& r, const Camera& truth) {
     std::printf("\n### %s%s\n\n", r.setting.c_str(), r.occluded ? ", a third of each board hidden" : "");
     std::printf("| system | views used | corners a view | fx | fy | cx | cy | RMS reprojection px | corners against truth: RMS px | mean offset px |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed}) {
+    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed, &r.charuco_refined}) {
         const Solved& c = s->all;
         if (!c.ok) {
             std::printf("| %s | %d/%d | %.1f | failed: %s | | | | | %.3f | %+.2f %+.2f |\n", s->name.c_str(), c.views, kViews,
@@ -437,7 +441,7 @@ void print_run(const RunResult& r, const Camera& truth) {
     std::printf("\n| system | k1 | k2 | p1 | p2 | k3 |\n| --- | --- | --- | --- | --- | --- |\n");
     std::printf("| truth | %.4f | %.4f | %.5f | %.5f | %.4f |\n", truth.distortion[0], truth.distortion[1], truth.distortion[2],
                 truth.distortion[3], truth.distortion[4]);
-    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed})
+    for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed, &r.charuco_refined})
         if (s->all.ok && s->all.distortion.size() >= 5) {
             const std::vector<double>& d = s->all.distortion;
             std::printf("| %s | %.4f | %.4f | %.5f | %.5f | %.4f |\n", s->name.c_str(), d[0], d[1], d[2], d[3], d[4]);
@@ -571,14 +575,18 @@ int main(int argc, char** argv) {
         std::printf("\nTargets (default capture, ChromaTag): corners within +-0.03 px on average and 0.15 px RMS of the truth, "
                     "fx, fy, cx, cy within 0.05%% -> %s\n", met ? "met" : "NOT met");
         for (const RunResult& r : results) {
+            // ChArUco at its best: with or without refineDetectedMarkers, whichever is better here.
             const Solved& x = r.chroma.all;
-            const Solved& y = r.charuco_fixed.all;
-            const double wx = x.ok ? worst(errors(x, truth)) : 1e9, wy = y.ok ? worst(errors(y, truth)) : 1e9;
+            const Solved& plain = r.charuco_fixed.all, &refined = r.charuco_refined.all;
+            const double wp = plain.ok ? worst(errors(plain, truth)) : 1e9, wr = refined.ok ? worst(errors(refined, truth)) : 1e9;
+            const Solved& y = wr < wp ? refined : plain;
+            const double wx = x.ok ? worst(errors(x, truth)) : 1e9, wy = std::min(wp, wr);
             char cx[32] = "failed", cy[32] = "failed";
             if (x.ok) std::snprintf(cx, sizeof cx, "%.3f%%", wx);
             if (y.ok) std::snprintf(cy, sizeof cy, "%.3f%%", wy);
-            std::printf("  %s%s: ChromaTag's worst %s, ChArUco's (half pixel off) %s -> %s\n", r.setting.c_str(),
-                        r.occluded ? ", a third hidden" : "", cx, cy, wx <= wy ? "ChromaTag at most ChArUco's" : "ChArUco better");
+            std::printf("  %s%s: ChromaTag's worst %s, ChArUco's best (half pixel off, %s) %s -> %s\n", r.setting.c_str(),
+                        r.occluded ? ", a third hidden" : "", cx, wr < wp ? "refined" : "as documented", cy,
+                        wx <= wy ? "ChromaTag at most ChArUco's" : "ChArUco better");
         }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("Run: %.0f s in all, %.0f s of it rendering %zu views.\n", seconds, render_seconds, results.size() * poses.size() * 2);
@@ -588,7 +596,7 @@ int main(int argc, char** argv) {
             j["truth"] = {{"fx", k(0, 0)}, {"fy", k(1, 1)}, {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"distortion", truth.distortion}};
             for (const RunResult& r : results) {
                 nlohmann::json run_json = {{"setting", r.setting}, {"occluded", r.occluded}};
-                for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed}) {
+                for (const SystemRun* s : {&r.chroma, &r.chroma_once, &r.charuco, &r.charuco_fixed, &r.charuco_refined}) {
                     nlohmann::json sj = to_json(s->all, truth);
                     sj["corner_rms_px"] = s->corners.rms;
                     sj["corner_mean_offset_px"] = {s->corners.mean.x, s->corners.mean.y};
