@@ -85,7 +85,13 @@ TEST(Mutation, SwappedTagsFail) {
     TempDir dir;
     Sheet s = sheet_of("12,40");
     std::swap(s.pages[0].tags[0].spec, s.pages[0].tags[1].spec);  // the manifest swaps them, the cells do not
-    for (const auto& path : write_all(s, dir, "swap")) EXPECT_FALSE(verify_file(path, options()).ok()) << path;
+    for (const auto& path : write_all(s, dir, "swap")) {
+        const FileResult r = verify_file(path, options());
+        EXPECT_FALSE(r.ok()) << path;
+        // Each is found, but where the other was stated.
+        EXPECT_NE(problems(r).find("tag 12: centre 41."), std::string::npos) << problems(r);
+        EXPECT_NE(problems(r).find("tag 40: centre 41."), std::string::npos) << problems(r);
+    }
 }
 
 TEST(Mutation, MissingAndDuplicatedTagsFail) {
@@ -125,7 +131,9 @@ TEST(Mutation, WrongPaletteFails) {
         pdf.getTrailer().getKey("/Info").replaceKey(kPdfManifestKey,
                                                     QPDFObjectHandle::newUnicodeString(manifest_json(sheet_of("12,40"))));
     });
-    EXPECT_FALSE(verify_file(dir / "p.pdf", options()).ok());
+    const FileResult pdf = verify_file(dir / "p.pdf", options());
+    EXPECT_FALSE(pdf.ok());
+    EXPECT_NE(problems(pdf).find("manifest's palette"), std::string::npos) << problems(pdf);
 }
 
 TEST(Mutation, PageScaledTo97PercentFails) {
@@ -150,6 +158,7 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     write_png(dir / "s2.png", page, stated, Profile::srgb().icc());
     r = verify_file(dir / "s2.png", options());
     EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("edge"), std::string::npos) << problems(r);
     // The same rewrite unscaled passes: the failure is the scaling's.
     write_png(dir / "s3.png", img, stated, Profile::srgb().icc());
     r = verify_file(dir / "s3.png", options());
