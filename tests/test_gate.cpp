@@ -435,3 +435,44 @@ TEST(Gate, APngAtAnotherResolutionIsNotTheRuns) {
     ASSERT_EQ(set.problems.size(), 1u) << joined(set.problems);
     EXPECT_EQ(set.problems[0], (dir / "finer" / "sheet-p2.png").string() + ": is at 300.00 dpi, the run wrote its PNGs at 150.00");
 }
+
+// One cell at each edge of the grid (the quiet zone's first and last
+// column and row), each in a file of its own with its b* bit flipped (its
+// a* bit kept, so the a* quad is found as before): each is found, by its
+// place.
+TEST(Gate, EveryCellOfTheGridIsChecked) {
+    TempDir dir;
+    const Png png(dir);
+    const ManifestTag& t = png.manifest.pages[0][0];
+    const CellGrid grid = compose(family(), t.spec);
+    const int last = grid.width - 1;
+    for (const cv::Point& p : {cv::Point(0, 5), cv::Point(last, 4), cv::Point(5, 0), cv::Point(4, last)}) {
+        cv::Mat img = png.pixels.clone();
+        const CellMm c = cell_mm(t, p.x, p.y);
+        img(png.box(c.x, c.y, c.edge, c.edge)).setTo(png.colour(grid.at(p.x, p.y) ^ kBitB));
+        write_png(dir / "edge.png", img, png.stated, Profile::srgb().icc(), 300);
+        const FileResult r = verify_file(dir / "edge.png", options());
+        const std::string where = "column " + std::to_string(p.x) + ", row " + std::to_string(p.y);
+        ASSERT_EQ(r.tags.size(), 4u) << problems(r);
+        ASSERT_EQ(r.tags[0].found, 1) << where << "\n" << problems(r);
+        EXPECT_EQ(r.tags[0].wrong_cells, 1) << where << "\n" << problems(r);
+        EXPECT_EQ(count(problems(r), "tag 0: 1 cell differs from its code (" + where + " is a"), 1u) << problems(r);
+    }
+}
+
+// A cell with its b* bit alone wrong: its a* bit is right, so only a
+// check of both bits sees it.
+TEST(Gate, ACellWithOnlyItsBBitWrongFails) {
+    TempDir dir;
+    const Png png(dir);
+    const ManifestTag& t = png.manifest.pages[0][0];
+    const CellGrid grid = compose(family(), t.spec);
+    cv::Mat img = png.pixels.clone();
+    const CellMm c = cell_mm(t, 4, 4);
+    img(png.box(c.x, c.y, c.edge, c.edge)).setTo(png.colour(grid.at(4, 4) ^ kBitB));
+    write_png(dir / "b.png", img, png.stated, Profile::srgb().icc(), 300);
+    const FileResult r = verify_file(dir / "b.png", options());
+    ASSERT_EQ(r.tags[0].found, 1) << problems(r);
+    EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
+    EXPECT_EQ(count(problems(r), "tag 0: 1 cell differs from its code (column 4, row 4 is a"), 1u) << problems(r);
+}
