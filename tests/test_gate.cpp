@@ -476,3 +476,20 @@ TEST(Gate, ACellWithOnlyItsBBitWrongFails) {
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     EXPECT_EQ(count(problems(r), "tag 0: 1 cell differs from its code (column 4, row 4 is a"), 1u) << problems(r);
 }
+
+// A cell painted grey shows none of the palette's colours: it is wrong,
+// whichever colour it is nearest to.
+TEST(Gate, ACellInNoPaletteColourFails) {
+    TempDir dir;
+    const Png png(dir);
+    const ManifestTag& t = png.manifest.pages[0][0];
+    cv::Mat img = png.pixels.clone();
+    const CellMm c = cell_mm(t, 5, 5);
+    img(png.box(c.x, c.y, c.edge, c.edge)).setTo(cv::Scalar(128, 128, 128));
+    write_png(dir / "grey.png", img, png.stated, Profile::srgb().icc(), 300);
+    const FileResult r = verify_file(dir / "grey.png", options());
+    ASSERT_EQ(r.tags[0].found, 1) << problems(r);
+    EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
+    EXPECT_EQ(count(problems(r), "(column 5, row 5 shows Lab (54, 0, "), 1u) << problems(r);
+    EXPECT_EQ(count(problems(r), "), no palette colour at pixel ("), 1u) << problems(r);
+}
