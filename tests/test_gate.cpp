@@ -9,6 +9,8 @@
 #include <qpdf/QPDFPageObjectHelper.hh>
 #include <zlib.h>
 
+#include <nlohmann/json.hpp>
+
 #include "chromatag/units.hpp"
 #include "common/text.hpp"
 #include "verify/png_manifest.hpp"
@@ -492,4 +494,22 @@ TEST(Gate, ACellInNoPaletteColourFails) {
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     EXPECT_EQ(count(problems(r), "(column 5, row 5 shows Lab (54, 0, "), 1u) << problems(r);
     EXPECT_EQ(count(problems(r), "), no palette colour at pixel ("), 1u) << problems(r);
+}
+
+// A manifest stating a tag 1 mm from where it is printed: found, and
+// failed for its place (the tolerance is 0.2 mm).
+TEST(Gate, ATagAMillimetreFromItsStatedPlaceFails) {
+    TempDir dir;
+    const Sheet s = sheet_at("0-3", 20);
+    nlohmann::json j = nlohmann::json::parse(manifest_json(s, 0, 1));
+    j["pages"][0]["tags"][2]["centre_mm"][1] = j["pages"][0]["tags"][2]["centre_mm"][1].get<double>() + 1.0;
+    const auto bytes = render_svg(s, 0);
+    save(dir / "moved.svg", with_manifest(std::string(bytes.begin(), bytes.end()), j.dump()));
+    const FileResult r = verify_file(dir / "moved.svg", options());
+    ASSERT_EQ(r.tags.size(), 4u) << problems(r);
+    EXPECT_EQ(r.tags[2].found, 1) << problems(r);
+    EXPECT_NEAR(r.tags[2].centre_error_mm, 1.0, 0.05);
+    EXPECT_EQ(count(problems(r), "tag 2: centre 0.9") + count(problems(r), "tag 2: centre 1.0"), 1u) << problems(r);
+    EXPECT_EQ(count(problems(r), " mm from its stated place (allowed 0.20)"), 1u) << problems(r);
+    for (const std::size_t i : {0u, 1u, 3u}) EXPECT_TRUE(r.tags[i].ok()) << problems(r);
 }
