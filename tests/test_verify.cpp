@@ -232,3 +232,21 @@ TEST(Verify, FilesThatAreNotOutputsAreNamed) {
     save(dir / "s.svg", render_svg(sheet_of("12"), 0));
     EXPECT_FALSE(verify_file(dir / "s.svg", bad).readable());
 }
+
+// A tag lost under a simulation asked for fails the file, naming the
+// preset and the capture: at 10 px across no detector reads tag36h11.
+TEST(Verify, ATagLostUnderSimulationFails) {
+    TempDir dir;
+    save(dir / "s.png", render_png(sheet_of("12"), 0, 150));
+    VerifyOptions o = options();
+    o.simulate = {"distance"};
+    const FileResult r = verify_file(dir / "s.png", o);
+    ASSERT_EQ(r.tags.size(), 1u) << problems(r);
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(problems(r).find("page 1 tag 12: lost under simulation distance / 10 px"), std::string::npos) << problems(r);
+    int lost = 0;
+    for (const SimulationResult& s : r.tags[0].simulations) lost += !s.decoded;
+    EXPECT_GE(lost, 1);
+    const std::string listed = problems(r);  // the read error's line (empty), then one a problem
+    EXPECT_EQ(static_cast<std::ptrdiff_t>(lost), std::count(listed.begin(), listed.end(), '\n') - 1) << listed;
+}
