@@ -250,3 +250,18 @@ TEST(Verify, ATagLostUnderSimulationFails) {
     const std::string listed = problems(r);  // the read error's line (empty), then one a problem
     EXPECT_EQ(static_cast<std::ptrdiff_t>(lost), std::count(listed.begin(), listed.end(), '\n') - 1) << listed;
 }
+
+// Printed 5:7 where the manifest says 5:9: the same code A, another code
+// B. The tag stated is not found, and the one printed is a stranger.
+TEST(Verify, ATagWithAnotherCodeBIsNotTheStatedTag) {
+    TempDir dir;
+    const std::string manifest = manifest_json(sheet_of("5:9,12"), 0, 1);
+    const auto svg = render_svg(sheet_of("5:7,12"), 0);
+    save(dir / "b.svg", with_manifest(std::string(svg.begin(), svg.end()), manifest));
+    const FileResult r = verify_file(dir / "b.svg", options());
+    ASSERT_EQ(r.tags.size(), 2u) << problems(r);
+    EXPECT_EQ(r.tags[0].found, 0) << problems(r);
+    EXPECT_TRUE(r.tags[1].ok()) << problems(r);
+    EXPECT_NE(problems(r).find("page 1 tag 5:9: not found"), std::string::npos) << problems(r);
+    EXPECT_NE(problems(r).find("page 1: unexpected tag 5:7 at ("), std::string::npos) << problems(r);
+}
