@@ -265,3 +265,44 @@ TEST(Verify, ATagWithAnotherCodeBIsNotTheStatedTag) {
     EXPECT_NE(problems(r).find("page 1 tag 5:9: not found"), std::string::npos) << problems(r);
     EXPECT_NE(problems(r).find("page 1: unexpected tag 5:7 at ("), std::string::npos) << problems(r);
 }
+
+// A PDF with a page more than its manifest (page 1 doubled) or a page less
+// cannot be the file its manifest describes.
+TEST(Verify, APdfWithPagesOtherThanItsManifestIsUnreadable) {
+    TempDir dir;
+    const Sheet s = sheet_of("0-39");
+    ASSERT_EQ(s.pages.size(), 2u);
+    save(dir / "doubled.pdf", render_pdf(s));
+    edit_pdf(dir / "doubled.pdf", [](QPDF& pdf) {
+        QPDFPageDocumentHelper pages(pdf);
+        pages.addPage(pages.getAllPages().at(0).getObjectHandle().shallowCopy(), false);
+    });
+    FileResult r = verify_file(dir / "doubled.pdf", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_EQ(r.read_error, (dir / "doubled.pdf").string() + ": has 3 pages, its manifest 2");
+    save(dir / "short.pdf", render_pdf(s));
+    edit_pdf(dir / "short.pdf", [](QPDF& pdf) {
+        QPDFPageDocumentHelper pages(pdf);
+        pages.removePage(pages.getAllPages().at(1));
+    });
+    r = verify_file(dir / "short.pdf", options());
+    EXPECT_EQ(r.read_error, (dir / "short.pdf").string() + ": has 1 pages, its manifest 2");
+}
+
+// A MediaBox need not start at 0 0: the same A4 page moved to start at
+// (100, 50) pt, its content moved with it, is the same page.
+TEST(Verify, APdfPageIsMeasuredFromItsMediaBoxsOrigin) {
+    TempDir dir;
+    save(dir / "s.pdf", render_pdf(sheet_of("12,40")));
+    edit_pdf(dir / "s.pdf", [](QPDF& pdf) {
+        for (QPDFPageObjectHelper& page : QPDFPageDocumentHelper(pdf).getAllPages()) {
+            const auto box = page.getAttribute("/MediaBox", false).getArrayAsRectangle();
+            page.getObjectHandle().replaceKey("/MediaBox", QPDFObjectHandle::newArray(QPDFObjectHandle::Rectangle(
+                                                               box.llx + 100, box.lly + 50, box.urx + 100, box.ury + 50)));
+            page.addPageContents(pdf.newStream("1 0 0 1 100 50 cm\n"), true);
+        }
+    });
+    const FileResult r = verify_file(dir / "s.pdf", options());
+    EXPECT_TRUE(r.ok()) << problems(r);
+    EXPECT_NEAR(r.manifest.paper_width_mm, 210, 1e-9);
+}
