@@ -513,3 +513,18 @@ TEST(Gate, ATagAMillimetreFromItsStatedPlaceFails) {
     EXPECT_EQ(count(problems(r), " mm from its stated place (allowed 0.20)"), 1u) << problems(r);
     for (const std::size_t i : {0u, 1u, 3u}) EXPECT_TRUE(r.tags[i].ok()) << problems(r);
 }
+
+// A file of the run in a format its manifest says it did not write.
+TEST(Gate, AFileOfAFormatTheRunDidNotWriteIsNotCounted) {
+    TempDir dir;
+    const RunFiles run(dir, "run");
+    Manifest pdf_only = run.manifest;
+    pdf_only.formats = {"pdf"};
+    const SetResult set = check_set(pdf_only, run.results);
+    ASSERT_EQ(set.problems.size(), 6u) << joined(set.problems);  // three SVG and three PNG pages
+    EXPECT_EQ(set.problems[0].rfind((dir / "run").string() + "/sheet-p", 0), 0u) << set.problems[0];
+    EXPECT_EQ(std::count_if(set.problems.begin(), set.problems.end(),
+                            [](const std::string& p) { return p.find(": is svg, a format the run did not write") != std::string::npos; }), 3);
+    EXPECT_EQ(std::count_if(set.problems.begin(), set.problems.end(),
+                            [](const std::string& p) { return p.find(": is png, a format the run did not write") != std::string::npos; }), 3);
+}

@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -305,4 +306,19 @@ TEST(Verify, APdfPageIsMeasuredFromItsMediaBoxsOrigin) {
     const FileResult r = verify_file(dir / "s.pdf", options());
     EXPECT_TRUE(r.ok()) << problems(r);
     EXPECT_NEAR(r.manifest.paper_width_mm, 210, 1e-9);
+}
+
+// A manifest naming a preset profile must give that preset's MD5: an SVG
+// embeds no profile, so this is its only profile check.
+TEST(Verify, AManifestNamingAPresetWithAnotherMd5IsUnreadable) {
+    TempDir dir;
+    nlohmann::json j = nlohmann::json::parse(manifest_json(sheet_of("12"), 0, 1));
+    const std::string real = j["profile"]["md5"];
+    j["profile"]["md5"] = std::string(32, 'a');
+    const auto svg = render_svg(sheet_of("12"), 0);
+    save(dir / "md5.svg", with_manifest(std::string(svg.begin(), svg.end()), j.dump()));
+    const FileResult r = verify_file(dir / "md5.svg", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_EQ(r.read_error, (dir / "md5.svg").string() + ": manifest field profile.md5 is " + std::string(32, 'a') +
+                                " but profile srgb is " + real);
 }
