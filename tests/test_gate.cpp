@@ -528,3 +528,20 @@ TEST(Gate, AFileOfAFormatTheRunDidNotWriteIsNotCounted) {
     EXPECT_EQ(std::count_if(set.problems.begin(), set.problems.end(),
                             [](const std::string& p) { return p.find(": is png, a format the run did not write") != std::string::npos; }), 3);
 }
+
+// A run's manifest that lists fewer pages than its set has is not a run's
+// whole manifest: refused as it is read, before any file is held to it.
+TEST(Gate, ARunsManifestMissingAPageIsRefused) {
+    TempDir dir;
+    const RunFiles run(dir, "run");
+    nlohmann::json j = nlohmann::json::parse(load(dir / "run.json"));
+    ASSERT_EQ(j["pages"].size(), 3u);
+    j["pages"].erase(2);
+    save(dir / "short.json", j.dump());
+    try {
+        read_run_manifest(dir / "short.json");
+        ADD_FAILURE() << "a run's manifest without its last page was read";
+    } catch (const ReadError& e) {
+        EXPECT_EQ(std::string(e.what()), (dir / "short.json").string() + ": holds 2 pages of a set of 3");
+    }
+}
