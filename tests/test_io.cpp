@@ -121,6 +121,22 @@ TEST(AtomicFileSet, CommitLooksAgainBeforeReplacing) {
     EXPECT_TRUE(fifo_at(dir / "b.txt"));
 }
 
+// All or nothing without --force: a file that appears at the last path
+// after the set was staged makes the commit fail, and the files already
+// moved into place go again; what appeared is left alone, and no staging.
+TEST(AtomicFileSet, AFailedCommitTakesBackWhatItPlaced) {
+    TempDir dir;
+    AtomicFileSet files(false);
+    files.add(dir / "a.txt", std::string("one"));
+    files.add(dir / "b.txt", std::string("two"));
+    std::ofstream(dir / "b.txt") << "someone else's";
+    EXPECT_THROW(files.commit(), OutputError);
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.txt")) << "placed, then left behind";
+    std::string b;
+    std::getline(std::ifstream(dir / "b.txt"), b);
+    EXPECT_EQ(b, "someone else's");
+}
+
 // A set stages in one hidden folder of the output folder, and a run killed
 // while staging leaves that one folder, which the next set there removes.
 TEST(AtomicFileSet, AKilledRunsStagingFolderIsRemovedByTheNext) {

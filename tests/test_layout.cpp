@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "chromatag/palette.hpp"
 #include "chromatag/sheet.hpp"
+#include "chromatag/units.hpp"
+#include "render/scene.hpp"
 
 using namespace chromatag;
 
@@ -95,4 +98,35 @@ TEST(AprilMode, LayoutRefusesATagWithTwoCodes) {
                  LayoutError);
     EXPECT_EQ(layout_sheet(f, parse_tag_specs("12,40", f), black_and_white_palette(Profile::srgb()), o).pages.size(),
               1u);
+}
+
+// Where a sheet puts its tags, from what the options say: the first row's
+// grid at the top margin, whatever the margin; and every tag's label (its
+// text from the baseline up by its font size, and down by a fifth of it)
+// clear of every tag's grid, with a quiet zone (a cell) of paper between
+// it and the row below: the label is part of what the gap keeps apart.
+TEST(Layout, RowsStartAtTheMarginAndLeaveRoomForLabels) {
+    const ChromaFamily& f = ChromaFamily::get("tag36h11");
+    for (const double margin : {10.0, 25.0}) {
+        SheetOptions o;
+        o.margin_mm = margin;
+        o.tag_size_mm = 30;
+        const Sheet s = layout_sheet(f, parse_tag_specs("0-19", f), choose_palette(Profile::srgb()), o);
+        ASSERT_GE(s.pages.front().tags.size(), 8u);
+        EXPECT_NEAR(s.pages.front().tags.front().y_mm, margin, 1e-9) << margin;
+        const render::Scene scene = render::page_scene(s, 0);
+        ASSERT_FALSE(scene.texts.empty());
+        for (const render::TextRun& label : scene.texts) {
+            if (label.text.find(':') == std::string::npos && label.text.find("tag36h11") == std::string::npos) continue;
+            const double size_mm = label.size_pt / kPtPerMm, top = label.y - size_mm, bottom = label.y + size_mm / 5;
+            for (const PlacedTag& t : s.pages.front().tags) {
+                const double x1 = t.x_mm + t.cells.width * t.cell_mm, y1 = t.y_mm + t.cells.width * t.cell_mm;
+                const bool across = label.x < x1 && label.x + 5 > t.x_mm;
+                EXPECT_FALSE(across && top < y1 && bottom > t.y_mm) << "label '" << label.text << "' over tag " << to_string(t.spec);
+                if (across && t.y_mm > label.y) {
+                    EXPECT_GE(t.y_mm - bottom, t.cell_mm - 1e-9) << "label '" << label.text << "' too near tag " << to_string(t.spec);
+                }
+            }
+        }
+    }
 }
