@@ -22,7 +22,7 @@ case "$mode" in run|test|build) ;; *) echo "usage: $0 [run|test|build]" >&2; exi
 
 # Every package the project needs, by Debian name (docs/dependencies.md says why).
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libapriltag-dev libopencv-dev libopencv-contrib-dev liblcms2-dev libcairo2-dev
   libpng-dev zlib1g-dev libqpdf-dev librsvg2-dev libcli11-dev nlohmann-json3-dev libgtest-dev
   fonts-dejavu-core libgs-common icc-profiles-free
@@ -49,7 +49,10 @@ case "$mode" in
   test)  options=(-DCHROMATAG_WERROR=ON -DCHROMATAG_BENCH=ON -DCHROMATAG_PYTHON=ON) ;;
   *)     options=(-DCHROMATAG_WERROR=OFF) ;;
 esac
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${options[@]}" >/dev/null
+# ccache keeps what was compiled between runs on this machine (a second run
+# of the test mode rebuilds in a minute, not ten); the results are the same.
+launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${options[@]}" >/dev/null
 if [ "$mode" = run ]; then
   cmake --build build --target chromatag-gen  # what the example sheet needs; the rest: cmake --build build
 else
@@ -63,7 +66,7 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir build --output-on-failure -j "$(nproc)"
-    cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCHROMATAG_SANITIZE=ON -DCHROMATAG_BENCH=OFF -DCHROMATAG_WERROR=ON >/dev/null
     # Only what runs under the sanitizers: the unit tests and the fuzz targets.
     cmake --build build-asan --target sanitizer-tests
