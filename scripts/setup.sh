@@ -51,6 +51,10 @@ case "$mode" in
 esac
 # ccache keeps what was compiled between runs on this machine (a second run
 # of the test mode rebuilds in a minute, not ten); the results are the same.
+# Paths under the checkout are hashed relative to it, so another clone of
+# the same sources finds them (builds with debug information still hash the
+# folder, so that their file names stay true).
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
 launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${options[@]}" >/dev/null
 if [ "$mode" = run ]; then

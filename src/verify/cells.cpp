@@ -101,6 +101,7 @@ CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Mani
             int bad = 0;
             cv::Point first_bad;
             cv::Vec3b last;
+            const Lab* lab = nullptr;  // last's, in the page's table (which never moves an entry)
             bool seen = false;
             PixelVerdict verdict;
             for (int py = py0; py <= py1; ++py)
@@ -110,13 +111,13 @@ CellCheck check_cells(PagePixels& pixels, const ChromaFamily& family, const Mani
                         wrong = "lies off the page";
                         continue;
                     }
-                    const Lab& lab = pixels.lab(bgr);
-                    if (!seen || bgr != last) verdict = judge(lab, want, drawn, m), last = bgr, seen = true;
-                    sum[want].L += lab.L, sum[want].a += lab.a, sum[want].b += lab.b;
+                    // A cell is mostly one colour: look it up, and judge it, once a run of it.
+                    if (!seen || bgr != last) lab = &pixels.lab(bgr), verdict = judge(*lab, want, drawn, m), last = bgr, seen = true;
+                    sum[want].L += lab->L, sum[want].a += lab->a, sum[want].b += lab->b;
                     ++n[want];
                     if (verdict.fault.empty()) {
                         if (verdict.delta_e > out.worst_delta_e[want])
-                            out.worst_delta_e[want] = verdict.delta_e, out.worst_lab[want] = lab, out.worst_at[want] = {px, py};
+                            out.worst_delta_e[want] = verdict.delta_e, out.worst_lab[want] = *lab, out.worst_at[want] = {px, py};
                         continue;
                     }
                     if (bad++ == 0) first_bad = {px, py}, wrong = verdict.fault;

@@ -16,6 +16,11 @@ public:
     SvgFile(const std::filesystem::path& path, double dpi) : Reader(path, FileKind::svg, dpi) {
         svg_ = verify::read_all(path);
         manifest_ = verify::single_page_manifest(verify::svg_manifest(svg_, path), path, "SVG");
+        // Before any parser sees it: a DOCTYPE's entities expand as the XML
+        // is read (a kilobyte can stand for gigabytes).
+        if (svg_.find("<!DOCTYPE") != std::string::npos || svg_.find("<!ENTITY") != std::string::npos)
+            throw ReadError(path.string() + ": refused: markup the generator never writes (<!DOCTYPE): a DOCTYPE, whose entities "
+                                            "the XML parser would expand");
         dpi_ = verify::cell_dpi(manifest_, dpi, path);
         io::GlibError error;
         const io::SvgDocument handle(
