@@ -18,7 +18,8 @@
 # every mutant was killed or names, in `survives:`, why no test can see
 # it; 1 if one survived unexplained, went stale (its `from` text is not in
 # its file exactly once) or does not build; 2 on bad usage. On demand, not
-# in the default test command: a run takes about an hour.
+# in the default test command: on 2 cores a run takes about 25 minutes,
+# and the first build of the copy about 10 more.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 list=$root/tests/mutants.txt
