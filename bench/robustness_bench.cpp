@@ -335,8 +335,11 @@ int main(int argc, char** argv) {
             std::printf("\n%-20s smallest edge found in at least 90%% of tags: %.0f px; at least 90%% at every edge from %.0f px",
                         sweep[k]->name, first, from);
         }
-        std::printf("\n\n--far against AprilTag's defaults: %.2f of its smallest 90%% edge (target at most 0.6); against AprilTag with"
-                    " the means and the second look: %.2f", smallest[2] / smallest[4], smallest[2] / smallest[1]);
+        // The headline is against AprilTag given the same pass: the pass is a
+        // knob it can be given as much as ChromaTag.
+        std::printf("\n\n--far against AprilTag given the same pass: %.2f of its smallest 90%% edge (the headline);"
+                    " against libapriltag's defaults: %.2f (the distance target, at most 0.6, was set against these); against AprilTag tuned alike at its usual decimation: %.2f",
+                    smallest[2] / smallest[3], smallest[2] / smallest[4], smallest[2] / smallest[1]);
         for (std::size_t i = 0; i < edges.size(); ++i)
             if (edges[i] == smallest[2]) std::printf("; the pair read there in %.0f%% of tags", 100 * far_pair[i]);
         std::printf("\n");

@@ -241,27 +241,16 @@ sys.exit(0 if ok and min(r["contrast_a"], r["contrast_b"]) > 72.9 and os.path.ge
 
 # An interrupted run leaves nothing behind, not even temporary files.
 INT="$TMP/interrupted"
-# Four copies of the family at 1200 dpi: several seconds of work on any machine.
-"$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
-pid=$!
-# Signalled once a file is staged in the output folder's staging folder
-# (the program handles signals by then; a background job starts with
-# SIGINT ignored until it does): what is tested is that staged files go.
+# Four copies of the family at 1200 dpi: several seconds of work on any
+# machine. Each signal is sent once a file is staged in the output folder's
+# staging folder (the program handles signals by then; a background job
+# starts with SIGINT ignored until it does): what is tested is that staged
+# files go. SIGHUP (the terminal gone) and SIGQUIT clean up as SIGINT does
+# (and leave no core file: this script's own limit).
 staging() { [ -n "$(ls -A "$1"/.chromatag-staging-*/ 2>/dev/null | grep -v chromatag.lock)" ]; }
 wait_staging() { for _ in $(seq 600); do staging "$1" && return 0; sleep 0.05; done; return 1; }
-wait_staging "$INT" && staged=yes || staged=no
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-RC=$?
-LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, interrupted"
-check "gen interrupted: was interrupted with a file staged" test "$staged" = yes
-check "gen interrupted: exits 130" rc_is 130
-check "gen interrupted: says so" stderr_has "interrupted"
-check "gen interrupted: leaves no file" absent_or_empty "$INT"
-# SIGHUP (the terminal gone) and SIGQUIT clean up as SIGINT does (and no
-# core file for SIGQUIT's: this script's own limit).
 ulimit -c 0
-for sig in HUP QUIT; do
+for sig in INT HUP QUIT; do
     "$GEN" --ids all,all,all,all --allow-copies --dpi 1200 --format png --out "$INT" -q >/dev/null 2>"$TMP/stderr" &
     pid=$!
     wait_staging "$INT" && staged=yes || staged=no
@@ -271,6 +260,7 @@ for sig in HUP QUIT; do
     LAST_CMD="chromatag-gen --ids all x4 --dpi 1200, SIG$sig"
     check "gen on SIG$sig: was signalled with a file staged" test "$staged" = yes
     check "gen on SIG$sig: exits 128 + SIG$sig" rc_is $((128 + $(kill -l "$sig")))
+    check "gen on SIG$sig: says it was interrupted" stderr_has "interrupted"
     check "gen on SIG$sig: leaves no file" absent_or_empty "$INT"
 done
 # Killed outright, it leaves one staging folder (and no file in place); the

@@ -162,3 +162,13 @@ TEST(Manifest, DeepNestingIsRefusedAsItIsRead) {
     }
     EXPECT_EQ(error_of(good()), "") << "the good manifest nests less";
 }
+
+// check_set is public: a run's manifest a caller built itself, of a family
+// the library does not know, is a problem of the set, not an exception.
+TEST(Manifest, ASetOfAnUnknownFamilyIsAProblem) {
+    Manifest run = parse_manifest(good().dump(), "m.json");
+    run.family = "tag99h99";
+    const SetResult r = check_set(run, {});
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_EQ(r.problems[0].rfind("the run's manifest: unknown family 'tag99h99' (known: ", 0), 0u) << r.problems[0];
+}

@@ -108,7 +108,9 @@ constexpr auto opponent_row = weighted_row<kOppR, -kOppG, kOppB, kOppBias>;
 
 // The opponent channel less the luma (0.299 R + 0.587 G + 0.114 B), scaled
 // so that the RGB cube spans 0..255: 0.139 R - 0.730 G + 0.132 B + 186.
-constexpr auto lightness_row = weighted_row<35, -187, 34, 186 * 256 + 128>;
+// The bias also centres the weights' rounding, so every colour is within
+// a level of the definition.
+constexpr auto lightness_row = weighted_row<35, -187, 34, 186 * 256 + 196>;
 
 // Code B's search channel: 0.84 Y + Cr - 0.55 Cb (JPEG's YCbCr), that is
 // 0.844 R + 0.257 G - 0.261 B, scaled so that the RGB cube spans 0..255.

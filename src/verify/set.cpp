@@ -110,7 +110,13 @@ SetResult check_set(const Manifest& run, const std::vector<FileResult>& files) {
     r.formats = run.formats;
     for (const auto& page : run.pages) r.tags += page.size();
     std::map<std::pair<std::string, std::size_t>, int> seen;  // (format, page) -> files holding it
-    const double cells = ChromaFamily::get(run.family).width_at_border();  // read_run_manifest checked the family
+    double cells = 0;
+    try {  // read_run_manifest checks the family; a caller's own manifest may not
+        cells = ChromaFamily::get(run.family).width_at_border();
+    } catch (const std::invalid_argument& e) {
+        r.problems.push_back(std::string("the run's manifest: ") + e.what());
+        return r;
+    }
     for (const FileResult& f : files) {
         if (!f.readable()) {
             r.problems.push_back(f.path.string() + ": unreadable, so its pages are not counted");
