@@ -225,8 +225,23 @@ TEST(Calibrate, RefusesViewsThatCannotGiveACamera) {
         calibrate_camera({v, v, v}, camera().image_size, o);
         ADD_FAILURE() << "calibrated on three copies of one view";
     } catch (const DegenerateCalibration& e) {
-        EXPECT_STREQ(e.what(), "the 3 usable frames show the board in one place (their corners lie within 1 px of the "
-                               "first's): calibration needs views from several angles");
+        EXPECT_STREQ(e.what(), "the 3 usable frames show the board in one place (a homography moves the first's corners "
+                               "onto each frame's within 2 px): calibration needs views from several angles");
+    }
+    // Noisy copies of it are one view too (they gave fx 1.6e4 and 4.4e4):
+    // corners jittered by up to 1 px, more than a detector's on one frame.
+    cv::RNG rng(5);
+    for (const double sigma : {0.3, 1.0}) {
+        std::vector<BoardView> copies(6, v);
+        for (BoardView& w : copies)
+            for (cv::Point2f& q : w.image_points)
+                q += cv::Point2f(static_cast<float>(rng.gaussian(sigma)), static_cast<float>(rng.gaussian(sigma)));
+        try {
+            const Calibration c = calibrate_camera(copies, camera().image_size, o);
+            ADD_FAILURE() << "calibrated on noisy copies of one view (sigma " << sigma << " px): fx " << c.camera.matrix(0, 0);
+        } catch (const DegenerateCalibration& e) {
+            EXPECT_NE(std::string(e.what()).find("show the board in one place"), std::string::npos) << e.what();
+        }
     }
 }
 

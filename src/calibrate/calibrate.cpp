@@ -12,16 +12,35 @@
 namespace chromatag {
 namespace {
 
-constexpr double kSameViewPx = 1;
+constexpr double kSameViewPx = 2;
 
-// Whether every view is the first again: the same tags, every corner within
-// kSameViewPx of its place there.
+// Whether view i is view 0 again: over the board points both hold (at
+// least two tags' worth), the homography that best maps view 0's onto
+// view i's moves none of them more than kSameViewPx. Fitted over every
+// point, it averages the corners' noise away, so noisy copies of one frame
+// are still one view.
+bool same_place(const std::vector<cv::Point2f>& image0, const std::vector<cv::Point3f>& object0,
+                const std::vector<cv::Point2f>& image, const std::vector<cv::Point3f>& object) {
+    std::vector<cv::Point2f> from, to;
+    for (std::size_t k = 0; k < object.size(); ++k)
+        for (std::size_t j = 0; j < object0.size(); ++j)
+            if (object0[j] == object[k]) {
+                from.push_back(image0[j]), to.push_back(image[k]);
+                break;
+            }
+    if (from.size() < 8) return false;
+    const cv::Mat H = cv::findHomography(from, to, 0);
+    if (H.empty()) return false;
+    std::vector<cv::Point2f> moved;
+    cv::perspectiveTransform(from, moved, H);
+    for (std::size_t k = 0; k < from.size(); ++k)
+        if (cv::norm(moved[k] - from[k]) > kSameViewPx) return false;
+    return true;
+}
+
 bool same_view(const std::vector<std::vector<cv::Point2f>>& image, const std::vector<std::vector<cv::Point3f>>& object) {
-    for (std::size_t i = 1; i < image.size(); ++i) {
-        if (object[i] != object[0]) return false;
-        for (std::size_t k = 0; k < image[i].size(); ++k)
-            if (cv::norm(image[i][k] - image[0][k]) > kSameViewPx) return false;
-    }
+    for (std::size_t i = 1; i < image.size(); ++i)
+        if (!same_place(image[0], object[0], image[i], object[i])) return false;
     return true;
 }
 
@@ -67,9 +86,9 @@ Calibration calibrate_camera(const std::vector<BoardView>& views, cv::Size image
 
     if (same_view(image_points, object_points))
         throw DegenerateCalibration("the " + std::to_string(usable) +
-                                    " usable frames show the board in one place (their corners lie within " +
-                                    text::format("%g", kSameViewPx) +
-                                    " px of the first's): calibration needs views from several angles");
+                                    " usable frames show the board in one place (a homography moves the first's corners onto"
+                                    " each frame's within " + text::format("%g", kSameViewPx) +
+                                    " px): calibration needs views from several angles");
 
     cv::Mat K = cv::Mat::eye(3, 3, CV_64F), dist;  // CALIB_FIX_ASPECT_RATIO takes its ratio from K
     std::vector<cv::Mat> rvecs, tvecs;
