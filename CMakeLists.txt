@@ -110,6 +110,7 @@ set(CHROMATAG_SOURCES
   src/detect/accept.cpp
   src/detect/detector.cpp
   src/detect/frames.cpp
+  src/detect/track.cpp
   src/detect/image_size.cpp
   src/calibrate/board_pose.cpp
   src/calibrate/calibrate.cpp

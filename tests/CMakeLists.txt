@@ -22,6 +22,7 @@ add_executable(chromatag-tests
   test_manifest.cpp
   test_pose.cpp
   test_frames.cpp
+  test_track.cpp
   test_io.cpp
   test_annotate.cpp
   test_bad_inputs.cpp

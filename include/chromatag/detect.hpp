@@ -100,12 +100,19 @@ public:
 
     // `frame` is 8-bit BGR (or grey, in april mode).
     std::vector<Detection> detect(const cv::Mat& frame, DetectStats* stats = nullptr);
+    // The same, searching only inside `within` (frame pixels, clipped to the
+    // frame; align them to 4 * quad_decimate pixels, libapriltag's threshold
+    // tiles, for the same thresholds as the whole frame's): what Tracker
+    // does around the tags of the frame before. None: nothing is searched.
+    std::vector<Detection> detect(const cv::Mat& frame, const std::vector<cv::Rect>& within, DetectStats* stats = nullptr);
 
     const ChromaFamily& family() const { return family_; }  // the first
     const std::vector<const ChromaFamily*>& families() const { return families_; }
     const DetectorOptions& options() const { return options_; }
 
 private:
+    std::vector<Detection> run(const cv::Mat& frame, const std::vector<cv::Rect>* within, DetectStats* stats);
+
     const ChromaFamily& family_;
     std::vector<const ChromaFamily*> families_;
     DetectorOptions options_;

@@ -129,7 +129,13 @@ struct Ran {
 
 }  // namespace
 
-std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) {
+std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats) { return run(frame, nullptr, stats); }
+
+std::vector<Detection> Detector::detect(const cv::Mat& frame, const std::vector<cv::Rect>& within, DetectStats* stats) {
+    return run(frame, &within, stats);
+}
+
+std::vector<Detection> Detector::run(const cv::Mat& frame, const std::vector<cv::Rect>* within, DetectStats* stats) {
     if (frame.empty()) throw std::invalid_argument("empty frame");
     if (frame.depth() != CV_8U) throw std::invalid_argument("frame must be 8 bits a channel");
     cv::Mat bgr = frame;
@@ -149,7 +155,16 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, DetectStats* stats
     const cv::Rect whole(0, 0, bgr.cols, bgr.rows);
     std::vector<cv::Rect> regions{whole};
     cv::Mat search_channel, lightness, code_b;
-    if (!chroma) {
+    if (within) {
+        // The caller's regions stand for the region test: only they are searched.
+        regions.clear();
+        for (const cv::Rect& r : *within)
+            if (const cv::Rect c = r & whole; !c.empty()) regions.push_back(c);
+        const detect::ChannelRow row = options_.channel == ChromaChannel::lab_a ? detect::a_row_fn() : detect::opponent_row_fn();
+        if (!chroma) search_channel = detect::grey(bgr);
+        else search_channel = partial_channel(bgr, regions, row);
+        if (!search_channel.isContinuous()) search_channel = search_channel.clone();
+    } else if (!chroma) {
         search_channel = detect::grey(bgr);
         if (!search_channel.isContinuous()) search_channel = search_channel.clone();
         if (regions_on) regions = detect::search_regions(search_channel, {min_diff, step});

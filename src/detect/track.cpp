@@ -1,0 +1,130 @@
+#include "chromatag/track.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "common/text.hpp"
+
+namespace chromatag {
+namespace {
+
+double edge_of(const Detection& d) {
+    double e = 0;
+    for (int i = 0; i < 4; ++i) e = std::max(e, cv::norm(d.corners[static_cast<std::size_t>(i)] - d.corners[static_cast<std::size_t>((i + 1) % 4)]));
+    return e;
+}
+
+// Rectangles merged until none overlaps another: libapriltag then sees a
+// tag near two of them once, whole.
+std::vector<cv::Rect> merged(std::vector<cv::Rect> rects) {
+    for (bool again = true; again;) {
+        again = false;
+        for (std::size_t i = 0; i < rects.size() && !again; ++i)
+            for (std::size_t j = i + 1; j < rects.size(); ++j)
+                if ((rects[i] & rects[j]).area() > 0) {
+                    rects[i] |= rects[j];
+                    rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(j));
+                    again = true;
+                    break;
+                }
+    }
+    std::sort(rects.begin(), rects.end(), [](const cv::Rect& a, const cv::Rect& b) { return std::make_pair(a.y, a.x) < std::make_pair(b.y, b.x); });
+    return rects;
+}
+
+}  // namespace
+
+void check_track_options(const TrackOptions& o) {
+    if (o.whole_every < 1 || o.whole_every > 1000)
+        throw std::invalid_argument("track option whole_every must be 1 to 1000 (got " + std::to_string(o.whole_every) + ")");
+    if (!(o.margin >= 0.1 && o.margin <= 10))  // false for NaN
+        throw std::invalid_argument(text::format("track option margin must be 0.1 to 10 (got %g)", o.margin));
+}
+
+const char* to_string(Searched s) {
+    switch (s) {
+    case Searched::whole: return "whole";
+    case Searched::tracked: return "tracked";
+    case Searched::tracked_then_whole: return "tracked then whole";
+    }
+    return "?";
+}
+
+Tracker::Tracker(Detector& detector, TrackOptions options) : detector_(detector), options_(options) { check_track_options(options_); }
+
+void Tracker::reset() {
+    tracks_.clear();
+    since_whole_ = 0;
+}
+
+std::vector<cv::Rect> Tracker::windows() const {
+    // Aligned to libapriltag's threshold tiles, so that it thresholds a
+    // window as it would the whole frame.
+    const float decimate = detector_.options().quad_decimate;
+    const int tile = decimate == std::floor(decimate) ? 4 * static_cast<int>(decimate) : 4;
+    const cv::Rect frame(0, 0, size_.width, size_.height);
+    std::vector<cv::Rect> out;
+    for (const Track& t : tracks_) {
+        double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+        for (const cv::Point2d& p : t.last.corners) {
+            x0 = std::min(x0, p.x + t.motion.x), x1 = std::max(x1, p.x + t.motion.x);
+            y0 = std::min(y0, p.y + t.motion.y), y1 = std::max(y1, p.y + t.motion.y);
+        }
+        const double grow = options_.margin * edge_of(t.last);
+        const auto down = [&](double v) { return static_cast<int>(std::floor((v - grow) / tile)) * tile; };
+        const auto up = [&](double v) { return static_cast<int>(std::ceil((v + grow + 1) / tile)) * tile; };
+        const cv::Rect r = cv::Rect(cv::Point(down(x0), down(y0)), cv::Point(up(x1), up(y1))) & frame;
+        if (!r.empty()) out.push_back(r);
+    }
+    return merged(out);
+}
+
+std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats, Searched* searched) {
+    Searched how = Searched::whole;
+    std::vector<Detection> found;
+    const bool whole = tracks_.empty() || frame.size() != size_ || since_whole_ + 1 >= options_.whole_every;
+    // Each found tag's track: the same family and code A, nearest where it was expected.
+    std::vector<int> track_of;
+    const auto match = [&] {
+        track_of.assign(found.size(), -1);
+        std::vector<bool> taken(tracks_.size(), false);
+        for (std::size_t i = 0; i < found.size(); ++i) {
+            double best = std::numeric_limits<double>::max();
+            for (std::size_t k = 0; k < tracks_.size(); ++k) {
+                const Detection& last = tracks_[k].last;
+                if (taken[k] || last.family != found[i].family || last.a.id != found[i].a.id) continue;
+                const double d = cv::norm(found[i].centre - (last.centre + tracks_[k].motion));
+                if (d < best) best = d, track_of[i] = static_cast<int>(k);
+            }
+            if (track_of[i] >= 0) taken[static_cast<std::size_t>(track_of[i])] = true;
+        }
+        return static_cast<std::size_t>(std::count(taken.begin(), taken.end(), true)) == tracks_.size();
+    };
+    if (!whole) {
+        size_ = frame.size();
+        found = detector_.detect(frame, windows(), stats);
+        how = Searched::tracked;
+        if (!match()) how = Searched::tracked_then_whole;  // a tag lost: it may have moved out of its window
+    }
+    if (how != Searched::tracked) {
+        found = detector_.detect(frame, stats);
+        match();
+        since_whole_ = 0;
+    } else {
+        ++since_whole_;
+    }
+    size_ = frame.size();
+    std::vector<Track> next;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+        Track t{found[i], {}};
+        if (track_of[i] >= 0) t.motion = found[i].centre - tracks_[static_cast<std::size_t>(track_of[i])].last.centre;
+        next.push_back(std::move(t));
+    }
+    tracks_ = std::move(next);
+    if (searched) *searched = how;
+    return found;
+}
+
+}  // namespace chromatag

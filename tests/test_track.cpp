@@ -1,0 +1,196 @@
+// Detection in a sequence: the tags of one frame seed the next's search,
+// which must find what a whole-frame search finds, and a new tag within
+// the schedule.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "chromatag/track.hpp"
+#include "colour/surface.hpp"
+#include "tag_image.hpp"
+
+using namespace chromatag;
+
+namespace {
+
+const ChromaFamily& family() { return ChromaFamily::get("tag36h11"); }
+
+const Palette& palette() {
+    static const Palette p = choose_palette(Profile::srgb(), 256);
+    return p;
+}
+
+// A tag at 6 px a cell, with a cell of paper round it.
+cv::Mat tag(std::uint32_t a, std::uint32_t b) { return draw_grid(compose(family(), {a, b}), palette(), 6, 6); }
+
+struct Placed {
+    cv::Mat image;
+    cv::Point at;  // its top-left corner in the frame
+};
+
+// A 640x480 frame of light grey with a gradient (some contrast everywhere
+// but no quad), the tags pasted in.
+cv::Mat frame_of(const std::vector<Placed>& tags) {
+    cv::Mat f(480, 640, CV_8UC3);
+    for (int y = 0; y < f.rows; ++y)
+        for (int x = 0; x < f.cols; ++x) f.at<cv::Vec3b>(y, x) = cv::Vec3b::all(static_cast<uchar>(150 + (x + y) / 20));
+    for (const Placed& t : tags) t.image.copyTo(f(cv::Rect(t.at, t.image.size())));
+    return f;
+}
+
+// Id pair to centre, for comparing two searches of one frame.
+std::map<std::pair<int, int>, cv::Point2d> by_ids(const std::vector<Detection>& found) {
+    std::map<std::pair<int, int>, cv::Point2d> m;
+    for (const Detection& d : found) m[{d.a.id, d.b ? d.b->id : -1}] = d.centre;
+    return m;
+}
+
+std::string error_of(const TrackOptions& o) {
+    try {
+        check_track_options(o);
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+// Three tags moving 5 px right and 3 down a frame: every frame the tracker
+// finds what the whole-frame search finds, at the same places, searching
+// whole only every whole_every frames.
+TEST(Track, TrackedFramesFindWhatTheWholeFrameHolds) {
+    Detector whole(family()), seeded(family());
+    TrackOptions o;
+    o.whole_every = 8;
+    Tracker tracker(seeded, o);
+    const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5), t3 = tag(40, 41);
+    for (int i = 0; i < 20; ++i) {
+        const cv::Point move(5 * i, 3 * i);
+        const cv::Mat f = frame_of({{t1, cv::Point(20, 30) + move}, {t2, cv::Point(300, 60) + move}, {t3, cv::Point(120, 300) + move}});
+        Searched how{};
+        DetectStats stats;
+        const auto expected = by_ids(whole.detect(f));
+        const auto got = by_ids(tracker.detect(f, &stats, &how));
+        ASSERT_EQ(expected.size(), 3u) << "frame " << i;
+        ASSERT_EQ(got.size(), expected.size()) << "frame " << i;
+        for (const auto& [ids, centre] : expected) {
+            ASSERT_EQ(got.count(ids), 1u) << "frame " << i;
+            EXPECT_LT(cv::norm(got.at(ids) - centre), 0.01) << "frame " << i;
+        }
+        EXPECT_EQ(how, i % 8 == 0 ? Searched::whole : Searched::tracked) << "frame " << i;
+        if (how == Searched::tracked) {
+            EXPECT_LT(stats.searched, 0.25) << "frame " << i;
+        }
+    }
+}
+
+// A tag that comes into view away from the tracked ones is found at the
+// next whole search, whole_every - 1 frames late at most.
+TEST(Track, ANewTagIsFoundAtTheNextWholeSearch) {
+    Detector det(family());
+    TrackOptions o;
+    o.whole_every = 5;
+    Tracker tracker(det, o);
+    const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5);
+    for (int i = 0; i < 11; ++i) {
+        std::vector<Placed> tags{{t1, {40, 40}}};
+        if (i >= 1) tags.push_back({t2, {500, 380}});  // in view from frame 1
+        Searched how{};
+        const auto got = by_ids(tracker.detect(frame_of(tags), nullptr, &how));
+        // Frame 0 is whole (nothing tracked); then 5 and 10.
+        const bool whole = i % 5 == 0;
+        EXPECT_EQ(how, whole ? Searched::whole : Searched::tracked) << "frame " << i;
+        EXPECT_EQ(got.count({17, 5}), i >= 5 ? 1u : 0u) << "frame " << i;
+        EXPECT_EQ(got.count({3, 30}), 1u) << "frame " << i;
+    }
+}
+
+// A tag that jumps out of its window is searched for in the whole frame at
+// once: the tracking never loses what the frame holds.
+TEST(Track, ALostTagSendsTheSameFrameToTheWholeSearch) {
+    Detector det(family());
+    Tracker tracker(det);
+    const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5);
+    Searched how{};
+    tracker.detect(frame_of({{t1, {40, 40}}, {t2, {300, 200}}}), nullptr, &how);
+    EXPECT_EQ(how, Searched::whole);
+    tracker.detect(frame_of({{t1, {44, 40}}, {t2, {304, 200}}}), nullptr, &how);
+    EXPECT_EQ(how, Searched::tracked);
+    const auto got = by_ids(tracker.detect(frame_of({{t1, {48, 40}}, {t2, {520, 380}}}), nullptr, &how));
+    EXPECT_EQ(how, Searched::tracked_then_whole);
+    EXPECT_EQ(got.size(), 2u);
+    ASSERT_EQ(got.count({17, 5}), 1u);
+    EXPECT_NEAR(got.at({17, 5}).x, 520 + 35.5, 0.1);  // the centre of the 72 px image
+    // A frame of another size starts again.
+    tracker.detect(cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(200)), nullptr, &how);
+    EXPECT_EQ(how, Searched::whole);
+}
+
+// The windows: each tag's quad moved on by its motion, grown by the margin,
+// on libapriltag's threshold tiles (8 px at quad_decimate 2); two that
+// overlap are one.
+TEST(Track, WindowsFollowTheMotionOnThresholdTiles) {
+    Detector det(family());
+    TrackOptions o;
+    o.margin = 0.5;
+    Tracker tracker(det, o);
+    const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5), t3 = tag(40, 41);
+    tracker.detect(frame_of({{t1, {100, 100}}, {t2, {180, 100}}, {t3, {400, 300}}}));
+    tracker.detect(frame_of({{t1, {110, 104}}, {t2, {190, 104}}, {t3, {410, 304}}}));
+    const std::vector<cv::Rect> w = tracker.windows();
+    ASSERT_EQ(w.size(), 2u) << "t1's and t2's windows overlap";
+    for (const cv::Rect& r : w) {
+        EXPECT_EQ(r.x % 8, 0) << r;
+        EXPECT_EQ(r.y % 8, 0) << r;
+        EXPECT_EQ(r.width % 8, 0) << r;
+        EXPECT_EQ(r.height % 8, 0) << r;
+    }
+    // t3's border (48 px, cells 1 to 9 of 10) at 421.5..469.5 now,
+    // expected 10 px on next, grown by 24: 407.5..503.5 at least.
+    const cv::Rect& r3 = w[1];
+    EXPECT_LE(r3.x, 407);
+    EXPECT_GE(r3.x + r3.width, 504);
+    EXPECT_GT(r3.x, 392) << "grown by more than the margin";
+    EXPECT_LT(r3.x + r3.width, 520) << "grown by more than the margin";
+    tracker.reset();
+    Searched how{};
+    tracker.detect(frame_of({{t1, {110, 104}}}), nullptr, &how);
+    EXPECT_EQ(how, Searched::whole);
+}
+
+// Detector::detect within rectangles searches only them.
+TEST(Track, DetectWithinSearchesOnlyTheRectangles) {
+    Detector det(family());
+    const cv::Mat f = frame_of({{tag(3, 30), {40, 40}}, {tag(17, 5), {400, 300}}});
+    DetectStats stats;
+    auto found = det.detect(f, {cv::Rect(384, 288, 104, 104)}, &stats);
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].a.id, 17);
+    EXPECT_EQ(stats.regions, 1);
+    EXPECT_TRUE(det.detect(f, std::vector<cv::Rect>{}).empty());
+    EXPECT_TRUE(det.detect(f, {cv::Rect(700, 500, 50, 50)}).empty()) << "outside the frame";
+    EXPECT_EQ(det.detect(f, {cv::Rect(-100, -100, 2000, 2000)}).size(), 2u) << "clipped to the frame";
+}
+
+TEST(Track, OptionsOutOfRangeAreNamed) {
+    TrackOptions o;
+    EXPECT_EQ(error_of(o), "");
+    o.whole_every = 0;
+    EXPECT_EQ(error_of(o), "track option whole_every must be 1 to 1000 (got 0)");
+    o = {};
+    o.margin = 0.05;
+    EXPECT_EQ(error_of(o), "track option margin must be 0.1 to 10 (got 0.05)");
+    o.margin = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(error_of(o), "track option margin must be 0.1 to 10 (got nan)");
+    Detector det(family());
+    o = {};
+    o.whole_every = 1001;
+    EXPECT_THROW(Tracker(det, o), std::invalid_argument);
+    EXPECT_STREQ(to_string(Searched::tracked_then_whole), "tracked then whole");
+}
