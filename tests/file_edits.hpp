@@ -45,15 +45,16 @@ inline std::string load(const std::filesystem::path& p) {
 }
 
 // An RGB PNG of `bgr` carrying `manifest` and `icc`: a file as a third
-// party might rewrite one.
+// party might rewrite one. With `alpha` (8-bit, one channel) it is RGBA.
 inline void write_png(const std::filesystem::path& path, const cv::Mat& bgr, const std::string& manifest,
-               const std::vector<std::uint8_t>& icc, double dpi = 150) {
+                      const std::vector<std::uint8_t>& icc, double dpi = 150, const cv::Mat& alpha = cv::Mat()) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png_create_info_struct(png);
     png_init_io(png, f);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8,
+                 alpha.empty() ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     png_set_iCCP(png, info, "icc", PNG_COMPRESSION_TYPE_BASE, icc.data(), static_cast<png_uint_32>(icc.size()));
     const auto ppm = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
     png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
@@ -66,9 +67,15 @@ inline void write_png(const std::filesystem::path& path, const cv::Mat& bgr, con
     png_set_text(png, info, &text, 1);
     png_set_compression_level(png, 1);
     png_write_info(png, info);
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    for (int y = 0; y < rgb.rows; ++y) png_write_row(png, rgb.ptr(y));
+    cv::Mat rows;
+    cv::cvtColor(bgr, rows, cv::COLOR_BGR2RGB);
+    if (!alpha.empty()) {
+        std::vector<cv::Mat> planes;
+        cv::split(rows, planes);
+        planes.push_back(alpha);
+        cv::merge(planes, rows);
+    }
+    for (int y = 0; y < rows.rows; ++y) png_write_row(png, rows.ptr(y));
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     std::fclose(f);

@@ -11,6 +11,7 @@
 #include "chromatag/sheet.hpp"
 #include "chromatag/verify.hpp"
 #include "temp_dir.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -43,7 +44,7 @@ TEST(Board, GridParses) {
     EXPECT_EQ(parse_board_grid("4x6").rows, 6);
     EXPECT_EQ(parse_board_grid("1X1").tags(), 1);
     for (const char* bad : {"", "4", "4x", "x6", "0x3", "4x6x2", "-1x3", "101x1", "4.5x2", "4 x 6"})
-        EXPECT_THROW(parse_board_grid(bad), std::invalid_argument) << bad;
+        EXPECT_TRUE(throws<std::invalid_argument>([&] { parse_board_grid(bad); }, "bad board '" + std::string(bad) + "'")) << bad;
 }
 
 TEST(Board, CornersAreOnAGridInDetectionOrder) {
@@ -70,13 +71,16 @@ TEST(Board, CornersAreOnAGridInDetectionOrder) {
 
 TEST(Board, RefusesWhatCannotBeABoard) {
     EXPECT_NEAR(min_board_spacing(f36()), 0.25, 1e-12);
-    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.2, ids(0, 24)), std::invalid_argument);  // quiet zones overlap
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { make_board(f36(), {4, 6}, 0.03, 0.2, ids(0, 24)); },
+                                              "board spacing 0.2 is out of range"));  // quiet zones overlap
     EXPECT_NO_THROW(make_board(f36(), {4, 6}, 0.03, 0.25, ids(0, 24)));
-    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.3, ids(0, 23)), std::invalid_argument);  // count
-    EXPECT_THROW(make_board(f36(), {4, 6}, 0, 0.3, ids(0, 24)), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { make_board(f36(), {4, 6}, 0.03, 0.3, ids(0, 23)); },
+                                              "a 4x6 board holds 24 tags, but 23 are listed"));  // count
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { make_board(f36(), {4, 6}, 0, 0.3, ids(0, 24)); }, "the tag size must be positive"));
     auto dup = ids(0, 24);
     dup[7] = {3, 9};  // code A 3 twice
-    EXPECT_THROW(make_board(f36(), {4, 6}, 0.03, 0.3, dup), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { make_board(f36(), {4, 6}, 0.03, 0.3, dup); },
+                                              "code 3 is on code A of two tags of the board"));
 }
 
 TEST(Board, JsonRoundTripsByteForByte) {
@@ -157,8 +161,9 @@ TEST(Board, MalformedDescriptionsNameTheField) {
     } catch (const std::exception& e) {
         ADD_FAILURE() << "not a ReadError: " << e.what();
     }
-    EXPECT_THROW(parse_board("%YAML:1.0\n---\nfoo: [1, 2\n", "b.yml"), ReadError);
-    EXPECT_THROW(read_board("/nonexistent/board.json"), ReadError);
+    EXPECT_TRUE(throws<ReadError>([&] { parse_board("%YAML:1.0\n---\nfoo: [1, 2\n", "b.yml"); },
+                                  "b.yml: not a FileStorage YAML board description"));
+    EXPECT_TRUE(throws<ReadError>([&] { read_board("/nonexistent/board.json"); }, "/nonexistent/board.json: no such file"));
 }
 
 TEST(Board, FamilyIsChecked) {

@@ -9,6 +9,7 @@
 #include "chromatag/calibrate.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/manifest.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -114,10 +115,10 @@ TEST(BoardPose, RefusesABadCamera) {
     v.image_points.assign(4, {0, 0});
     Camera c = camera();
     c.matrix(0, 0) = 0;
-    EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { estimate_board_pose(v, c); }, "camera focal lengths fx and fy"));
     c = camera();
     c.distortion = {0.1, 0.2, 0.3};
-    EXPECT_THROW(estimate_board_pose(v, c), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { estimate_board_pose(v, c); }, "distortion coefficients, not 3"));
 }
 
 TEST(Calibrate, RecoversTheCamera) {
@@ -206,11 +207,13 @@ TEST(Calibrate, TooFewUsableViews) {
         EXPECT_EQ(e.total(), 5);
         EXPECT_EQ(e.needed(), 4);
     }
-    EXPECT_THROW(calibrate_camera({}, {960, 720}), CalibrationError);
-    EXPECT_THROW(calibrate_camera({full, full, full, full}, {0, 0}), std::invalid_argument);
+    EXPECT_TRUE(throws<CalibrationError>([&] { calibrate_camera({}, {960, 720}); }, "0 usable frames of 0"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { calibrate_camera({full, full, full, full}, {0, 0}); },
+                                              "calibration needs the frames' size"));
     CalibrationOptions o;
     o.min_views = 2;
-    EXPECT_THROW(calibrate_camera({full, full, full, full}, {960, 720}, o), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { calibrate_camera({full, full, full, full}, {960, 720}, o); },
+                                              "calibration needs at least 3 views"));
 }
 
 // Three copies of one frame gave fx 2.7e7, a camera file detection then
@@ -289,7 +292,7 @@ TEST(CameraFile, EveryFieldChecked) {
             EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
         }
     }
-    EXPECT_THROW(read_camera("/nonexistent/camera.yml"), ReadError);
+    EXPECT_TRUE(throws<ReadError>([&] { read_camera("/nonexistent/camera.yml"); }, "/nonexistent/camera.yml: no such file"));
 }
 
 // YAML is read; XML and JSON are refused before OpenCV's parsers see them

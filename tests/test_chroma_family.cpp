@@ -11,6 +11,7 @@
 #include "chromatag/tag.hpp"
 #include "tag_image.hpp"
 #include "temp_dir.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -70,10 +71,11 @@ TEST(ChromaFamily, UnknownNameListsTheKnownOnes) {
         EXPECT_NE(std::string(e.what()).find("tag99h99"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("tagStandard41h12"), std::string::npos);
     }
-    EXPECT_THROW(ChromaFamily::get("../families/tag36h11"), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ChromaFamily::get("../families/tag36h11"); }, "unknown family '../families/tag36h11'"));
     // Too long for a file name: unknown, not a file system error (which a
     // manifest naming such a family once let escape).
-    EXPECT_THROW(ChromaFamily::get(std::string(300, 'x')), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ChromaFamily::get(std::string(300, 'x')); },
+                                              "unknown family '" + std::string(300, 'x') + "'"));
 }
 
 TEST(ChromaFamily, BadDefinitionsSayWhatIsWrong) {

@@ -10,6 +10,7 @@
 
 #include "chromatag/chroma_family.hpp"
 #include "io/data_dir.hpp"
+#include "throws.hpp"
 
 namespace fs = std::filesystem;
 using namespace chromatag;
@@ -84,6 +85,8 @@ TEST_F(DataDirTest, UnknownFamilyNamesWhereItLooked) {
     }
 }
 
-TEST_F(DataDirTest, UnknownKindIsAnError) { EXPECT_THROW(data_dir("fonts"), std::invalid_argument); }
+TEST_F(DataDirTest, UnknownKindIsAnError) {
+    EXPECT_TRUE(throws<std::invalid_argument>([] { data_dir("fonts"); }, "unknown kind of data 'fonts'"));
+}
 
 }  // namespace

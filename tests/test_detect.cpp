@@ -13,6 +13,7 @@
 #include "colour/surface.hpp"
 #include "detect/passes.hpp"
 #include "tag_image.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -150,7 +151,7 @@ TEST(Detect, UpsampledSearchFindsTinyTags) {
         EXPECT_NEAR(std::min(std::abs(c.y - 10.75), std::abs(c.y - 20.75)), 0, 0.5) << c;
     }
     far.upsample = 3;
-    EXPECT_THROW(Detector(f, far), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { Detector(f, far); }, "detector option upsample "));
 }
 
 // A knob that is not a number in range is refused, NaN included (a range
@@ -609,15 +610,17 @@ TEST(Detect, AprilModeFindsTagsWithLargeCells) {
 
 TEST(Detect, RejectsFramesItCannotUse) {
     Detector det(ChromaFamily::get("tag36h11"));
-    EXPECT_THROW(det.detect(cv::Mat()), std::invalid_argument);
-    EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
-    EXPECT_THROW(det.detect(cv::Mat(10, 10, CV_32FC3, cv::Scalar(0))), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { det.detect(cv::Mat()); }, "empty frame"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { det.detect(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))); },
+                                              "ChromaTag detection needs a colour frame"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { det.detect(cv::Mat(10, 10, CV_32FC3, cv::Scalar(0))); },
+                                              "frame must be 8 bits a channel"));
     // A few pixels hold no tag; libapriltag must not be asked.
     EXPECT_TRUE(det.detect(cv::Mat(4, 4, CV_8UC3, cv::Scalar(0))).empty());
     EXPECT_TRUE(det.detect(cv::Mat(3, 100, CV_8UC3, cv::Scalar(0))).empty());
     DetectorOptions bad;
     bad.threads = 0;
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), bad), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { Detector(ChromaFamily::get("tag36h11"), bad); }, "detector option threads "));
 }
 
 // Two families in one detector, as libapriltag's add_family: one search,
@@ -642,6 +645,7 @@ TEST(Detect, SeveralFamiliesInOneDetector) {
     EXPECT_EQ(&both.family(), &f36);
     EXPECT_EQ(names(Detector(f36).detect(frame)), (std::vector<std::string>{"tag36h11 12:40"}));
     EXPECT_EQ(names(Detector(f25).detect(frame)), (std::vector<std::string>{"tag25h9 7:9"}));
-    EXPECT_THROW(Detector(std::vector<const ChromaFamily*>{&f36, &f36}), std::invalid_argument);
-    EXPECT_THROW(Detector(std::vector<const ChromaFamily*>{}), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { Detector(std::vector<const ChromaFamily*>{&f36, &f36}); },
+                                              "family tag36h11 is given twice"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { Detector(std::vector<const ChromaFamily*>{}); }, "a detector needs a family"));
 }

@@ -6,6 +6,7 @@
 
 #include "chromatag/family.hpp"
 #include "tags/family_data.hpp"
+#include "throws.hpp"
 
 using chromatag::Family;
 
@@ -60,6 +61,7 @@ TEST(Family, UnknownNameListsKnownFamilies) {
 
 TEST(Family, CodeAndRenderRejectOutOfRangeIds) {
     const Family& f = Family::get("tag16h5");
-    EXPECT_THROW(f.code(f.size()), std::out_of_range);
-    EXPECT_THROW(f.render(f.size()), std::out_of_range);
+    const std::string why = "id " + std::to_string(f.size()) + " not in tag16h5";
+    EXPECT_TRUE(throws<std::out_of_range>([&] { f.code(f.size()); }, why));
+    EXPECT_TRUE(throws<std::out_of_range>([&] { f.render(f.size()); }, why));
 }

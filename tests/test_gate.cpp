@@ -49,31 +49,47 @@ std::size_t count(const std::string& text, const std::string& what) {
 
 // Tags 0-3 at 2 cm, a 300 dpi PNG read back as a third party would.
 struct Png {
-    explicit Png(const TempDir& dir) {
+    explicit Png(const TempDir& dir) : folder(dir.path()) {
         save(dir / "s.png", render_png(sheet_at("0-3", 20), 0, 300));
         stated = verify::png_manifest(dir / "s.png");
         manifest = parse_manifest(stated, "s.png");
         pixels = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR);
+        grid = compose(family(), tag().spec);
     }
+    const ManifestTag& tag() const { return manifest.pages[0][0]; }
     // Pixel box of a rectangle given in mm (cells are whole pixels).
     cv::Rect box(double x, double y, double w, double h) const {
         const auto px = [&](double mm) { return static_cast<int>(std::lround(mm * ppm)); };
         return {cv::Point(px(x), px(y)), cv::Point(px(x + w), px(y + h))};
     }
+    // Pixel box of cell `p` of tag 0.
+    cv::Rect cell(cv::Point p) const {
+        const CellMm c = cell_mm(tag(), p.x, p.y);
+        return box(c.x, c.y, c.edge, c.edge);
+    }
     // The colour of cells of `bits` in tag 0.
     cv::Vec3b colour(std::size_t bits) const {
-        const ManifestTag& t = manifest.pages[0][0];
-        const CellGrid grid = compose(family(), t.spec);
         for (int y = 0; y < grid.width; ++y)
             for (int x = 0; x < grid.width; ++x)
-                if (grid.at(x, y) == bits) {
-                    const CellMm c = cell_mm(t, x, y);
-                    return pixels.at<cv::Vec3b>(box(c.x, c.y, c.edge, c.edge).tl() + cv::Point(4, 4));
-                }
+                if (grid.at(x, y) == bits) return pixels.at<cv::Vec3b>(cell({x, y}).tl() + cv::Point(4, 4));
         throw std::logic_error("no cell of those bits");
     }
+    // The file rewritten as `name` with `edit` done to a copy of its pixels
+    // (manifest, profile and resolution kept), and verified.
+    FileResult edited(const std::string& name, const std::function<void(cv::Mat&)>& edit) const {
+        cv::Mat img = pixels.clone();
+        edit(img);
+        write_png(folder / name, img, stated, Profile::srgb().icc(), 300);
+        return verify_file(folder / name, options());
+    }
+    // The same with cell `p` of tag 0 painted `bgr` whole.
+    FileResult with_cell(const std::string& name, cv::Point p, const cv::Scalar& bgr) const {
+        return edited(name, [&](cv::Mat& img) { img(cell(p)).setTo(bgr); });
+    }
+    std::filesystem::path folder;
     std::string stated;
     Manifest manifest;
+    CellGrid grid;
     cv::Mat pixels;
     double ppm = 300 / kMmPerInch;
 };
@@ -85,19 +101,15 @@ struct Png {
 TEST(Gate, RepaintedCellRimsFailInAPng) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    const CellGrid grid = compose(family(), t.spec);
-    cv::Mat img = png.pixels.clone();
-    for (const cv::Point& p : kEightCells) {
-        const CellMm c = cell_mm(t, p.x, p.y);
-        const cv::Rect whole = png.box(c.x, c.y, c.edge, c.edge);
-        const cv::Rect middle = png.box(c.x + c.edge / 5, c.y + c.edge / 5, c.edge * 3 / 5, c.edge * 3 / 5);
-        const cv::Mat keep = img(middle).clone();
-        img(whole).setTo(png.colour(grid.at(p.x, p.y) ^ (kBitA | kBitB)));
-        keep.copyTo(img(middle));
-    }
-    write_png(dir / "rim.png", img, png.stated, Profile::srgb().icc(), 300);
-    const FileResult r = verify_file(dir / "rim.png", options());
+    const FileResult r = png.edited("rim.png", [&](cv::Mat& img) {
+        for (const cv::Point& p : kEightCells) {
+            const CellMm c = cell_mm(png.tag(), p.x, p.y);
+            const cv::Rect middle = png.box(c.x + c.edge / 5, c.y + c.edge / 5, c.edge * 3 / 5, c.edge * 3 / 5);
+            const cv::Mat keep = img(middle).clone();
+            img(png.cell(p)).setTo(png.colour(png.grid.at(p.x, p.y) ^ (kBitA | kBitB)));
+            keep.copyTo(img(middle));
+        }
+    });
     ASSERT_EQ(r.tags.size(), 4u) << problems(r);
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].found, 1) << "a decoder reads through rims";
@@ -111,17 +123,14 @@ TEST(Gate, RepaintedCellRimsFailInAPng) {
 TEST(Gate, CellRepaintedAroundSamplePointsFails) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    const CellGrid grid = compose(family(), t.spec);
-    cv::Mat img = png.pixels.clone();
-    const CellMm c = cell_mm(t, 3, 8);
-    const cv::Vec3b own = png.colour(grid.at(3, 8)), other = png.colour(grid.at(3, 8) ^ (kBitA | kBitB));
-    img(png.box(c.x, c.y, c.edge, c.edge)).setTo(other);
-    for (const double fy : {0.3, 0.5, 0.7})
-        for (const double fx : {0.3, 0.5, 0.7})
-            img.at<cv::Vec3b>(static_cast<int>((c.y + fy * c.edge) * png.ppm), static_cast<int>((c.x + fx * c.edge) * png.ppm)) = own;
-    write_png(dir / "dots.png", img, png.stated, Profile::srgb().icc(), 300);
-    const FileResult r = verify_file(dir / "dots.png", options());
+    const CellMm c = cell_mm(png.tag(), 3, 8);
+    const cv::Vec3b own = png.colour(png.grid.at(3, 8)), other = png.colour(png.grid.at(3, 8) ^ (kBitA | kBitB));
+    const FileResult r = png.edited("dots.png", [&](cv::Mat& img) {
+        img(png.cell({3, 8})).setTo(other);
+        for (const double fy : {0.3, 0.5, 0.7})
+            for (const double fx : {0.3, 0.5, 0.7})
+                img.at<cv::Vec3b>(static_cast<int>((c.y + fy * c.edge) * png.ppm), static_cast<int>((c.x + fx * c.edge) * png.ppm)) = own;
+    });
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     EXPECT_EQ(count(problems(r), "tag 0: 1 cell differs from its code (column 3, row 8 is a"), 1u) << problems(r);
@@ -152,6 +161,7 @@ TEST(Gate, RepaintedCellRimsFailInAnSvg) {
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].found, 1);
     EXPECT_EQ(r.tags[0].wrong_cells, 8) << problems(r);
+    EXPECT_EQ(count(problems(r), "page 1 tag 0: 8 cells differ from its code (column 4, row 2 is a"), 1u) << problems(r);
     for (std::size_t i = 1; i < 4; ++i) EXPECT_TRUE(r.tags[i].ok()) << problems(r);
 }
 
@@ -161,13 +171,11 @@ TEST(Gate, RepaintedCellRimsFailInAnSvg) {
 TEST(Gate, TintedCellRimFailsOnItsPixels) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    cv::Mat img = png.pixels.clone();
-    const CellMm c = cell_mm(t, 4, 2);
-    cv::Mat rim = img(png.box(c.x, c.y, c.edge, c.edge / 5));
-    cv::addWeighted(rim, 0.75, cv::Mat(rim.size(), rim.type(), cv::Scalar(128, 128, 128)), 0.25, 0, rim);
-    write_png(dir / "tint.png", img, png.stated, Profile::srgb().icc(), 300);
-    const FileResult r = verify_file(dir / "tint.png", options());
+    const CellMm c = cell_mm(png.tag(), 4, 2);
+    const FileResult r = png.edited("tint.png", [&](cv::Mat& img) {
+        cv::Mat rim = img(png.box(c.x, c.y, c.edge, c.edge / 5));
+        cv::addWeighted(rim, 0.75, cv::Mat(rim.size(), rim.type(), cv::Scalar(128, 128, 128)), 0.25, 0, rim);
+    });
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].wrong_cells, 0) << problems(r);
     EXPECT_EQ(count(problems(r), "page 1 tag 0: cells"), 1u) << problems(r);
@@ -191,38 +199,6 @@ std::string with_chunk_after_plte(const std::string& png, const char* type, cons
     return png.substr(0, after) + be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc) + png.substr(after);
 }
 
-// An RGBA PNG of `bgr` with `alpha`, carrying the manifest, profile and dpi.
-void write_rgba_png(const std::filesystem::path& path, const cv::Mat& bgr, const cv::Mat& alpha, const std::string& manifest) {
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    png_infop info = png_create_info_struct(png);
-    png_init_io(png, f);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(bgr.cols), static_cast<png_uint_32>(bgr.rows), 8, PNG_COLOR_TYPE_RGB_ALPHA,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    const auto ppm = static_cast<png_uint_32>(std::lround(300 / 0.0254));
-    png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
-    const std::vector<std::uint8_t> icc = Profile::srgb().icc();
-    png_set_iCCP(png, info, "icc", PNG_COMPRESSION_TYPE_BASE, icc.data(), static_cast<png_uint_32>(icc.size()));
-    png_text text{};
-    text.compression = PNG_TEXT_COMPRESSION_zTXt;
-    text.key = const_cast<char*>(kManifestKey);
-    std::string m = manifest;
-    text.text = m.data();
-    png_set_text(png, info, &text, 1);
-    png_set_compression_level(png, 1);
-    png_write_info(png, info);
-    cv::Mat rgba;
-    cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
-    std::vector<cv::Mat> planes;
-    cv::split(rgba, planes);
-    planes[3] = alpha;
-    cv::merge(planes, rgba);
-    for (int y = 0; y < rgba.rows; ++y) png_write_row(png, rgba.ptr(y));
-    png_write_end(png, info);
-    png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-}
-
 }  // namespace
 
 // A tRNS chunk making the palette's entry of one tag colour transparent: a
@@ -244,6 +220,11 @@ TEST(Gate, TransparentPaletteEntriesFail) {
         const FileResult r = verify_file(dir / "t.png", options());
         ASSERT_TRUE(r.readable()) << r.read_error;
         failed += !r.ok();
+        // Paper where the entry's cells were: they show white, or the tag is lost.
+        if (!r.ok()) {
+            EXPECT_TRUE(count(problems(r), "page 1 tag 0: not found") == 1 || count(problems(r), "shows Lab (100, ") > 0)
+                << entry << "\n" << problems(r);
+        }
     }
     EXPECT_EQ(failed, 4) << "the four tag colours, each made transparent (the paper's entry passes)";
 }
@@ -253,14 +234,12 @@ TEST(Gate, TransparentPaletteEntriesFail) {
 TEST(Gate, TransparentPixelsAreCompositedOverPaper) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
     cv::Mat alpha(png.pixels.size(), CV_8U, cv::Scalar(255));
-    write_rgba_png(dir / "opaque.png", png.pixels, alpha, png.stated);
+    write_png(dir / "opaque.png", png.pixels, png.stated, Profile::srgb().icc(), 300, alpha);
     const FileResult opaque = verify_file(dir / "opaque.png", options());
     EXPECT_TRUE(opaque.ok()) << problems(opaque);
-    const CellMm first = cell_mm(t, 0, 0), last = cell_mm(t, 9, 9);
-    alpha(png.box(first.x, first.y, last.x + last.edge - first.x, last.y + last.edge - first.y)).setTo(0);
-    write_rgba_png(dir / "gone.png", png.pixels, alpha, png.stated);
+    alpha(png.cell({0, 0}) | png.cell({9, 9})).setTo(0);
+    write_png(dir / "gone.png", png.pixels, png.stated, Profile::srgb().icc(), 300, alpha);
     const FileResult r = verify_file(dir / "gone.png", options());
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].found, 0) << problems(r);
@@ -445,15 +424,9 @@ TEST(Gate, APngAtAnotherResolutionIsNotTheRuns) {
 TEST(Gate, EveryCellOfTheGridIsChecked) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    const CellGrid grid = compose(family(), t.spec);
-    const int last = grid.width - 1;
+    const int last = png.grid.width - 1;
     for (const cv::Point& p : {cv::Point(0, 5), cv::Point(last, 4), cv::Point(5, 0), cv::Point(4, last)}) {
-        cv::Mat img = png.pixels.clone();
-        const CellMm c = cell_mm(t, p.x, p.y);
-        img(png.box(c.x, c.y, c.edge, c.edge)).setTo(png.colour(grid.at(p.x, p.y) ^ kBitB));
-        write_png(dir / "edge.png", img, png.stated, Profile::srgb().icc(), 300);
-        const FileResult r = verify_file(dir / "edge.png", options());
+        const FileResult r = png.with_cell("edge.png", p, png.colour(png.grid.at(p.x, p.y) ^ kBitB));
         const std::string where = "column " + std::to_string(p.x) + ", row " + std::to_string(p.y);
         ASSERT_EQ(r.tags.size(), 4u) << problems(r);
         ASSERT_EQ(r.tags[0].found, 1) << where << "\n" << problems(r);
@@ -467,13 +440,7 @@ TEST(Gate, EveryCellOfTheGridIsChecked) {
 TEST(Gate, ACellWithOnlyItsBBitWrongFails) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    const CellGrid grid = compose(family(), t.spec);
-    cv::Mat img = png.pixels.clone();
-    const CellMm c = cell_mm(t, 4, 4);
-    img(png.box(c.x, c.y, c.edge, c.edge)).setTo(png.colour(grid.at(4, 4) ^ kBitB));
-    write_png(dir / "b.png", img, png.stated, Profile::srgb().icc(), 300);
-    const FileResult r = verify_file(dir / "b.png", options());
+    const FileResult r = png.with_cell("b.png", {4, 4}, png.colour(png.grid.at(4, 4) ^ kBitB));
     ASSERT_EQ(r.tags[0].found, 1) << problems(r);
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     EXPECT_EQ(count(problems(r), "tag 0: 1 cell differs from its code (column 4, row 4 is a"), 1u) << problems(r);
@@ -484,12 +451,7 @@ TEST(Gate, ACellWithOnlyItsBBitWrongFails) {
 TEST(Gate, ACellInNoPaletteColourFails) {
     TempDir dir;
     const Png png(dir);
-    const ManifestTag& t = png.manifest.pages[0][0];
-    cv::Mat img = png.pixels.clone();
-    const CellMm c = cell_mm(t, 5, 5);
-    img(png.box(c.x, c.y, c.edge, c.edge)).setTo(cv::Scalar(128, 128, 128));
-    write_png(dir / "grey.png", img, png.stated, Profile::srgb().icc(), 300);
-    const FileResult r = verify_file(dir / "grey.png", options());
+    const FileResult r = png.with_cell("grey.png", {5, 5}, cv::Scalar(128, 128, 128));
     ASSERT_EQ(r.tags[0].found, 1) << problems(r);
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
     EXPECT_EQ(count(problems(r), "(column 5, row 5 shows Lab (54, 0, "), 1u) << problems(r);

@@ -20,6 +20,7 @@
 #include "io/process.hpp"
 #include "io/temp_folder.hpp"
 #include "temp_dir.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -130,7 +131,7 @@ TEST(AtomicFileSet, AFailedCommitTakesBackWhatItPlaced) {
     files.add(dir / "a.txt", std::string("one"));
     files.add(dir / "b.txt", std::string("two"));
     std::ofstream(dir / "b.txt") << "someone else's";
-    EXPECT_THROW(files.commit(), OutputError);
+    EXPECT_TRUE(throws<OutputError>([&] { files.commit(); }, "cannot move " + (dir / "b.txt").string() + " into place"));
     EXPECT_FALSE(std::filesystem::exists(dir / "a.txt")) << "placed, then left behind";
     std::string b;
     std::getline(std::ifstream(dir / "b.txt"), b);

@@ -4,6 +4,7 @@
 #include "chromatag/sheet.hpp"
 #include "chromatag/units.hpp"
 #include "render/scene.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -94,8 +95,8 @@ TEST(AprilMode, LayoutRefusesATagWithTwoCodes) {
     const ChromaFamily& f = ChromaFamily::get("tag36h11");
     SheetOptions o;
     o.mode = TagMode::april;
-    EXPECT_THROW(layout_sheet(f, parse_tag_specs("12,1:2", f), black_and_white_palette(Profile::srgb()), o),
-                 LayoutError);
+    EXPECT_TRUE(throws<LayoutError>([&] { layout_sheet(f, parse_tag_specs("12,1:2", f), black_and_white_palette(Profile::srgb()), o); },
+                                    "'1:2'"));
     EXPECT_EQ(layout_sheet(f, parse_tag_specs("12,40", f), black_and_white_palette(Profile::srgb()), o).pages.size(),
               1u);
 }

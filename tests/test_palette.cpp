@@ -12,6 +12,7 @@
 #include "chromatag/palette.hpp"
 #include "chromatag/tag.hpp"
 #include "colour/surface.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -208,7 +209,7 @@ TEST(Palette, InkLimitIsRespected) {
     for (const Swatch& s : p.swatches) EXPECT_LE(s.device[0] + s.device[1] + s.device[2] + s.device[3], 1.6 + 1e-9);
     EXPECT_LT(p.contrast().min(), choose_palette(swop).contrast().min() + 1e-9);
     tight.ink_limit = 0;
-    EXPECT_THROW(choose_palette(swop, tight), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { choose_palette(swop, tight); }, "ink limit must be above 0%"));
 }
 
 TEST(Palette, CoarseToFineMatchesTheFullSurfaceSweep) {
@@ -229,8 +230,12 @@ Palette palette_with_contrast(double a, double b) {
 
 TEST(ContrastFloor, RefusesAPaletteWeakOnEitherAxis) {
     EXPECT_NO_THROW(check_chroma_contrast(palette_with_contrast(kMinChromaContrast, kMinChromaContrast)));
-    EXPECT_THROW(check_chroma_contrast(palette_with_contrast(kMinChromaContrast - 0.1, 80)), PaletteError);
-    EXPECT_THROW(check_chroma_contrast(palette_with_contrast(80, kMinChromaContrast - 0.1)), PaletteError);
+    // Refused for the axis that is weak: the message gives both.
+    char weak_a[64], weak_b[64];
+    std::snprintf(weak_a, sizeof weak_a, "reaches a* %.1f, b* 80.0", kMinChromaContrast - 0.1);
+    std::snprintf(weak_b, sizeof weak_b, "reaches a* 80.0, b* %.1f", kMinChromaContrast - 0.1);
+    EXPECT_TRUE(throws<PaletteError>([] { check_chroma_contrast(palette_with_contrast(kMinChromaContrast - 0.1, 80)); }, weak_a));
+    EXPECT_TRUE(throws<PaletteError>([] { check_chroma_contrast(palette_with_contrast(80, kMinChromaContrast - 0.1)); }, weak_b));
 }
 
 TEST(ContrastFloor, GreyCannotPrintChromaTagsAndTheMessageSaysWhy) {

@@ -16,6 +16,7 @@
 #include "detect/pose.hpp"
 #include "perspective.hpp"
 #include "tag_image.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -179,44 +180,49 @@ TEST(Pose, EveryAcceptedCameraGivesAPoseOrAReason) {
 }
 
 TEST(Pose, RefusesBadIntrinsics) {
+    const auto refused = [](const DetectorOptions& o, const std::string& why) {
+        return throws<std::invalid_argument>([&] { Detector(ChromaFamily::get("tag36h11"), o); }, why);
+    };
     DetectorOptions o;
     o.camera = Camera::pinhole({1000, 0, 640, 360});
     o.tag_size_m = 0.03;
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "camera focal lengths fx and fy must be"));
     // A size without the camera: no pose could come of it.
     o.camera.reset();
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "a tag size gives a pose only with the camera"));
     // Distortion OpenCV does not take.
     o.camera = Camera::pinhole({1000, 1000, 640, 360});
     o.camera->distortion = {0.1, 0.01, 0};
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "distortion coefficients, not 3"));
     o.camera->distortion = {0.1, std::numeric_limits<double>::quiet_NaN(), 0, 0};
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "distortion coefficient nan is not a usable number"));
     // Values no camera has.
     const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
-    for (const CameraIntrinsics& k : {CameraIntrinsics{900, 900, inf, 1}, CameraIntrinsics{1e-300, 900, 640, 360},
-                                      CameraIntrinsics{900, 900, 1e300, 360}, CameraIntrinsics{inf, 900, 640, 360},
-                                      CameraIntrinsics{900, nan, 640, 360}}) {
+    const char* const focal = "camera focal lengths fx and fy";
+    const char* const centre = "camera principal point cx and cy";
+    for (const auto& [k, why] : {std::pair{CameraIntrinsics{900, 900, inf, 1}, centre}, {CameraIntrinsics{1e-300, 900, 640, 360}, focal},
+                                 {CameraIntrinsics{900, 900, 1e300, 360}, centre}, {CameraIntrinsics{inf, 900, 640, 360}, focal},
+                                 {CameraIntrinsics{900, nan, 640, 360}, focal}}) {
         o.camera = Camera::pinhole(k);
         o.tag_size_m = 0.03;
-        EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << k.fx << " " << k.fy << " " << k.cx;
+        EXPECT_TRUE(refused(o, why)) << k.fx << " " << k.fy << " " << k.cx;
     }
     o.camera = Camera::pinhole({900, 900, 640, 360});
     for (double size : {1e-303, inf, nan, 1e3}) {
         o.tag_size_m = size;
-        EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument) << size;
+        EXPECT_TRUE(refused(o, "a tag size for the pose must be 0.1 mm to 100 m")) << size;
     }
     o.tag_size_m = 0.03;
     EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
     o.tag_size_m = 0;  // the camera alone: its distortion straightened out of the edges, no pose
     EXPECT_NO_THROW(Detector(ChromaFamily::get("tag36h11"), o));
     o.tag_sizes_m = {{3, 0.05}, {4, 0}};
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "the size of tag 4 must be 0.1 mm to 100 m"));
     o.tag_sizes_m = {{-1, 0.05}};
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "a tag size is given for id -1, which no tag has"));
     o.tag_sizes_m = {{3, 0.05}};
     o.camera.reset();
-    EXPECT_THROW(Detector(ChromaFamily::get("tag36h11"), o), std::invalid_argument);
+    EXPECT_TRUE(refused(o, "a tag size gives a pose only with the camera"));
 }
 
 namespace {

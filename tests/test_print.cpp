@@ -19,6 +19,7 @@
 #include "pdf_reader.hpp"
 #include "render/scene.hpp"
 #include "temp_dir.hpp"
+#include "throws.hpp"
 #include "verify/png_manifest.hpp"
 
 using namespace chromatag;
@@ -277,7 +278,8 @@ TEST(Sheets, DuplicatePerTagNamesAreRefused) {
     SheetOptions so;
     so.per_tag = true;
     const Sheet twice = layout_sheet(f, parse_tag_specs("12,12", f, Copies::allow), palette_for("srgb"), so);
-    EXPECT_THROW(write_sheet(twice, o), OutputError);
+    EXPECT_TRUE(throws<OutputError>([&] { write_sheet(twice, o); },
+                                    "two outputs would be written to " + (o.dir / "tag36h11-12.pdf").string()));
     EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 

@@ -19,6 +19,7 @@
 
 #include "chromatag/colour.hpp"
 #include "colour/profile_data.hpp"
+#include "throws.hpp"
 
 namespace fs = std::filesystem;
 using namespace chromatag;
@@ -407,8 +408,8 @@ TEST_F(ProfileTest, DeviceLabSkipsTheCameraClipping) {
 TEST_F(ProfileTest, DeviceValuesMustComeInWholeColours) {
     const CameraView swop(Profile::load("swop"));
     const std::vector<double> five = {0, 0, 0, 0, 0};
-    EXPECT_THROW(swop.lab(five), std::invalid_argument);
-    EXPECT_THROW(swop.device_lab(five), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { swop.lab(five); }, "device values come 4 a colour, got 5"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { swop.device_lab(five); }, "device values come 4 a colour, got 5"));
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "chromatag/verify.hpp"
 #include "colour/surface.hpp"
 #include "temp_dir.hpp"
+#include "throws.hpp"
 #include "verify/png_manifest.hpp"
 
 using namespace chromatag;
@@ -139,7 +140,7 @@ TEST(WriteSheet, WritesEveryFormatAndRefusesToClobber) {
     for (const char* name : {"sheet.pdf", "sheet.svg", "sheet.png"}) EXPECT_TRUE(std::filesystem::exists(o.dir / name));
     const auto before = std::filesystem::file_size(o.dir / "sheet.png");
     o.dpi = 150;  // would differ if it were written
-    EXPECT_THROW(write_sheet(s, o), OutputError);
+    EXPECT_TRUE(throws<OutputError>([&] { write_sheet(s, o); }, (o.dir / "sheet.pdf").string() + " already exists"));
     EXPECT_EQ(std::filesystem::file_size(o.dir / "sheet.png"), before);
     // No temporary files left behind.
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(o.dir), std::filesystem::directory_iterator()), 3);
@@ -174,13 +175,15 @@ TEST(AtomicFileSet, NothingAppearsUnlessCommitted) {
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
     AtomicFileSet files(false);
     files.add(dir / "a.txt", std::string("one"));
-    EXPECT_THROW(files.add(dir / "a.txt", std::string("again")), OutputError);
+    EXPECT_TRUE(throws<OutputError>([&] { files.add(dir / "a.txt", std::string("again")); },
+                                    "two outputs would be written to " + (dir / "a.txt").string()));
     EXPECT_EQ(files.commit().size(), 1u);
     EXPECT_TRUE(std::filesystem::exists(dir / "a.txt"));
 }
 
 TEST(AtomicFileSet, UnwritableFolderIsAnOutputError) {
-    EXPECT_THROW(ensure_directory("/proc/chromatag-no-such-dir"), OutputError);
+    EXPECT_TRUE(throws<OutputError>([&] { ensure_directory("/proc/chromatag-no-such-dir"); },
+                                    "cannot create output folder /proc/chromatag-no-such-dir"));
 }
 
 TEST(OutputName, APlainFileNameOnly) {
@@ -211,8 +214,8 @@ TEST(OutputName, ShortEnoughForItsFiles) {
 TEST(WriteSheet, RefusesAnEmptyFolder) {
     OutputOptions o;
     o.dir = "";
-    EXPECT_THROW(check_output_folder(o.dir), std::invalid_argument);
-    EXPECT_THROW(write_sheet(sheet_of("12"), o), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { check_output_folder(o.dir); }, "no output folder given"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { write_sheet(sheet_of("12"), o); }, "no output folder given"));
 }
 
 TEST(WriteSheet, RefusesABadNameBeforeWritingAnything) {
@@ -220,7 +223,7 @@ TEST(WriteSheet, RefusesABadNameBeforeWritingAnything) {
     OutputOptions o;
     o.dir = dir / "out";
     o.basename = "a/b";
-    EXPECT_THROW(write_sheet(sheet_of("12"), o), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { write_sheet(sheet_of("12"), o); }, "bad output name 'a/b'"));
     EXPECT_FALSE(std::filesystem::exists(o.dir));
 }
 

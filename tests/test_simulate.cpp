@@ -13,6 +13,7 @@
 #include "chromatag/detect.hpp"
 #include "chromatag/simulate.hpp"
 #include "tag_image.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -312,21 +313,22 @@ TEST(Simulate, PresetsByName) {
 
 TEST(Simulate, RejectsWhatItCannotSimulate) {
     const Print& p = print();
-    EXPECT_THROW(simulate_capture(cv::Mat(), p.corners, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(cv::Mat(), p.corners, capture(), 1); }, "the print must be"));
     cv::Mat grey;
     cv::cvtColor(p.img, grey, cv::COLOR_BGR2GRAY);
-    EXPECT_THROW(simulate_capture(grey, p.corners, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(grey, p.corners, capture(), 1); }, "the print must be"));
     auto flipped = p.corners;
     std::swap(flipped[0], flipped[1]);
-    EXPECT_THROW(simulate_capture(p.img, flipped, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, flipped, capture(), 1); },
+                                              "tag corners must be a convex quadrilateral"));
     Capture c = capture();
     c.tilt_deg = 85;
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "tilt_deg must be"));
     c = capture(2);
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "edge_px must be"));
     c = capture();
     c.jpeg_quality = 101;
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "jpeg_quality must be"));
 }
 
 // How many captures of each preset tag 12:40 survives (decoded with both
@@ -402,12 +404,12 @@ TEST(Simulate, RejectsRollAndShiftOutOfRange) {
     const Print& p = print();
     Capture c = capture();
     c.roll_deg = 181;
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "roll_deg must be"));
     c = capture();
     c.shift_px = {3, 3};  // 4.2 px long
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "shift_px must be"));
     c.shift_px = {std::nan(""), 0};
-    EXPECT_THROW(simulate_capture(p.img, p.corners, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_capture(p.img, p.corners, c, 1); }, "shift_px must be"));
     c.shift_px = {-4, 0};
     c.roll_deg = -180;
     EXPECT_NO_THROW(simulate_capture(p.img, p.corners, c, 1));
@@ -463,25 +465,25 @@ TEST(Simulate, CameraOnAFrame) {
 
 TEST(Simulate, CameraRejectsWhatItCannotSimulate) {
     const cv::Mat frame(64, 80, CV_8UC3, cv::Scalar(90, 120, 150));
-    EXPECT_THROW(simulate_camera(cv::Mat(), capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(cv::Mat(), capture(), 1); }, "the frame must be"));
     cv::Mat grey;
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
-    EXPECT_THROW(simulate_camera(grey, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(grey, capture(), 1); }, "the frame must be"));
     cv::Mat wide;
     frame.convertTo(wide, CV_16UC3);
-    EXPECT_THROW(simulate_camera(wide, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(wide, capture(), 1); }, "the frame must be"));
     Capture c = capture();
     c.noise = 2;
-    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(frame, c, 1); }, "noise must be"));
     c = capture();
     c.jpeg_quality = 101;
-    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(frame, c, 1); }, "jpeg_quality must be"));
     c = capture();
     c.exposure_ev = 11;
-    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(frame, c, 1); }, "exposure_ev must be"));
     c = capture();
     c.blur_sigma_px = -1;
-    EXPECT_THROW(simulate_camera(frame, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { simulate_camera(frame, c, 1); }, "blur_sigma_px must be"));
 }
 
 namespace {
@@ -637,36 +639,39 @@ TEST(SimulateView, RejectsWhatItCannotRender) {
     const cv::Mat board = checker(2);
     Camera cam = view_camera();
     const ViewRenderer renderer(cam, 1);
-    EXPECT_THROW(renderer.render(cv::Mat(), 10, kRvec, kTvec, capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(cv::Mat(), 10, kRvec, kTvec, capture(), 1); }, "the print must be"));
     cv::Mat grey;
     cv::cvtColor(board, grey, cv::COLOR_BGR2GRAY);
-    EXPECT_THROW(renderer.render(grey, 10, kRvec, kTvec, capture(), 1), std::invalid_argument);
-    EXPECT_THROW(renderer.render(board, 0, kRvec, kTvec, capture(), 1), std::invalid_argument);
-    EXPECT_THROW(renderer.render(board, std::nan(""), kRvec, kTvec, capture(), 1), std::invalid_argument);
-    EXPECT_THROW(renderer.render(board, 10, kRvec, cv::Vec3d(0, 0, std::nan("")), capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(grey, 10, kRvec, kTvec, capture(), 1); }, "the print must be"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, 0, kRvec, kTvec, capture(), 1); }, "px_per_mm must be"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, std::nan(""), kRvec, kTvec, capture(), 1); },
+                                              "px_per_mm must be"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, 10, kRvec, cv::Vec3d(0, 0, std::nan("")), capture(), 1); },
+                                              "the pose must be finite"));
     // Looking along the plane: the camera on it.
-    EXPECT_THROW(renderer.render(board, 10, cv::Vec3d(CV_PI / 2, 0, 0), cv::Vec3d(0, 0, 0), capture(), 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, 10, cv::Vec3d(CV_PI / 2, 0, 0), cv::Vec3d(0, 0, 0), capture(), 1); },
+                                              "the camera lies on the target's plane"));
     Capture c = capture();
     c.blur_sigma_px = 60;
-    EXPECT_THROW(renderer.render(board, 10, kRvec, kTvec, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, 10, kRvec, kTvec, c, 1); }, "blur_sigma_px must be"));
     c = capture();
     c.jpeg_quality = -1;
-    EXPECT_THROW(renderer.render(board, 10, kRvec, kTvec, c, 1), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { renderer.render(board, 10, kRvec, kTvec, c, 1); }, "jpeg_quality must be"));
 
-    EXPECT_THROW(ViewRenderer(cam, 0), std::invalid_argument);
-    EXPECT_THROW(ViewRenderer(cam, 9), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer(cam, 0); }, "supersample must be"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer(cam, 9); }, "supersample must be"));
     cam.distortion = {0.1, 0.2, 0.3};
-    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer{cam}; }, "distortion must have 0, 4, 5, 8, 12 or 14"));
     cam = view_camera();
     cam.matrix(0, 0) = -400;
-    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer{cam}; }, "camera matrix must be"));
     cam = view_camera();
     cam.matrix(0, 1) = 0.5;
-    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer{cam}; }, "camera matrix must be"));
     cam = view_camera();
     cam.image_size = {8, 240};
-    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer{cam}; }, "image size must be"));
     cam = view_camera();
     cam.distortion[0] = std::numeric_limits<double>::infinity();
-    EXPECT_THROW(ViewRenderer{cam}, std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { ViewRenderer{cam}; }, "distortion coefficients must be finite"));
 }

@@ -93,6 +93,7 @@ TEST(Soundness, RepaintedCellInARewrittenPngFails) {
     const FileResult r = verify_file(dir / "r.png", options());
     EXPECT_FALSE(r.ok());
     EXPECT_EQ(r.tags[0].wrong_cells, 1) << problems(r);
+    EXPECT_EQ(count(problems(r), "page 1 tag 0: 1 cell differs from its code (column 3, row 8 is a"), 1u) << problems(r);
     // Unrepainted, the same rewrite passes: the failure is the cell's.
     write_png(dir / "u.png", png.pixels, png.stated, Profile::srgb().icc(), 300);
     EXPECT_TRUE(verify_file(dir / "u.png", options()).ok());

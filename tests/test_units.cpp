@@ -2,6 +2,7 @@
 
 #include "chromatag/sheet.hpp"
 #include "chromatag/units.hpp"
+#include "throws.hpp"
 
 using namespace chromatag;
 
@@ -37,6 +38,6 @@ TEST(Paper, NamedAndCustom) {
     EXPECT_DOUBLE_EQ(p.width_mm, 100);
     EXPECT_DOUBLE_EQ(p.height_mm, 150);
     EXPECT_DOUBLE_EQ(paper_by_name("4inx6in").height_mm, 6 * 25.4);
-    EXPECT_THROW(paper_by_name("A7"), std::invalid_argument);
-    EXPECT_THROW(paper_by_name("100x"), std::invalid_argument);
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { paper_by_name("A7"); }, "unknown paper 'A7'"));
+    EXPECT_TRUE(throws<std::invalid_argument>([&] { paper_by_name("100x"); }, "bad paper size '100x'"));
 }

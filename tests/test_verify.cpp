@@ -78,7 +78,9 @@ TEST(Mutation, OneFlippedCellFailsInEveryFormat) {
     for (const auto& path : write_all(s, dir, "flip")) {
         const FileResult r = verify_file(path, options());
         EXPECT_FALSE(r.ok()) << path;
-        EXPECT_NE(problems(r).find("bits corrected"), std::string::npos) << problems(r);
+        // Tag 40 is read, one b* bit corrected, and the cell itself is found.
+        EXPECT_NE(problems(r).find("page 1 tag 40: decoded with 0+1 bits corrected"), std::string::npos) << problems(r);
+        EXPECT_NE(problems(r).find("page 1 tag 40: 1 cell differs from its code (column 4, row 4 is "), std::string::npos) << problems(r);
     }
 }
 
@@ -148,7 +150,12 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     });
     FileResult r = verify_file(dir / "s.pdf", options());
     EXPECT_FALSE(r.ok());
-    EXPECT_NE(problems(r).find("edge"), std::string::npos) << problems(r);
+    // Both tags found, and each too small: the failure is their size's.
+    const auto both_small = [](const FileResult& f) {
+        const std::string p = problems(f);
+        return p.find("page 1 tag 12: edge ") != std::string::npos && p.find("page 1 tag 40: edge ") != std::string::npos;
+    };
+    EXPECT_TRUE(both_small(r)) << problems(r);
     // PNG: the page image scaled and padded back to its size.
     save(dir / "s.png", render_png(s, 0, 150));
     cv::Mat img = cv::imread((dir / "s.png").string(), cv::IMREAD_COLOR), small;
@@ -159,7 +166,7 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     write_png(dir / "s2.png", page, stated, Profile::srgb().icc());
     r = verify_file(dir / "s2.png", options());
     EXPECT_FALSE(r.ok());
-    EXPECT_NE(problems(r).find("edge"), std::string::npos) << problems(r);
+    EXPECT_TRUE(both_small(r)) << problems(r);
     // The same rewrite unscaled passes: the failure is the scaling's.
     write_png(dir / "s3.png", img, stated, Profile::srgb().icc());
     r = verify_file(dir / "s3.png", options());
@@ -168,7 +175,7 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     write_png(dir / "s4.png", img, stated, Profile::srgb().icc(), 150 / 0.97);
     r = verify_file(dir / "s4.png", options());
     EXPECT_FALSE(r.ok());
-    EXPECT_NE(problems(r).find("page is"), std::string::npos) << problems(r);
+    EXPECT_NE(problems(r).find("page is 203.68 x 288.11 mm but its manifest says 210.00 x 297.00 mm"), std::string::npos) << problems(r);
     // SVG: the document declared 97% of its size.
     const auto bytes = render_svg(s, 0);
     std::string svg(bytes.begin(), bytes.end());
@@ -181,7 +188,7 @@ TEST(Mutation, PageScaledTo97PercentFails) {
     save(dir / "s.svg", svg);
     r = verify_file(dir / "s.svg", options());
     EXPECT_FALSE(r.ok());
-    EXPECT_NE(problems(r).find("page is"), std::string::npos) << problems(r);
+    EXPECT_NE(problems(r).find("page is 203.70 x 288.09 mm but its manifest says 210.00 x 297.00 mm"), std::string::npos) << problems(r);
 }
 
 TEST(Mutation, ProfileDifferentFromTheManifestFails) {
@@ -216,6 +223,16 @@ TEST(Mutation, TruncatedFilesCannotBeRead) {
         const FileResult r = verify_file(path, options());
         EXPECT_FALSE(r.readable()) << path;
         EXPECT_NE(r.read_error.find(path.string()), std::string::npos) << r.read_error;
+        // Unreadable as its format, not refused for something else. qpdf
+        // either gives up or repairs it (and a repaired file is refused).
+        const std::string at = path.string() + ": ";
+        const std::string ext = path.extension().string();
+        if (ext == ".pdf") {
+            EXPECT_TRUE(r.read_error.rfind(at + "not a readable PDF (", 0) == 0 || r.read_error == at + "damaged or truncated PDF")
+                << r.read_error;
+        } else {
+            EXPECT_EQ(r.read_error.rfind(at + (ext == ".png" ? "truncated or corrupt PNG" : "not a readable SVG ("), 0), 0u) << r.read_error;
+        }
     }
 }
 
@@ -226,12 +243,19 @@ TEST(Verify, FilesThatAreNotOutputsAreNamed) {
     EXPECT_FALSE(r.readable());
     EXPECT_NE(r.read_error.find("no ChromaTag manifest"), std::string::npos) << r.read_error;
     save(dir / "x.svg", std::string("<svg xmlns='http://www.w3.org/2000/svg'/>"));
-    EXPECT_FALSE(verify_file(dir / "x.svg", options()).readable());
-    EXPECT_FALSE(verify_file(dir / "none.pdf", options()).readable());
+    r = verify_file(dir / "x.svg", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_EQ(r.read_error.rfind((dir / "x.svg").string() + ": no ChromaTag manifest", 0), 0u) << r.read_error;
+    r = verify_file(dir / "none.pdf", options());
+    EXPECT_FALSE(r.readable());
+    EXPECT_EQ(r.read_error, (dir / "none.pdf").string() + ": no such file");
     VerifyOptions bad = options();
     bad.dpi = 5000;
     save(dir / "s.svg", render_svg(sheet_of("12"), 0));
-    EXPECT_FALSE(verify_file(dir / "s.svg", bad).readable());
+    r = verify_file(dir / "s.svg", bad);
+    EXPECT_FALSE(r.readable());
+    EXPECT_EQ(r.read_error.rfind((dir / "s.svg").string() + ": DPI 5000", 0), 0u) << r.read_error;
+    EXPECT_NE(r.read_error.find(" out of range ("), std::string::npos) << r.read_error;
 }
 
 // A tag lost under a simulation asked for fails the file, naming the
