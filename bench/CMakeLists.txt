@@ -53,3 +53,8 @@ add_executable(chromatag-bench-pose pose_bench.cpp)
 target_link_libraries(chromatag-bench-pose PRIVATE chromatag-internal ${OpenCV_LIBS})
 target_include_directories(chromatag-bench-pose SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_options(chromatag-bench-pose PRIVATE ${CHROMATAG_WARNINGS})
+
+# chromatag-bench-track: the Tracker against the whole-frame search on simulated video.
+add_executable(chromatag-bench-track track_bench.cpp)
+target_link_libraries(chromatag-bench-track PRIVATE chromatag-internal)
+target_compile_options(chromatag-bench-track PRIVATE ${CHROMATAG_WARNINGS})

@@ -62,8 +62,8 @@ std::string error_of(const TrackOptions& o) {
 }  // namespace
 
 // Three tags moving 5 px right and 3 down a frame: every frame the tracker
-// finds what the whole-frame search finds, at the same places, searching
-// whole only every whole_every frames.
+// finds what the whole-frame search finds, at the same places, confirming
+// them between the whole searches, which come every whole_every frames.
 TEST(Track, TrackedFramesFindWhatTheWholeFrameHolds) {
     Detector whole(family()), seeded(family());
     TrackOptions o;
@@ -84,8 +84,11 @@ TEST(Track, TrackedFramesFindWhatTheWholeFrameHolds) {
             EXPECT_LT(cv::norm(got.at(ids) - centre), 0.01) << "frame " << i;
         }
         EXPECT_EQ(how, i % 8 == 0 ? Searched::whole : Searched::tracked) << "frame " << i;
-        if (how == Searched::tracked) {
-            EXPECT_LT(stats.searched, 0.25) << "frame " << i;
+        // Between them every tag is confirmed where its motion took it:
+        // nothing searched (but in frame 1, before any motion is known: its
+        // tags, 6 px from where they were, are searched for round them).
+        if (how == Searched::tracked && i > 1) {
+            EXPECT_EQ(stats.passes.size(), 0u) << "frame " << i;
         }
     }
 }
@@ -111,25 +114,64 @@ TEST(Track, ANewTagIsFoundAtTheNextWholeSearch) {
     }
 }
 
-// A tag that jumps out of its window is searched for in the whole frame at
-// once: the tracking never loses what the frame holds.
-TEST(Track, ALostTagSendsTheSameFrameToTheWholeSearch) {
+// A tag that moves off its prediction is searched for round it; one that
+// jumps beyond that is found at the next whole search.
+TEST(Track, ATagOffItsPredictionIsSearchedForRoundIt) {
     Detector det(family());
-    Tracker tracker(det);
+    TrackOptions o;
+    o.whole_every = 4;
+    Tracker tracker(det, o);
     const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5);
     Searched how{};
     tracker.detect(frame_of({{t1, {40, 40}}, {t2, {300, 200}}}), nullptr, &how);
     EXPECT_EQ(how, Searched::whole);
     tracker.detect(frame_of({{t1, {44, 40}}, {t2, {304, 200}}}), nullptr, &how);
     EXPECT_EQ(how, Searched::tracked);
-    const auto got = by_ids(tracker.detect(frame_of({{t1, {48, 40}}, {t2, {520, 380}}}), nullptr, &how));
-    EXPECT_EQ(how, Searched::tracked_then_whole);
+    // t2 expected at 308 now, 14 px off: too far for the refit, within its window.
+    DetectStats stats;
+    auto got = by_ids(tracker.detect(frame_of({{t1, {48, 40}}, {t2, {322, 200}}}), &stats, &how));
+    EXPECT_EQ(how, Searched::tracked);
     EXPECT_EQ(got.size(), 2u);
     ASSERT_EQ(got.count({17, 5}), 1u);
-    EXPECT_NEAR(got.at({17, 5}).x, 520 + 35.5, 0.1);  // the centre of the 72 px image
+    EXPECT_NEAR(got.at({17, 5}).x, 322 + 35.5, 0.1);  // the centre of the 72 px image
+    EXPECT_EQ(stats.regions, 1) << "only t2's window searched";
+    // Then 200 px away: lost until the whole search (frame 4).
+    got = by_ids(tracker.detect(frame_of({{t1, {52, 40}}, {t2, {520, 380}}}), nullptr, &how));
+    EXPECT_EQ(how, Searched::tracked);
+    EXPECT_EQ(got.count({17, 5}), 0u);
+    got = by_ids(tracker.detect(frame_of({{t1, {56, 40}}, {t2, {520, 380}}}), nullptr, &how));
+    EXPECT_EQ(how, Searched::whole);
+    EXPECT_EQ(got.count({17, 5}), 1u);
     // A frame of another size starts again.
     tracker.detect(cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(200)), nullptr, &how);
     EXPECT_EQ(how, Searched::whole);
+}
+
+// Confirming reads the codes again: a tag expected as another id, or
+// where there is none, is not confirmed; one where it is gives the whole
+// search's corners.
+TEST(Track, ConfirmReadsTheCodesAgain) {
+    Detector det(family());
+    const cv::Mat f = frame_of({{tag(3, 30), {40, 40}}});
+    const std::vector<Detection> found = det.detect(f);
+    ASSERT_EQ(found.size(), 1u);
+    Detection shifted = found[0], wrong = found[0], elsewhere = found[0];
+    shifted.homography = cv::Matx33d(1, 0, 1.2, 0, 1, -0.8, 0, 0, 1) * shifted.homography;  // off by 1.4 px
+    wrong.a.id = 4;
+    elsewhere.homography = cv::Matx33d(1, 0, 300, 0, 1, 200, 0, 0, 1) * elsewhere.homography;
+    const auto c = det.confirm(f, {found[0], shifted, wrong, elsewhere});
+    ASSERT_EQ(c.size(), 4u);
+    for (int i = 0; i < 2; ++i) {
+        ASSERT_TRUE(c[static_cast<std::size_t>(i)].has_value()) << i;
+        const Detection& d = *c[static_cast<std::size_t>(i)];
+        EXPECT_EQ(d.a.id, 3);
+        ASSERT_TRUE(d.b.has_value());
+        EXPECT_EQ(d.b->id, 30);
+        for (std::size_t k = 0; k < 4; ++k) EXPECT_LT(cv::norm(d.corners[k] - found[0].corners[k]), 0.02) << i << " corner " << k;
+    }
+    EXPECT_FALSE(c[2].has_value()) << "confirmed as another id";
+    EXPECT_FALSE(c[3].has_value()) << "confirmed where no tag is";
+    EXPECT_TRUE(det.confirm(f, {}).empty());
 }
 
 // The windows: each tag's quad moved on by its motion, grown by the margin,
@@ -192,5 +234,5 @@ TEST(Track, OptionsOutOfRangeAreNamed) {
     o = {};
     o.whole_every = 1001;
     EXPECT_THROW(Tracker(det, o), std::invalid_argument);
-    EXPECT_STREQ(to_string(Searched::tracked_then_whole), "tracked then whole");
+    EXPECT_STREQ(to_string(Searched::tracked), "tracked");
 }

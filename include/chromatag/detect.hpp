@@ -110,6 +110,14 @@ public:
     const std::vector<const ChromaFamily*>& families() const { return families_; }
     const DetectorOptions& options() const { return options_; }
 
+    // Tags expected where `expected` says (each its family, code A's id and
+    // homography, in Detection's pixel convention: the frame before's,
+    // moved on), each confirmed on `frame` rather than searched for: its
+    // corners refitted from there and its codes read again, code A as
+    // expected. One result an expected tag, empty where it was not
+    // confirmed (the refit or a read failed): what Tracker does first.
+    std::vector<std::optional<Detection>> confirm(const cv::Mat& frame, const std::vector<Detection>& expected);
+
 private:
     std::vector<Detection> run(const cv::Mat& frame, const std::vector<cv::Rect>* within, DetectStats* stats);
 

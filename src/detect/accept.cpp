@@ -40,18 +40,17 @@ void refine(const cv::Mat& frame, const DetectorOptions& o, int cells, Detection
 
 }  // namespace
 
-std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
-                                       const AcceptChannels& channels, DetectStats& stats) {
+namespace {
+
+// Steps 2-4 for a quad whose code A is read (`d`: its family, code A,
+// corners and homography): code B read and its turn checked in chroma
+// mode, the corners refitted (unless they are already).
+std::optional<Detection> accept_read(Detection d, const ChromaFamily& family, const DetectorOptions& o, const AcceptChannels& channels,
+                                     DetectStats& stats, bool refit = true) {
     ++stats.quads_a;
-    Detection d;
-    d.family = family.name();
-    d.a = {det->id, det->hamming, det->decision_margin};
-    for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
-    d.centre = {det->c[0], det->c[1]};
-    d.homography = homography(det);
     if (channels.b_star) {
         // Code A as decoded, in H's frame: its cells split b*'s threshold in two.
-        const CellGrid a_cells = family.a().render(static_cast<std::uint32_t>(det->id));
+        const CellGrid a_cells = family.a().render(static_cast<std::uint32_t>(d.a.id));
         double b_contrast = 0;
         const std::optional<ChannelDecode> b = decode_channel(family.b(), *channels.b_star, d.homography, o.max_hamming,
                                                               family.b_quarter_turns(), &a_cells, &b_contrast);
@@ -68,8 +67,42 @@ std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const Ch
             ++stats.a_only;
         }
     }
-    refine(channels.frame, o, det->family->width_at_border, d);
+    if (refit) refine(channels.frame, o, family.a().width_at_border(), d);
     return d;
+}
+
+}  // namespace
+
+std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
+                                       const AcceptChannels& channels, DetectStats& stats) {
+    Detection d;
+    d.family = family.name();
+    d.a = {det->id, det->hamming, det->decision_margin};
+    for (int k = 0; k < 4; ++k) d.corners[static_cast<std::size_t>(k)] = {det->p[k][0], det->p[k][1]};
+    d.centre = {det->c[0], det->c[1]};
+    d.homography = homography(det);
+    return accept_read(std::move(d), family, o, channels, stats);
+}
+
+std::optional<Detection> confirm_code_a(const cv::Matx33d& H, int id, const ChromaFamily& family, const DetectorOptions& o,
+                                        const PixelChannel& code_a, const AcceptChannels& channels) {
+    if (!o.refine_corners) return std::nullopt;  // nothing then places the quad
+    Detection d;
+    d.family = family.name();
+    d.homography = H;
+    // The refit places the quad (once, as for a quad libapriltag fitted),
+    // and the codes are read on it.
+    const auto corners = refine_corners(channels.frame, linear_table(o.tone_curve), d.homography, family.a().width_at_border(),
+                                        o.camera ? &*o.camera : nullptr);
+    if (!corners) return std::nullopt;
+    cv::Point2d tag[4], img[4];
+    for (int k = 0; k < 4; ++k) tag[k] = {kTagCorners[k][0], kTagCorners[k][1]}, img[k] = (*corners)[static_cast<std::size_t>(k)];
+    place(geometry::homography_of(tag, img), *corners, d);
+    const std::optional<ChannelDecode> a = decode_channel(family.a(), code_a, d.homography, o.max_hamming, 0);
+    if (!a || a->rotation != 0 || a->read.id != id) return std::nullopt;
+    d.a = a->read;
+    DetectStats unused;  // a confirmed tag is no quad of the search
+    return accept_read(std::move(d), family, o, channels, unused, false);
 }
 
 std::optional<Detection> accept_code_b(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,

@@ -21,6 +21,14 @@ struct AcceptChannels {
 std::optional<Detection> accept_code_a(const apriltag_detection_t* det, const ChromaFamily& family, const DetectorOptions& o,
                                        const AcceptChannels& channels, DetectStats& stats);
 
+// A tag expected at H (libapriltag's convention; the frame before's, moved
+// on) confirmed without a search: its corners refitted from H, code A read
+// on them on `code_a` (the search channel) as `id`, in H's turn, then code
+// B as accept_code_a reads it. Nothing when the refit or a read fails (or
+// corners are not refitted at all).
+std::optional<Detection> confirm_code_a(const cv::Matx33d& H, int id, const ChromaFamily& family, const DetectorOptions& o,
+                                        const PixelChannel& code_a, const AcceptChannels& channels);
+
 // A detection of code B (steps 5-6): code A is read inside it, within each
 // group of cells code B's bit makes, on `green` (the inverted green), turned
 // from code B as the family says. The detection is moved onto code A's

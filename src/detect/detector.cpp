@@ -135,6 +135,48 @@ std::vector<Detection> Detector::detect(const cv::Mat& frame, const std::vector<
     return run(frame, &within, stats);
 }
 
+std::vector<std::optional<Detection>> Detector::confirm(const cv::Mat& frame, const std::vector<Detection>& expected) {
+    if (frame.empty()) throw std::invalid_argument("empty frame");
+    if (frame.depth() != CV_8U) throw std::invalid_argument("frame must be 8 bits a channel");
+    cv::Mat bgr = frame;
+    if (frame.channels() == 4) cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
+    const bool chroma = options_.mode == TagMode::chroma;
+    if (chroma && bgr.channels() != 3) throw std::invalid_argument("ChromaTag detection needs a colour frame");
+    std::vector<std::optional<Detection>> out(expected.size());
+    if (expected.empty()) return out;
+    // The search channel read only where the decoder looks.
+    cv::Mat grey;
+    if (!chroma) grey = detect::grey(bgr);
+    const detect::ChannelRow row = options_.channel == ChromaChannel::lab_a ? detect::a_row_fn() : detect::opponent_row_fn();
+    const detect::PixelChannel code_a{bgr.size(), [&](int x, int y) {
+        if (!chroma) return static_cast<int>(grey.ptr<std::uint8_t>(y)[x]);
+        std::uint8_t v = 0;
+        row(bgr.ptr<std::uint8_t>(y) + 3 * x, &v, 1);
+        return static_cast<int>(v);
+    }};
+    const detect::PixelChannel b_star{bgr.size(), [&](int x, int y) { return detect::b_at(bgr, x, y); }};
+    const detect::AcceptChannels channels{bgr, chroma ? &b_star : nullptr};
+    // Into libapriltag's convention (pixel i spanning [i, i+1)) and back.
+    const cv::Matx33d forth(1, 0, 0.5, 0, 1, 0.5, 0, 0, 1);
+    const auto confirm_range = [&](const cv::Range& range) {
+        for (int k = range.start; k < range.end; ++k) {
+            const std::size_t i = static_cast<std::size_t>(k);
+            const ChromaFamily* f = nullptr;
+            for (const ChromaFamily* g : families_)
+                if (g->name() == expected[i].family) f = g;
+            if (!f) continue;
+            if (auto d = detect::confirm_code_a(forth * expected[i].homography, expected[i].a.id, *f, options_, code_a, channels)) {
+                detect::report(*d, options_);
+                out[i] = std::move(*d);
+            }
+        }
+    };
+    const cv::Range all(0, static_cast<int>(expected.size()));
+    if (options_.threads > 1 && expected.size() > 1) cv::parallel_for_(all, confirm_range, options_.threads);
+    else confirm_range(all);
+    return out;
+}
+
 std::vector<Detection> Detector::run(const cv::Mat& frame, const std::vector<cv::Rect>* within, DetectStats* stats) {
     if (frame.empty()) throw std::invalid_argument("empty frame");
     if (frame.depth() != CV_8U) throw std::invalid_argument("frame must be 8 bits a channel");

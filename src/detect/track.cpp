@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/text.hpp"
 
@@ -47,7 +48,6 @@ const char* to_string(Searched s) {
     switch (s) {
     case Searched::whole: return "whole";
     case Searched::tracked: return "tracked";
-    case Searched::tracked_then_whole: return "tracked then whole";
     }
     return "?";
 }
@@ -82,40 +82,65 @@ std::vector<cv::Rect> Tracker::windows() const {
 }
 
 std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats, Searched* searched) {
-    Searched how = Searched::whole;
-    std::vector<Detection> found;
     const bool whole = tracks_.empty() || frame.size() != size_ || since_whole_ + 1 >= options_.whole_every;
-    // Each found tag's track: the same family and code A, nearest where it was expected.
-    std::vector<int> track_of;
-    const auto match = [&] {
-        track_of.assign(found.size(), -1);
+    size_ = frame.size();
+    std::vector<Detection> found;
+    std::vector<int> track_of;  // each found tag's track, -1 for none
+    if (whole) {
+        found = detector_.detect(frame, stats);
+        since_whole_ = 0;
+        // Each found tag's track: the same family and code A, nearest where it was expected.
         std::vector<bool> taken(tracks_.size(), false);
-        for (std::size_t i = 0; i < found.size(); ++i) {
-            double best = std::numeric_limits<double>::max();
+        for (const Detection& f : found) {
+            int best = -1;
+            double nearest = std::numeric_limits<double>::max();
             for (std::size_t k = 0; k < tracks_.size(); ++k) {
                 const Detection& last = tracks_[k].last;
-                if (taken[k] || last.family != found[i].family || last.a.id != found[i].a.id) continue;
-                const double d = cv::norm(found[i].centre - (last.centre + tracks_[k].motion));
-                if (d < best) best = d, track_of[i] = static_cast<int>(k);
+                if (taken[k] || last.family != f.family || last.a.id != f.a.id) continue;
+                if (const double d = cv::norm(f.centre - (last.centre + tracks_[k].motion)); d < nearest) nearest = d, best = static_cast<int>(k);
             }
-            if (track_of[i] >= 0) taken[static_cast<std::size_t>(track_of[i])] = true;
+            if (best >= 0) taken[static_cast<std::size_t>(best)] = true;
+            track_of.push_back(best);
         }
-        return static_cast<std::size_t>(std::count(taken.begin(), taken.end(), true)) == tracks_.size();
-    };
-    if (!whole) {
-        size_ = frame.size();
-        found = detector_.detect(frame, windows(), stats);
-        how = Searched::tracked;
-        if (!match()) how = Searched::tracked_then_whole;  // a tag lost: it may have moved out of its window
-    }
-    if (how != Searched::tracked) {
-        found = detector_.detect(frame, stats);
-        match();
-        since_whole_ = 0;
     } else {
         ++since_whole_;
+        // Each tag where its motion takes it, confirmed there without a search.
+        std::vector<Detection> expected;
+        for (const Track& t : tracks_) {
+            Detection e = t.last;
+            e.homography = cv::Matx33d(1, 0, t.motion.x, 0, 1, t.motion.y, 0, 0, 1) * e.homography;
+            expected.push_back(std::move(e));
+        }
+        const std::vector<std::optional<Detection>> confirmed = detector_.confirm(frame, expected);
+        std::vector<Track> lost;
+        for (std::size_t k = 0; k < confirmed.size(); ++k) {
+            if (confirmed[k]) {
+                found.push_back(*confirmed[k]);
+                track_of.push_back(static_cast<int>(k));
+            } else {
+                lost.push_back(tracks_[k]);
+            }
+        }
+        // The others searched for round where they were expected.
+        if (!lost.empty()) {
+            std::swap(lost, tracks_);
+            const std::vector<cv::Rect> around = windows();
+            std::swap(lost, tracks_);
+            for (Detection& d : detector_.detect(frame, around, stats)) {
+                const bool twin = std::any_of(found.begin(), found.end(), [&](const Detection& f) {
+                    return f.family == d.family && f.a.id == d.a.id && cv::norm(f.centre - d.centre) < 0.25 * edge_of(f);
+                });
+                if (twin) continue;
+                int of = -1;
+                for (std::size_t k = 0; k < tracks_.size(); ++k)
+                    if (!confirmed[k] && tracks_[k].last.family == d.family && tracks_[k].last.a.id == d.a.id) of = static_cast<int>(k);
+                found.push_back(std::move(d));
+                track_of.push_back(of);
+            }
+        } else if (stats) {
+            *stats = {};
+        }
     }
-    size_ = frame.size();
     std::vector<Track> next;
     for (std::size_t i = 0; i < found.size(); ++i) {
         Track t{found[i], {}};
@@ -123,7 +148,10 @@ std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats,
         next.push_back(std::move(t));
     }
     tracks_ = std::move(next);
-    if (searched) *searched = how;
+    // A stable order, as Detector::detect's.
+    const auto key = [](const Detection& d) { return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x); };
+    std::sort(found.begin(), found.end(), [&](const Detection& x, const Detection& y) { return key(x) < key(y); });
+    if (searched) *searched = whole ? Searched::whole : Searched::tracked;
     return found;
 }
 
