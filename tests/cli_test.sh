@@ -436,7 +436,28 @@ check "detect on a folder without images exits 3" rc_is 3
 mkdir -p "$TMP/frames" && cp "$SHEET" "$TMP/frames/f1.png" && cp "$SHEET" "$TMP/frames/f2.png"
 run "$DET" "$TMP/frames"
 check "detect on a folder reports every frame and the frame rate" \
-    eval '[ "$(grep -c "40:40" "$TMP/stdout")" -eq 2 ] && stdout_has "2 frames, [0-9.]+ frames/s"'
+    eval '[ "$(grep -c "40:40" "$TMP/stdout")" -eq 2 ] && stdout_has "2 frames, [0-9.]+ frames/s \(detection time only; tracked, the whole frame every 8\)"'
+# A sequence is tracked by default: the first frame searched whole, the
+# next confirmed, with what --no-track finds searching each frame whole.
+for f in 3 4; do cp "$SHEET" "$TMP/frames/f$f.png"; done
+run "$DET" --json --whole-every 3 "$TMP/frames"
+cp "$TMP/stdout" "$TMP/tracked.json"
+run "$DET" --json --no-track "$TMP/frames"
+check "detect --no-track on a folder exits 0" rc_is 0
+check "detect tracks a sequence (whole every 3rd frame) and finds what --no-track finds" python3 -c '
+import json, sys
+t, w = (json.load(open(p))[0]["frames"] for p in sys.argv[1:])
+def ids(f): return [(d["a"]["id"], d["b"]["id"]) for d in f["detections"]]
+def near(f, g): return all(abs(u - v) <= 0.02 for d, e in zip(f["detections"], g["detections"]) for c, k in zip(d["corners"], e["corners"]) for u, v in zip(c, k))
+ok = [f["search"] for f in t] == ["whole", "tracked", "tracked", "whole"] and all("search" not in f for f in w)
+sys.exit(0 if ok and [ids(f) for f in t] == [ids(f) for f in w] and len(ids(t[1])) > 0 and all(near(f, g) for f, g in zip(t, w)) else 1)
+' "$TMP/tracked.json" "$TMP/stdout"
+run "$DET" --no-track --whole-every 3 "$TMP/frames"
+check "detect --no-track --whole-every exits 2" rc_is 2
+check "detect --no-track --whole-every says they exclude each other" stderr_has_fixed "--no-track excludes --whole-every"
+run "$DET" --whole-every 0 "$TMP/frames"
+check "detect --whole-every 0 exits 2" rc_is 2
+check "detect --whole-every 0 names the range" stderr_has_fixed "--whole-every: Value 0 not in range 1 to 1000"
 
 run "$DET" --mode april "$SHEET"
 check "detect --mode april on the ChromaTag sheet exits 0" rc_is 0

@@ -115,33 +115,48 @@ TEST(Track, ANewTagIsFoundAtTheNextWholeSearch) {
 }
 
 // A tag that moves off its prediction is searched for round it; one that
-// jumps beyond that is found at the next whole search.
+// jumps beyond that is found at the next whole search, unless a quarter
+// of the tags are gone at once: another scene, searched whole at once.
 TEST(Track, ATagOffItsPredictionIsSearchedForRoundIt) {
     Detector det(family());
     TrackOptions o;
     o.whole_every = 4;
     Tracker tracker(det, o);
     const cv::Mat t1 = tag(3, 30), t2 = tag(17, 5);
+    // Three more that stay put: t2 alone is then a fifth of the tags.
+    const std::vector<Placed> still{{tag(40, 41), {40, 300}}, {tag(50, 51), {150, 300}}, {tag(60, 61), {260, 300}}};
+    const auto with = [&](cv::Point p1, cv::Point p2) {
+        std::vector<Placed> tags = still;
+        tags.push_back({t1, p1});
+        tags.push_back({t2, p2});
+        return frame_of(tags);
+    };
     Searched how{};
-    tracker.detect(frame_of({{t1, {40, 40}}, {t2, {300, 200}}}), nullptr, &how);
+    tracker.detect(with({40, 40}, {300, 200}), nullptr, &how);
     EXPECT_EQ(how, Searched::whole);
-    tracker.detect(frame_of({{t1, {44, 40}}, {t2, {304, 200}}}), nullptr, &how);
+    tracker.detect(with({44, 40}, {304, 200}), nullptr, &how);
     EXPECT_EQ(how, Searched::tracked);
     // t2 expected at 308 now, 14 px off: too far for the refit, within its window.
     DetectStats stats;
-    auto got = by_ids(tracker.detect(frame_of({{t1, {48, 40}}, {t2, {322, 200}}}), &stats, &how));
+    auto got = by_ids(tracker.detect(with({48, 40}, {322, 200}), &stats, &how));
     EXPECT_EQ(how, Searched::tracked);
-    EXPECT_EQ(got.size(), 2u);
+    EXPECT_EQ(got.size(), 5u);
     ASSERT_EQ(got.count({17, 5}), 1u);
     EXPECT_NEAR(got.at({17, 5}).x, 322 + 35.5, 0.1);  // the centre of the 72 px image
     EXPECT_EQ(stats.regions, 1) << "only t2's window searched";
     // Then 200 px away: lost until the whole search (frame 4).
-    got = by_ids(tracker.detect(frame_of({{t1, {52, 40}}, {t2, {520, 380}}}), nullptr, &how));
+    got = by_ids(tracker.detect(with({52, 40}, {520, 380}), nullptr, &how));
     EXPECT_EQ(how, Searched::tracked);
+    EXPECT_EQ(got.size(), 4u);
     EXPECT_EQ(got.count({17, 5}), 0u);
-    got = by_ids(tracker.detect(frame_of({{t1, {56, 40}}, {t2, {520, 380}}}), nullptr, &how));
+    got = by_ids(tracker.detect(with({56, 40}, {520, 380}), nullptr, &how));
     EXPECT_EQ(how, Searched::whole);
-    EXPECT_EQ(got.count({17, 5}), 1u);
+    EXPECT_EQ(got.size(), 5u);
+    // t1 and t2 both far: two of five gone, so the frame is searched whole.
+    tracker.detect(with({60, 40}, {520, 380}), nullptr, &how);
+    got = by_ids(tracker.detect(with({400, 40}, {100, 150}), nullptr, &how));
+    EXPECT_EQ(how, Searched::whole);
+    EXPECT_EQ(got.size(), 5u);
     // A frame of another size starts again.
     tracker.detect(cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(200)), nullptr, &how);
     EXPECT_EQ(how, Searched::whole);
@@ -149,7 +164,8 @@ TEST(Track, ATagOffItsPredictionIsSearchedForRoundIt) {
 
 // Confirming reads the codes again: a tag expected as another id, or
 // where there is none, is not confirmed; one where it is gives the whole
-// search's corners.
+// search's corners, to the hundredth of a pixel the refit's start moves
+// them (the whole search starts it from libapriltag's quad).
 TEST(Track, ConfirmReadsTheCodesAgain) {
     Detector det(family());
     const cv::Mat f = frame_of({{tag(3, 30), {40, 40}}});
@@ -167,7 +183,7 @@ TEST(Track, ConfirmReadsTheCodesAgain) {
         EXPECT_EQ(d.a.id, 3);
         ASSERT_TRUE(d.b.has_value());
         EXPECT_EQ(d.b->id, 30);
-        for (std::size_t k = 0; k < 4; ++k) EXPECT_LT(cv::norm(d.corners[k] - found[0].corners[k]), 0.02) << i << " corner " << k;
+        for (std::size_t k = 0; k < 4; ++k) EXPECT_LT(cv::norm(d.corners[k] - found[0].corners[k]), 0.01) << i << " corner " << k;
     }
     EXPECT_FALSE(c[2].has_value()) << "confirmed as another id";
     EXPECT_FALSE(c[3].has_value()) << "confirmed where no tag is";

@@ -4,7 +4,9 @@
 // it (its corners refitted, its codes read again: no search); one that is
 // not is searched for round there. The whole frame is still searched on a
 // schedule, so a tag that comes into view (or one lost beyond its window)
-// is found within a bounded number of frames.
+// is found within a bounded number of frames; and at once when a quarter
+// of the tags are lost together (a cut, a jump, a folder of separate
+// views).
 #include <string>
 #include <vector>
 

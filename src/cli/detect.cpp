@@ -16,6 +16,7 @@
 #include "chromatag/detect.hpp"
 #include "chromatag/frames.hpp"
 #include "chromatag/manifest.hpp"
+#include "chromatag/track.hpp"
 #include "chromatag/units.hpp"
 #include "chromatag/version.hpp"
 #include "cli/common.hpp"
@@ -93,7 +94,8 @@ struct Args {
     std::string board_path, camera_path, sizes_path;
     double fx = 0, fy = 0, cx = 0, cy = 0;
     std::vector<double> distortion;  // with --fx --fy --cx --cy
-    bool json = false, far = false, whole_frame = false, libapriltag_corners = false;
+    bool json = false, far = false, whole_frame = false, libapriltag_corners = false, no_track = false;
+    int whole_every = TrackOptions{}.whole_every;
     std::vector<OptionSlot> slots = std::vector<OptionSlot>(detector_options().size());  // one a row of the table
     DetectorOptions options;
 };
@@ -138,6 +140,7 @@ void add_options(CLI::App& app, Args& a) {
                "  chromatag-detect --mode april --family tag36h11 bw.png   plain AprilTags, same output\n"
                "  chromatag-detect --size 3cm --fx 920 --fy 920 --cx 640 --cy 360 frame.png   with each tag's pose\n"
                "  chromatag-detect capture.avi frames/                   per frame, and the frame rate achieved\n"
+               "  chromatag-detect --no-track capture.avi                every frame searched whole\n"
                "  chromatag-detect --far distant.jpg                     small tags: regions searched at twice their size\n"
                "  chromatag-detect --pairs-only webcam.jpg               only tags whose code B was read too\n"
                "  chromatag-detect --no-retry-undecoded frame.png        no second search of undecoded regions\n"
@@ -153,6 +156,11 @@ void add_options(CLI::App& app, Args& a) {
                "(--no-retry-full-resolution), in april mode the undecoded ones grown\n"
                "(--no-retry-grown), the small regions with no tag for code B (--no-search-code-b),\n"
                "and those of them undecoded at full resolution (--no-code-b-full-resolution).\n"
+               "In a sequence (a video or a folder) each tag is first confirmed where its motion\n"
+               "takes it (its corners refitted, its codes read again), one that is not is\n"
+               "searched for round there, and the whole frame is searched every --whole-every\n"
+               "frames: a tag that comes into view is found at most that many frames less one\n"
+               "late (docs/method.md).\n"
                "With --board, each frame also reports which tags are the board's and, given the\n"
                "camera (--camera, or --fx --fy --cx --cy), the board's pose from all of them and\n"
                "its RMS reprojection error (docs/calibration.md).\n"
@@ -186,6 +194,14 @@ void add_options(CLI::App& app, Args& a) {
     app.add_flag("--whole-frame", a.whole_frame, "Search the whole frame, not only the regions with contrast (--no-search-regions)");
     app.add_flag("--libapriltag-corners", a.libapriltag_corners, "Report libapriltag's corners, not the refitted ones (--no-refine-corners)");
     app.add_flag("--json", a.json, "JSON on stdout");
+    CLI::Option* no_track = app.add_flag("--no-track", a.no_track,
+                                         "In a sequence, search every frame whole, not first round the tags of the frame before");
+    app.add_option("--whole-every", a.whole_every,
+                   "In a sequence, search the whole frame at least every N frames (a tag coming into view is found at most N-1 "
+                   "frames late)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str()
+        ->excludes(no_track);
     app.set_version_flag("--version", std::string(kProgram) + " " + kVersion);
 }
 
@@ -378,9 +394,10 @@ void print_board(const Board& board, const BoardResult& r) {
 }
 
 nlohmann::ordered_json frame_json(const std::string& name, bool sequence, const cv::Mat& frame,
-                                  const std::vector<Detection>& found, const DetectStats& stats) {
+                                  const std::vector<Detection>& found, const DetectStats& stats, std::optional<Searched> searched) {
     nlohmann::ordered_json j;
     j[sequence ? "frame" : "file"] = name;
+    if (searched) j["search"] = to_string(*searched);
     j["width"] = frame.cols;
     j["height"] = frame.rows;
     j["detections"] = nlohmann::ordered_json::array();
@@ -409,6 +426,9 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
         exit_code = cli::kInput;
         return;
     }
+    // A sequence's frames seed each other's search unless --no-track.
+    std::optional<Tracker> tracker;
+    if (source->is_sequence() && !a.no_track) tracker.emplace(detector, TrackOptions{a.whole_every});
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
     std::size_t count = 0;
     double seconds = 0;
@@ -417,6 +437,7 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
         std::string name;
         DetectStats stats;
         std::vector<Detection> found;
+        std::optional<Searched> searched;
         try {
             if (!source->next(frame, name)) break;
         } catch (const std::exception& e) {
@@ -426,7 +447,13 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
         }
         try {
             const auto t0 = std::chrono::steady_clock::now();
-            found = detector.detect(frame, &stats);
+            if (tracker) {
+                Searched how{};
+                found = tracker->detect(frame, &stats, &how);
+                searched = how;
+            } else {
+                found = detector.detect(frame, &stats);
+            }
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         } catch (const std::exception& e) {
             cli::error(kProgram, name + ": " + e.what());
@@ -437,7 +464,7 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
         std::optional<BoardResult> on_board;
         if (setup.board) on_board = board_result(setup, name, frame, found);
         if (a.json) {
-            frames.push_back(frame_json(name, source->is_sequence(), frame, found, stats));
+            frames.push_back(frame_json(name, source->is_sequence(), frame, found, stats, searched));
             if (on_board) frames.back()["board"] = board_json(*setup.board, *on_board);
         } else {
             std::printf("%s: %zu tag%s\n", name.c_str(), found.size(), found.size() == 1 ? "" : "s");
@@ -450,7 +477,8 @@ void detect_input(Detector& detector, const Args& a, BoardSetup& setup, const st
         if (source->is_sequence()) report.push_back({{"input", path}, {"frames", frames}, {"frames_per_second", fps}});
         else if (!frames.empty()) report.push_back(frames.front());
     } else if (source->is_sequence()) {
-        std::printf("%s: %zu frames, %.1f frames/s (detection time only)\n", path.c_str(), count, fps);
+        std::printf("%s: %zu frames, %.1f frames/s (detection time only; %s)\n", path.c_str(), count, fps,
+                    tracker ? ("tracked, the whole frame every " + std::to_string(a.whole_every)).c_str() : "every frame whole");
     }
 }
 

@@ -1,5 +1,6 @@
 #include "detect/accept.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -16,6 +17,10 @@ namespace {
 // its quiet zone above its border: a ChromaTag's rings, not a pattern of
 // the scene that happens to decode on the a* channel.
 constexpr double kMinRingContrast = 4;
+
+// How far (px) a confirmed tag's refit may move its corners and be kept
+// without a second refit.
+constexpr double kRefitAgainPx = 1;
 
 // The tag's corners in libapriltag's tag coordinates, in its order.
 constexpr double kTagCorners[4][2] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
@@ -90,14 +95,23 @@ std::optional<Detection> confirm_code_a(const cv::Matx33d& H, int id, const Chro
     Detection d;
     d.family = family.name();
     d.homography = H;
-    // The refit places the quad (once, as for a quad libapriltag fitted),
-    // and the codes are read on it.
-    const auto corners = refine_corners(channels.frame, linear_table(o.tone_curve), d.homography, family.a().width_at_border(),
-                                        o.camera ? &*o.camera : nullptr);
-    if (!corners) return std::nullopt;
-    cv::Point2d tag[4], img[4];
-    for (int k = 0; k < 4; ++k) tag[k] = {kTagCorners[k][0], kTagCorners[k][1]}, img[k] = (*corners)[static_cast<std::size_t>(k)];
-    place(geometry::homography_of(tag, img), *corners, d);
+    // The refit places the quad, and the codes are read on it. Its profiles
+    // lie across the edges it starts from: from a start more than
+    // kRefitAgainPx off, once more from where it ended, as near as a quad
+    // libapriltag fitted would start it.
+    for (int round = 0; round < 2; ++round) {
+        const auto corners = refine_corners(channels.frame, linear_table(o.tone_curve), d.homography, family.a().width_at_border(),
+                                            o.camera ? &*o.camera : nullptr);
+        if (!corners) return std::nullopt;
+        cv::Point2d tag[4], img[4];
+        double moved = 0;
+        for (int k = 0; k < 4; ++k) {
+            tag[k] = {kTagCorners[k][0], kTagCorners[k][1]}, img[k] = (*corners)[static_cast<std::size_t>(k)];
+            moved = std::max(moved, cv::norm(img[k] - project(d.homography, tag[k].x, tag[k].y)));
+        }
+        place(geometry::homography_of(tag, img), *corners, d);
+        if (moved <= kRefitAgainPx) break;
+    }
     const std::optional<ChannelDecode> a = decode_channel(family.a(), code_a, d.homography, o.max_hamming, 0);
     if (!a || a->rotation != 0 || a->read.id != id) return std::nullopt;
     d.a = a->read;

@@ -86,12 +86,11 @@ std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats,
     size_ = frame.size();
     std::vector<Detection> found;
     std::vector<int> track_of;  // each found tag's track, -1 for none
-    if (whole) {
-        found = detector_.detect(frame, stats);
-        since_whole_ = 0;
-        // Each found tag's track: the same family and code A, nearest where it was expected.
+    // Each tag a whole search found, its track: the same family and code A,
+    // nearest where it was expected.
+    const auto match_whole = [this](const std::vector<Detection>& all, std::vector<int>& of) {
         std::vector<bool> taken(tracks_.size(), false);
-        for (const Detection& f : found) {
+        for (const Detection& f : all) {
             int best = -1;
             double nearest = std::numeric_limits<double>::max();
             for (std::size_t k = 0; k < tracks_.size(); ++k) {
@@ -100,9 +99,11 @@ std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats,
                 if (const double d = cv::norm(f.centre - (last.centre + tracks_[k].motion)); d < nearest) nearest = d, best = static_cast<int>(k);
             }
             if (best >= 0) taken[static_cast<std::size_t>(best)] = true;
-            track_of.push_back(best);
+            of.push_back(best);
         }
-    } else {
+    };
+    bool whole_now = whole;
+    if (!whole) {
         ++since_whole_;
         // Each tag where its motion takes it, confirmed there without a search.
         std::vector<Detection> expected;
@@ -140,6 +141,18 @@ std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats,
         } else if (stats) {
             *stats = {};
         }
+        // A quarter of the tags gone at once is another scene (a cut, a
+        // jump, a folder of separate views): searched whole, now.
+        const auto tracked = static_cast<std::size_t>(std::count_if(track_of.begin(), track_of.end(), [](int k) { return k >= 0; }));
+        if (4 * (tracks_.size() - tracked) > tracks_.size()) {
+            found.clear(), track_of.clear();
+            whole_now = true;
+        }
+    }
+    if (whole_now) {
+        found = detector_.detect(frame, stats);
+        since_whole_ = 0;
+        match_whole(found, track_of);
     }
     std::vector<Track> next;
     for (std::size_t i = 0; i < found.size(); ++i) {
@@ -151,7 +164,7 @@ std::vector<Detection> Tracker::detect(const cv::Mat& frame, DetectStats* stats,
     // A stable order, as Detector::detect's.
     const auto key = [](const Detection& d) { return std::make_tuple(d.a.id, d.b ? d.b->id : -1, d.centre.y, d.centre.x); };
     std::sort(found.begin(), found.end(), [&](const Detection& x, const Detection& y) { return key(x) < key(y); });
-    if (searched) *searched = whole ? Searched::whole : Searched::tracked;
+    if (searched) *searched = whole_now ? Searched::whole : Searched::tracked;
     return found;
 }
 

@@ -4,14 +4,45 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "chromatag/detect.hpp"
+#include "chromatag/track.hpp"
+
 namespace chromatag::python {
 
 namespace py = pybind11;
+
+// One Detector per Python object. Its engines are its own, so calls on one
+// object take turns; separate objects run side by side.
+struct PyDetector {
+    std::unique_ptr<Detector> detector;
+    std::mutex mutex;
+    DetectStats stats;  // of the last call
+};
+
+// A Tracker over a PyDetector, which it keeps alive (`owner`).
+struct PyTracker {
+    py::object owner;
+    PyDetector* detector = nullptr;
+    std::unique_ptr<Tracker> tracker;
+    std::optional<Searched> searched;  // the last frame's
+};
+
+// The tracker's next frame: the GIL released, the detector's turn taken.
+std::vector<Detection> track(PyTracker& tracker, const cv::Mat& frame);
+
+// A frame from Python as the detector takes it (detect.cpp): a cv::Mat over
+// the array's memory when its rows are whole runs of pixels, else over
+// `keep`, a C-contiguous copy; TypeError or ValueError naming what was
+// expected.
+cv::Mat frame_mat(py::handle frame, bool chroma, py::array& keep);
 
 void bind_board(py::module_& m);
 void bind_calibrate(py::module_& m);  // after bind_board, bind_camera and bind_detect: it uses their types

@@ -15,17 +15,10 @@
 #include "chromatag/chroma_family.hpp"
 #include "chromatag/detect.hpp"
 #include "chromatag/manifest.hpp"
+#include "chromatag/track.hpp"
 
 namespace chromatag::python {
 namespace {
-
-// One Detector per Python object. Its engines are its own, so calls on one
-// object take turns; separate objects run side by side.
-struct PyDetector {
-    std::unique_ptr<Detector> detector;
-    std::mutex mutex;
-    DetectStats stats;  // of the last call
-};
 
 std::string type_of(py::handle value) { return py::str(py::type::of(value).attr("__name__")).cast<std::string>(); }
 
@@ -162,6 +155,24 @@ std::string describe(const py::array& a) {
 constexpr const char* kExpected =
     "a numpy uint8 array of shape (H, W, 3) (BGR), (H, W, 4) (BGRA) or (H, W) (grey, mode 'april')";
 
+std::string number(double v, const char* format = "%.2f") {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, v);
+    return buf;
+}
+
+std::string code_repr(const CodeRead& r) {
+    return "CodeRead(id=" + std::to_string(r.id) + ", hamming=" + std::to_string(r.hamming) + ", margin=" + number(r.margin, "%.1f") + ")";
+}
+
+py::array_t<double> matrix(const double* values, py::ssize_t rows, py::ssize_t cols) {
+    py::array_t<double> out(rows == 1 ? std::vector<py::ssize_t>{cols} : std::vector<py::ssize_t>{rows, cols});
+    std::copy(values, values + rows * cols, out.mutable_data());
+    return out;
+}
+
+}  // namespace
+
 // The frame as a cv::Mat over the array's own memory, when its rows are
 // whole runs of pixels; else `keep` takes a C-contiguous copy, once.
 cv::Mat frame_mat(py::handle frame, bool chroma, py::array& keep) {
@@ -193,24 +204,6 @@ cv::Mat frame_mat(py::handle frame, bool chroma, py::array& keep) {
     return cv::Mat(static_cast<int>(keep.shape(0)), static_cast<int>(keep.shape(1)), CV_8UC(channels),
                    const_cast<void*>(keep.data()), static_cast<std::size_t>(keep.strides(0)));
 }
-
-std::string number(double v, const char* format = "%.2f") {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, format, v);
-    return buf;
-}
-
-std::string code_repr(const CodeRead& r) {
-    return "CodeRead(id=" + std::to_string(r.id) + ", hamming=" + std::to_string(r.hamming) + ", margin=" + number(r.margin, "%.1f") + ")";
-}
-
-py::array_t<double> matrix(const double* values, py::ssize_t rows, py::ssize_t cols) {
-    py::array_t<double> out(rows == 1 ? std::vector<py::ssize_t>{cols} : std::vector<py::ssize_t>{rows, cols});
-    std::copy(values, values + rows * cols, out.mutable_data());
-    return out;
-}
-
-}  // namespace
 
 void bind_detect(py::module_& m) {
     py::class_<CodeRead>(m, "CodeRead", "One channel's decode: the code's id, the bits corrected, libapriltag's decision margin.")
@@ -365,6 +358,49 @@ void bind_detect(py::module_& m) {
             return "Detector(family='" + d.detector->family().name() + "', mode='" +
                    to_string(o.mode) + "', channel='" + to_string(o.channel) + "')";
         });
+
+    py::class_<PyTracker>(m, "Tracker",
+                          "Tracker(detector, *, whole_every=8, margin=0.5): detection in a sequence, each frame's tags\n"
+                          "confirmed in the next where their motion takes them, the rest searched for round there, the\n"
+                          "whole frame every whole_every frames (a tag coming into view is found at most whole_every - 1\n"
+                          "frames late). The detector's calls take turns with the tracker's.")
+        .def(py::init([](py::object detector, int whole_every, double margin) {
+                 if (!py::isinstance<PyDetector>(detector))
+                     throw py::type_error("detector must be a chromatag.Detector, not " + type_of(detector));
+                 TrackOptions o;
+                 o.whole_every = whole_every;
+                 o.margin = margin;
+                 auto t = std::make_unique<PyTracker>();
+                 t->owner = detector;
+                 t->detector = &detector.cast<PyDetector&>();
+                 t->tracker = std::make_unique<Tracker>(*t->detector->detector, o);
+                 return t;
+             }),
+             py::arg("detector"), py::kw_only(), py::arg("whole_every") = TrackOptions{}.whole_every,
+             py::arg("margin") = TrackOptions{}.margin)
+        .def(
+            "detect",
+            [](PyTracker& self, py::handle frame) {
+                py::array keep;
+                const cv::Mat mat = frame_mat(frame, self.detector->detector->options().mode == TagMode::chroma, keep);
+                return track(self, mat);
+            },
+            py::arg("frame"),
+            "detect(frame) -> list[Detection]: the sequence's next frame, as Detector.detect takes it")
+        .def_property_readonly(
+            "searched", [](const PyTracker& t) { return t.searched ? py::object(py::str(to_string(*t.searched))) : py::object(py::none()); },
+            "how the last frame was searched: 'whole' or 'tracked' (None before the first)")
+        .def("reset", [](PyTracker& t) { t.tracker->reset(); }, "forget the sequence: the next frame is searched whole");
+}
+
+std::vector<Detection> track(PyTracker& t, const cv::Mat& frame) {
+    std::vector<Detection> found;
+    py::gil_scoped_release release;
+    const std::lock_guard lock(t.detector->mutex);
+    Searched how{};
+    found = t.tracker->detect(frame, &t.detector->stats, &how);
+    t.searched = how;
+    return found;
 }
 
 }  // namespace chromatag::python

@@ -305,7 +305,9 @@ def test_board_pose_is_the_truth(scene, matched):
 def test_board_pose_matches_the_program(scene, matched, calibrated):
     """chromatag-detect --board --camera on the views: the module's pose through the same camera file."""
     camera_file, _, _ = calibrated
-    (report,) = run_json("CHROMATAG_DETECT", "--json", "--board", scene["folder"] / "board.json", "--camera", camera_file,
+    # --no-track: each view searched whole, as detect() here searches it (a
+    # tracked tag's corners are refitted from its last place, within 0.01 px).
+    (report,) = run_json("CHROMATAG_DETECT", "--json", "--no-track", "--board", scene["folder"] / "board.json", "--camera", camera_file,
                          scene["views"])
     camera = chromatag.read_camera(camera_file)
     # The program detects with the camera it is given: its distortion is taken off each edge.

@@ -95,6 +95,47 @@ def test_frames_refuses_what_would_block_or_swamp_it(tmp_path):
         chromatag.frames(tmp_path / "huge.png")
 
 
+# A folder is a sequence: with a detector, frames() tracks it as the CLI
+# does (confirming each frame's tags in the next) and finds what a whole
+# search of every frame finds; Tracker is the same step by step.
+def test_frames_with_a_detector_track_a_sequence(tmp_path, sample):
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for i in range(4):
+        shifted = np.full_like(sample, 255)
+        shifted[:, 8 * i:] = sample[:, :sample.shape[1] - 8 * i]  # 8 px further right each frame
+        write_ppm(folder / f"f{i}.ppm", shifted)
+    detector = chromatag.Detector()
+    tracked = [(name, [(d.a.id, d.b.id, d.centre[0]) for d in by_id(found)]) for name, _, found in chromatag.frames(folder, detector=detector)]
+    whole = [(name, [(d.a.id, d.b.id, d.centre[0]) for d in by_id(found)])
+             for name, _, found in chromatag.frames(folder, detector=detector, track=False)]
+    assert [n for n, _ in tracked] == [n for n, _ in whole] == [str(folder / f"f{i}.ppm") for i in range(4)]
+    for (_, t), (_, w) in zip(tracked, whole):
+        assert [x[:2] for x in t] == [x[:2] for x in w] == [(12, 12), (40, 40)]
+        assert all(abs(a[2] - b[2]) < 0.02 for a, b in zip(t, w))
+    assert whole[3][1][0][2] - whole[0][1][0][2] == pytest.approx(24, abs=0.05)
+    tracker = chromatag.Tracker(detector, whole_every=3)
+    assert tracker.searched is None
+    searched = []
+    for _, frame in chromatag.frames(folder):
+        assert [(d.a.id, d.b.id) for d in by_id(tracker.detect(frame))] == [(12, 12), (40, 40)]
+        searched.append(tracker.searched)
+    assert searched == ["whole", "tracked", "tracked", "whole"]
+    tracker.reset()
+    tracker.detect(sample)
+    assert tracker.searched == "whole"
+    with pytest.raises(ValueError, match=r"^track option whole_every must be 1 to 1000 \(got 0\)$"):
+        chromatag.Tracker(detector, whole_every=0)
+    with pytest.raises(TypeError, match="^detector must be a chromatag.Detector, not str$"):
+        chromatag.Tracker("tag36h11")
+    with pytest.raises(TypeError, match="^detector must be a chromatag.Detector or None, not int$"):
+        chromatag.frames(folder, detector=3)
+    with pytest.raises(ValueError, match="a detector in mode 'chroma' needs colour frames"):
+        chromatag.frames(folder, grey=True, detector=detector)
+    _, _, found = next(chromatag.frames(SAMPLE, detector=detector))  # one image: detected, nothing to track
+    assert [(d.a.id, d.b.id) for d in by_id(found)] == [(12, 12), (40, 40)]
+
+
 # A principal point a million pixels off the frame, within the documented
 # range, once aborted the interpreter in the pose code.
 def test_a_far_principal_point_gives_detections_not_an_abort(sample):
