@@ -1,6 +1,7 @@
 # The benchmarks (README.md here says what each measures and how to run it):
 # chromatag-bench-gen, chromatag-bench-detect, chromatag-bench-robustness,
-# chromatag-bench-false, chromatag-bench-calibrate and chromatag-bench-pose.
+# chromatag-bench-false, chromatag-bench-calibrate, chromatag-bench-pose and
+# chromatag-bench-track.
 # Included from the top level with add_subdirectory(bench).
 
 # chromatag-bench-gen: chromatag-gen's speed against a plain OpenCV aruco loop,
